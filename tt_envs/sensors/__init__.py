@@ -1,0 +1,1 @@
+"""Sensors of the simulated ego vehicle (privileged BEV, ...)."""

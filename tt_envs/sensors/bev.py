@@ -1,0 +1,608 @@
+"""Roach's privileged bird's-eye view (SPEC §7), rendered with a handful of OpenCV calls.
+
+Channels (``BevConfig.num_channels`` = 15 with the default 4 history slots)::
+
+    0        road (drivable area, 255)
+    1        route: the next ``route_points`` route points as a polyline, ``route_thickness_px`` thick, 255
+    2        lane markings: solid 255, broken 120
+    3..6     vehicles at the history slots (oldest first; slot 3 = "now"), boxes 255
+    7..10    pedestrians at the same history, boxes scaled x2 with a minimum side of 0.8 m, 255
+    11..14   traffic-light stop lines (green 80, yellow 170, red 255) and un-completed stop signs (255)
+
+Pixel convention of the output (``cv2`` convention: integer coordinates are pixel *centres*; ``u`` is
+the column, ``v`` the row)::
+
+    u = W / 2                      + ppm * y_ego        (ego's right is image right)
+    v = H - 1 - ego_from_bottom_px - ppm * x_ego        (forward is up)
+
+so the ego reference point (``ego_xy``) is the centre of pixel ``(row, col) = (H-1-ego_from_bottom_px,
+W//2)`` = (151, 96) at the default 192 px, and at 5 px/m a point 10 m ahead lies exactly 50 px above
+that pixel and a point 2 m to the right exactly 10 px right of it. With the defaults the image covers
+x_ego in [-8, 30.4] m and y_ego in [-19.2, 19.2] m.
+
+The world frame is CARLA's (see ``tt_envs.constants``): x east, y south, ``yaw = atan2(dy, dx)``
+positive clockwise seen from above. The ego frame is x forward, y right.
+
+Global static rasters (:class:`StaticLayers`) are world-aligned: pixel ``(row, col)`` covers world
+``x in [origin_x + col/ppm, origin_x + (col+1)/ppm)`` and ``y in [origin_y + row/ppm, origin_y +
+(row+1)/ppm)``; world y grows downward in the raster, matching the y-south world frame.
+:func:`world_to_pixel` maps world points to continuous ``(col, row)`` in that raster (``floor`` gives
+the pixel index; subtract 0.5 to get cv2 centre coordinates).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import cv2
+import numpy as np
+
+from tt_envs.constants import (
+    BEV_EGO_FROM_BOTTOM_PX,
+    BEV_HISTORY_TICKS,
+    BEV_MARKING_BROKEN,
+    BEV_MARKING_SOLID,
+    BEV_PEDESTRIAN_MIN_SIZE_M,
+    BEV_PEDESTRIAN_SCALE,
+    BEV_PIXELS_PER_METER,
+    BEV_ROUTE_POINTS,
+    BEV_ROUTE_THICKNESS_PX,
+    BEV_SIZE_PX,
+    BEV_STOP_SIGN,
+)
+
+__all__ = [
+    "BevConfig",
+    "StaticLayers",
+    "BevRenderer",
+    "colorize",
+    "rasterize_static_layers",
+    "world_to_pixel",
+    "CH_ROAD",
+    "CH_ROUTE",
+    "CH_MARKINGS",
+    "CH_VEHICLES",
+    "CH_PEDESTRIANS",
+    "CH_LIGHTS",
+]
+
+CH_ROAD = 0
+CH_ROUTE = 1
+CH_MARKINGS = 2
+#: First channel of each history group (default layout; see ``BevConfig.channel_*`` for others).
+CH_VEHICLES = 3
+CH_PEDESTRIANS = 7
+CH_LIGHTS = 11
+
+#: Fractional bits used for sub-pixel cv2 drawing (coordinates are multiplied by 2**_SHIFT).
+_SHIFT = 4
+_SCALE = float(1 << _SHIFT)
+_INTERP = {"nearest": cv2.INTER_NEAREST, "linear": cv2.INTER_LINEAR}
+# Box corner signs along (forward, right) half-extents: a closed convex quad.
+_SF = np.array([1.0, 1.0, -1.0, -1.0])
+_SR = np.array([1.0, -1.0, -1.0, 1.0])
+_EMPTY5 = np.zeros((0, 5), np.float64)
+
+
+# --------------------------------------------------------------------------------------------------
+# Configuration
+# --------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class BevConfig:
+    """Geometry and drawing parameters of the BEV (defaults = Roach, SPEC §7).
+
+    ``width_px`` / ``height_px`` default to ``size_px`` (square). ``history_ticks`` are the (negative,
+    increasing) tick offsets of the history slots, oldest first; the last slot is "now" (-1 = the most
+    recent recorded tick). Actor boxes are given as full ``length``/``width`` in metres.
+    """
+
+    size_px: int = BEV_SIZE_PX
+    pixels_per_meter: float = BEV_PIXELS_PER_METER
+    ego_from_bottom_px: int = BEV_EGO_FROM_BOTTOM_PX
+    history_ticks: tuple[int, ...] = BEV_HISTORY_TICKS
+    route_points: int = BEV_ROUTE_POINTS
+    route_thickness_px: int = BEV_ROUTE_THICKNESS_PX
+    width_px: int | None = None
+    height_px: int | None = None
+    light_thickness_px: int = 6
+    pedestrian_scale: float = BEV_PEDESTRIAN_SCALE
+    pedestrian_min_side_m: float = BEV_PEDESTRIAN_MIN_SIZE_M
+    interpolation: str = "nearest"
+
+    def __post_init__(self) -> None:
+        def _int(name: str, lo: int) -> None:
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+                raise ValueError(f"BevConfig.{name}: expected an integer >= {lo}, got {v!r}")
+
+        _int("size_px", 8)
+        for name in ("width_px", "height_px"):
+            if getattr(self, name) is not None:
+                _int(name, 8)
+        _int("route_points", 0)
+        _int("route_thickness_px", 1)
+        _int("light_thickness_px", 1)
+        _int("ego_from_bottom_px", 0)
+        if self.ego_from_bottom_px > self.height - 1:
+            raise ValueError(
+                f"BevConfig.ego_from_bottom_px: {self.ego_from_bottom_px} puts the ego outside an image "
+                f"of height {self.height}"
+            )
+        for name in ("pixels_per_meter", "pedestrian_scale"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or v <= 0:
+                raise ValueError(f"BevConfig.{name}: expected a finite number > 0, got {v!r}")
+        v = self.pedestrian_min_side_m
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or v < 0:
+            raise ValueError(f"BevConfig.pedestrian_min_side_m: expected a finite number >= 0, got {v!r}")
+        ticks = self.history_ticks
+        if (
+            not isinstance(ticks, tuple)
+            or len(ticks) == 0
+            or not all(isinstance(t, (int, np.integer)) and not isinstance(t, bool) for t in ticks)
+        ):
+            raise ValueError(f"BevConfig.history_ticks: expected a non-empty tuple of ints, got {ticks!r}")
+        if any(t >= 0 for t in ticks) or any(b <= a for a, b in zip(ticks, ticks[1:])):
+            raise ValueError(
+                f"BevConfig.history_ticks: expected strictly increasing negative ticks, got {ticks!r}"
+            )
+        if self.interpolation not in _INTERP:
+            raise ValueError(
+                f"BevConfig.interpolation: expected one of {sorted(_INTERP)}, got {self.interpolation!r}"
+            )
+
+    # -- derived geometry ------------------------------------------------------------------------
+    @property
+    def width(self) -> int:
+        return int(self.width_px if self.width_px is not None else self.size_px)
+
+    @property
+    def height(self) -> int:
+        return int(self.height_px if self.height_px is not None else self.size_px)
+
+    @property
+    def num_slots(self) -> int:
+        return len(self.history_ticks)
+
+    @property
+    def num_channels(self) -> int:
+        return 3 + 3 * self.num_slots
+
+    @property
+    def channel_vehicles(self) -> int:
+        return 3
+
+    @property
+    def channel_pedestrians(self) -> int:
+        return 3 + self.num_slots
+
+    @property
+    def channel_lights(self) -> int:
+        return 3 + 2 * self.num_slots
+
+    @property
+    def ego_pixel(self) -> tuple[int, int]:
+        """``(row, col)`` of the ego reference point: ``(H - 1 - ego_from_bottom_px, W // 2)``."""
+        return self.height - 1 - self.ego_from_bottom_px, self.width // 2
+
+    @property
+    def ego_uv(self) -> tuple[float, float]:
+        """Continuous cv2 ``(u, v)`` = ``(W / 2, H - 1 - ego_from_bottom_px)`` of the ego point."""
+        return self.width / 2.0, float(self.height - 1 - self.ego_from_bottom_px)
+
+
+# --------------------------------------------------------------------------------------------------
+# Static layers
+# --------------------------------------------------------------------------------------------------
+def world_to_pixel(xy: np.ndarray, origin_xy: Sequence[float], pixels_per_meter: float) -> np.ndarray:
+    """World ``(..., 2)`` points -> continuous raster ``(..., 2)`` ``(col, row)``.
+
+    Pixel ``(row, col)`` covers ``[col, col+1) x [row, row+1)`` in the returned coordinates, so
+    ``np.floor`` gives the index of the pixel containing the point; cv2 drawing (pixel centres at
+    integers) uses ``world_to_pixel(...) - 0.5``.
+    """
+    xy = np.asarray(xy, dtype=np.float64)
+    return (xy - np.asarray(origin_xy, dtype=np.float64)) * float(pixels_per_meter)
+
+
+@dataclass
+class StaticLayers:
+    """World-aligned global rasters of one town, built once and cached by the caller.
+
+    ``road``: (H, W) uint8, 255 on drivable area. ``markings``: (H, W) uint8, solid lines 255, broken
+    120. ``origin_xy``: world coordinate of the top-left *corner* of pixel (0, 0); pixel (row, col)
+    covers world ``x in origin_x + [col, col+1)/ppm``, ``y in origin_y + [row, row+1)/ppm``.
+    """
+
+    road: np.ndarray
+    markings: np.ndarray
+    pixels_per_meter: float
+    origin_xy: tuple[float, float]
+
+    def __post_init__(self) -> None:
+        for name in ("road", "markings"):
+            a = getattr(self, name)
+            if not isinstance(a, np.ndarray) or a.dtype != np.uint8 or a.ndim != 2:
+                raise ValueError(f"StaticLayers.{name}: expected a 2-D uint8 array")
+            if not a.flags.c_contiguous:
+                setattr(self, name, np.ascontiguousarray(a))
+        if self.road.shape != self.markings.shape:
+            raise ValueError(
+                f"StaticLayers.markings: shape {self.markings.shape} differs from road {self.road.shape}"
+            )
+        if max(self.road.shape) >= 32767:
+            raise ValueError(f"StaticLayers.road: raster {self.road.shape} too large for cv2.warpAffine")
+        ppm = self.pixels_per_meter
+        if not isinstance(ppm, (int, float)) or not math.isfinite(ppm) or ppm <= 0:
+            raise ValueError(f"StaticLayers.pixels_per_meter: expected a finite number > 0, got {ppm!r}")
+        self.pixels_per_meter = float(ppm)
+        if len(self.origin_xy) != 2:
+            raise ValueError(f"StaticLayers.origin_xy: expected (x, y), got {self.origin_xy!r}")
+        self.origin_xy = (float(self.origin_xy[0]), float(self.origin_xy[1]))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.road.shape  # type: ignore[return-value]
+
+    def world_to_pixel(self, xy: np.ndarray) -> np.ndarray:
+        """See :func:`world_to_pixel` (continuous ``(col, row)``, ``floor`` = pixel index)."""
+        return world_to_pixel(xy, self.origin_xy, self.pixels_per_meter)
+
+
+def _dash_pieces(line: np.ndarray, on_m: float, off_m: float) -> list[np.ndarray]:
+    """Split a polyline into its dashes (``on_m`` drawn, ``off_m`` gap, starting with a dash)."""
+    seg = np.diff(line, axis=0)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
+    total = s[-1]
+    if total <= 0:
+        return []
+    period = on_m + off_m
+    k = np.arange(int(total // period) + 1)
+    bounds = np.concatenate([k * period, k * period + on_m])
+    samples = np.unique(np.concatenate([s, bounds[bounds <= total], [total]]))
+    phase = samples - np.floor(samples / period) * period
+    dash_id = np.floor(samples / period).astype(np.int64)
+    # a sample exactly at the end of a dash belongs to it (phase == on_m), gaps are dropped.
+    on = phase <= on_m + 1e-9
+    pts = np.stack([np.interp(samples, s, line[:, 0]), np.interp(samples, s, line[:, 1])], axis=1)
+    pts, dash_id = pts[on], dash_id[on]
+    if len(pts) == 0:
+        return []
+    cuts = np.flatnonzero(np.diff(dash_id)) + 1
+    return [p for p in np.split(pts, cuts) if len(p) >= 2]
+
+
+def rasterize_static_layers(
+    road_polygons: Sequence[np.ndarray],
+    solid_lines: Sequence[np.ndarray],
+    broken_lines: Sequence[np.ndarray],
+    bounds: tuple[float, float, float, float],
+    pixels_per_meter: float = BEV_PIXELS_PER_METER,
+    *,
+    line_thickness_m: float = 0.3,
+    dash_on_m: float = 3.0,
+    dash_off_m: float = 3.0,
+) -> StaticLayers:
+    """Draw a town's road polygons and lane markings into world-aligned rasters (no anti-aliasing).
+
+    ``road_polygons``: list of (P, 2) world polygons filled with 255. ``solid_lines`` / ``broken_lines``:
+    lists of (P, 2) world polylines drawn ``max(1, round(line_thickness_m * ppm))`` px thick, solid
+    with 255 and broken ones as dashes (``dash_on_m`` on / ``dash_off_m`` off along the polyline) with
+    120. ``bounds``: world ``(xmin, ymin, xmax, ymax)``; the raster has ``ceil((xmax-xmin)*ppm)``
+    columns and ``ceil((ymax-ymin)*ppm)`` rows, origin ``(xmin, ymin)``.
+    """
+    xmin, ymin, xmax, ymax = (float(b) for b in bounds)
+    if not (xmax > xmin and ymax > ymin):
+        raise ValueError(f"bounds: expected xmin < xmax and ymin < ymax, got {bounds!r}")
+    ppm = float(pixels_per_meter)
+    if not math.isfinite(ppm) or ppm <= 0:
+        raise ValueError(f"pixels_per_meter: expected a finite number > 0, got {pixels_per_meter!r}")
+    if dash_on_m <= 0 or dash_off_m < 0:
+        raise ValueError(f"dash_on_m/dash_off_m: expected on > 0 and off >= 0, got {dash_on_m}, {dash_off_m}")
+    width = int(math.ceil((xmax - xmin) * ppm))
+    height = int(math.ceil((ymax - ymin) * ppm))
+    origin = np.array([xmin, ymin])
+    thickness = max(1, int(round(line_thickness_m * ppm)))
+
+    def to_cv(poly: np.ndarray) -> np.ndarray:
+        p = np.asarray(poly, dtype=np.float64).reshape(-1, 2)
+        return np.rint(((p - origin) * ppm - 0.5) * _SCALE).astype(np.int32)
+
+    road = np.zeros((height, width), np.uint8)
+    polys = [to_cv(p) for p in road_polygons if len(p) >= 3]
+    if polys:
+        cv2.fillPoly(road, polys, 255, lineType=cv2.LINE_8, shift=_SHIFT)
+
+    markings = np.zeros((height, width), np.uint8)
+    broken: list[np.ndarray] = []
+    for line in broken_lines:
+        line = np.asarray(line, dtype=np.float64).reshape(-1, 2)
+        if len(line) >= 2:
+            broken.extend(_dash_pieces(line, float(dash_on_m), float(dash_off_m)))
+    if broken:
+        cv2.polylines(markings, [to_cv(p) for p in broken], False, BEV_MARKING_BROKEN, thickness,
+                      cv2.LINE_8, _SHIFT)
+    solid = [to_cv(p) for p in solid_lines if len(p) >= 2]
+    if solid:  # drawn last: solid wins where they overlap
+        cv2.polylines(markings, solid, False, BEV_MARKING_SOLID, thickness, cv2.LINE_8, _SHIFT)
+    return StaticLayers(road=road, markings=markings, pixels_per_meter=ppm, origin_xy=(xmin, ymin))
+
+
+# --------------------------------------------------------------------------------------------------
+# Renderer
+# --------------------------------------------------------------------------------------------------
+class BevRenderer:
+    """Renders the (C, H, W) uint8 BEV for one town (see the module docstring for the convention).
+
+    One renderer per environment: it owns a preallocated output buffer. :meth:`render` returns that
+    buffer (overwritten by the next call) unless ``copy=True``.
+    """
+
+    def __init__(self, config: BevConfig | None = None, static: StaticLayers | None = None) -> None:
+        self.config = config if config is not None else BevConfig()
+        if static is None:
+            raise ValueError("static: a StaticLayers instance is required")
+        if not isinstance(static, StaticLayers):
+            raise ValueError(f"static: expected StaticLayers, got {type(static).__name__}")
+        self.static = static
+        c = self.config
+        self._w, self._h = c.width, c.height
+        self._ppm = float(c.pixels_per_meter)
+        self._u0, self._v0 = c.ego_uv
+        self._n = c.num_slots
+        self._buf = np.zeros((c.num_channels, self._h, self._w), np.uint8)
+        self._dirty = np.zeros(c.num_channels, bool)
+        self._flags = _INTERP[c.interpolation] | cv2.WARP_INVERSE_MAP
+        self._ch_veh = c.channel_vehicles
+        self._ch_ped = c.channel_pedestrians
+        self._ch_tl = c.channel_lights
+        # view rectangle in cv2 pixel coordinates (with half a pixel of slack)
+        self._umin, self._umax = -0.5, self._w - 0.5
+        self._vmin, self._vmax = -0.5, self._h - 0.5
+
+    # -- transforms -----------------------------------------------------------------------------
+    def world_to_bev_matrix(self, ego_xy: Sequence[float], ego_yaw: float) -> np.ndarray:
+        """(2, 3) affine matrix mapping world ``(x, y, 1)`` to BEV cv2 ``(u, v)`` (see module doc)."""
+        c, s = math.cos(ego_yaw), math.sin(ego_yaw)
+        p = self._ppm
+        ex, ey = float(ego_xy[0]), float(ego_xy[1])
+        # u = u0 + p * y_ego,  y_ego = -s*dx + c*dy ;  v = v0 - p * x_ego,  x_ego = c*dx + s*dy
+        a = np.array([[-s * p, c * p], [-c * p, -s * p]])
+        b = np.array([self._u0, self._v0]) - a @ np.array([ex, ey])
+        return np.concatenate([a, b[:, None]], axis=1)
+
+    def _bev_to_static_matrix(self, ego_xy: Sequence[float], ego_yaw: float) -> np.ndarray:
+        """(2, 3) matrix mapping BEV ``(u, v, 1)`` to global-raster cv2 (centre) coordinates."""
+        c, s = math.cos(ego_yaw), math.sin(ego_yaw)
+        k = self.static.pixels_per_meter / self._ppm
+        ex, ey = float(ego_xy[0]), float(ego_xy[1])
+        ox, oy = self.static.origin_xy
+        ps = self.static.pixels_per_meter
+        # world = ego + (c*xe - s*ye, s*xe + c*ye), xe = (v0 - v)/p, ye = (u - u0)/p
+        m = np.empty((2, 3))
+        m[0, 0], m[0, 1] = -s * k, -c * k
+        m[1, 0], m[1, 1] = c * k, -s * k
+        m[0, 2] = (ex - ox) * ps - 0.5 + k * (c * self._v0 + s * self._u0)
+        m[1, 2] = (ey - oy) * ps - 0.5 + k * (s * self._v0 - c * self._u0)
+        return m
+
+    # -- rendering ------------------------------------------------------------------------------
+    def render(
+        self,
+        ego_xy: Sequence[float],
+        ego_yaw: float,
+        route_xy: np.ndarray | None,
+        vehicles: Sequence[np.ndarray | None],
+        pedestrians: Sequence[np.ndarray | None],
+        lights: Sequence[tuple[np.ndarray, np.ndarray] | None],
+        stop_signs: Sequence[Sequence[np.ndarray] | np.ndarray | None],
+        *,
+        copy: bool = False,
+    ) -> np.ndarray:
+        """Render the BEV around the ego at world pose ``(ego_xy, ego_yaw)``.
+
+        ``route_xy``: (K, 2) world route points ahead of the ego; the first ``route_points`` are drawn.
+        ``vehicles`` / ``pedestrians``: one (N, 5) ``[x, y, yaw, length, width]`` world array per
+        history slot, oldest first (``None`` or empty = nothing); the ego must not be included.
+        ``lights``: one ``(segments (K, 2, 2), values (K,))`` per slot (stop-line segments, value 80 /
+        170 / 255; higher values are drawn on top). ``stop_signs``: one list of (P, 2) world polygons
+        per slot (un-completed stop signs), filled with 255 in the light channel of that slot.
+
+        Returns the internal (C, H, W) uint8 buffer, overwritten by the next call, or a copy if ``copy``.
+        """
+        n = self._n
+        if len(vehicles) != n or len(pedestrians) != n or len(lights) != n or len(stop_signs) != n:
+            raise ValueError(
+                f"render: vehicles/pedestrians/lights/stop_signs need {n} history slots each, got "
+                f"{len(vehicles)}/{len(pedestrians)}/{len(lights)}/{len(stop_signs)}"
+            )
+        buf = self._buf
+        dirty = self._dirty
+        if dirty.any():
+            for ch in np.flatnonzero(dirty):
+                buf[ch].fill(0)
+            dirty[:] = False
+
+        # static layers: one warp each straight into the output buffer
+        m_static = self._bev_to_static_matrix(ego_xy, ego_yaw)
+        size = (self._w, self._h)
+        cv2.warpAffine(self.static.road, m_static, size, dst=buf[CH_ROAD], flags=self._flags,
+                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+        cv2.warpAffine(self.static.markings, m_static, size, dst=buf[CH_MARKINGS], flags=self._flags,
+                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+
+        m = self.world_to_bev_matrix(ego_xy, ego_yaw)
+        a = m[:, :2].T  # row-vector form: uv = xy @ a + b
+        b = m[:, 2]
+
+        # route
+        if route_xy is not None and len(route_xy) > 0 and self.config.route_points > 0:
+            r = np.asarray(route_xy, dtype=np.float64)[: self.config.route_points, :2]
+            pts = np.rint((r @ a + b) * _SCALE).astype(np.int32)
+            cv2.polylines(buf[CH_ROUTE], [pts], False, 255, self.config.route_thickness_px,
+                          cv2.LINE_8, _SHIFT)
+            dirty[CH_ROUTE] = True
+
+        # actor boxes: all slots of vehicles and pedestrians in one batch
+        self._draw_boxes(vehicles, pedestrians, ego_yaw, a, b)
+
+        # traffic lights and stop signs
+        tl0 = self._ch_tl
+        for i in range(n):
+            ch = tl0 + i
+            item = lights[i]
+            if item is not None:
+                segs, vals = item
+                if len(vals) > 0:
+                    segs = np.asarray(segs, dtype=np.float64).reshape(-1, 2, 2)
+                    vals = np.asarray(vals).reshape(-1)
+                    pix = np.rint((segs @ a + b) * _SCALE).astype(np.int32)
+                    for val in np.unique(vals):
+                        sel = pix[vals == val]
+                        cv2.polylines(buf[ch], sel, False, int(val), self.config.light_thickness_px,
+                                      cv2.LINE_8, _SHIFT)
+                    dirty[ch] = True
+            polys = stop_signs[i]
+            if polys is not None and len(polys) > 0:
+                if isinstance(polys, np.ndarray) and polys.ndim == 3:
+                    pp = np.rint((polys.astype(np.float64) @ a + b) * _SCALE).astype(np.int32)
+                else:
+                    pp = [np.rint((np.asarray(p, np.float64).reshape(-1, 2) @ a + b) * _SCALE)
+                          .astype(np.int32) for p in polys]
+                cv2.fillPoly(buf[ch], pp, BEV_STOP_SIGN, cv2.LINE_8, _SHIFT)
+                dirty[ch] = True
+
+        return buf.copy() if copy else buf
+
+    def _draw_boxes(self, vehicles, pedestrians, ego_yaw: float, a: np.ndarray, b: np.ndarray) -> None:
+        n = self._n
+        arrays = []
+        counts = np.zeros(2 * n, np.int64)
+        for j, src in enumerate((vehicles, pedestrians)):
+            for i in range(n):
+                arr = src[i]
+                if arr is None or len(arr) == 0:
+                    continue
+                arr = np.asarray(arr, dtype=np.float64)
+                if arr.ndim != 2 or arr.shape[1] < 5:
+                    kind = "vehicles" if j == 0 else "pedestrians"
+                    raise ValueError(f"render: {kind}[{i}] must be (N, 5) [x, y, yaw, length, width]")
+                if j == 1:  # pedestrians: scale, then clamp to the minimum side
+                    arr = arr[:, :5].copy()
+                    np.maximum(arr[:, 3:5] * self.config.pedestrian_scale,
+                               self.config.pedestrian_min_side_m, out=arr[:, 3:5])
+                arrays.append(arr[:, :5])
+                counts[j * n + i] = len(arr)
+        if not arrays:
+            return
+        boxes = np.concatenate(arrays, axis=0) if len(arrays) > 1 else arrays[0]
+        chan = np.repeat(np.arange(2 * n), counts)  # 0..n-1 vehicles, n..2n-1 pedestrians
+        uv = boxes[:, :2] @ a + b
+        p = self._ppm
+        half_l = boxes[:, 3] * (0.5 * p)
+        half_w = boxes[:, 4] * (0.5 * p)
+        margin = np.hypot(half_l, half_w)
+        u, v = uv[:, 0], uv[:, 1]
+        keep = (u > self._umin - margin) & (u < self._umax + margin) & (v > self._vmin - margin) & (
+            v < self._vmax + margin)
+        if not keep.any():
+            return
+        uv, chan, half_l, half_w = uv[keep], chan[keep], half_l[keep], half_w[keep]
+        rel = boxes[keep, 2] - ego_yaw
+        sr, cr = np.sin(rel), np.cos(rel)
+        # forward of the box in BEV pixels: (sin r, -cos r); right: (cos r, sin r)
+        fu, fv = sr * half_l, -cr * half_l
+        ru, rv = cr * half_w, sr * half_w
+        corners = np.empty((len(uv), 4, 2))
+        corners[:, :, 0] = uv[:, 0:1] + _SF * fu[:, None] + _SR * ru[:, None]
+        corners[:, :, 1] = uv[:, 1:2] + _SF * fv[:, None] + _SR * rv[:, None]
+        pts = np.rint(corners * _SCALE).astype(np.int32)
+        kept_counts = np.bincount(chan, minlength=2 * n)
+        ends = np.cumsum(kept_counts)
+        buf = self._buf
+        start = 0
+        for k in range(2 * n):
+            end = int(ends[k])
+            if end > start:
+                ch = (self._ch_veh + k) if k < n else (self._ch_ped + k - n)
+                cv2.fillPoly(buf[ch], pts[start:end], 255, cv2.LINE_8, _SHIFT)
+                self._dirty[ch] = True
+            start = end
+
+
+# --------------------------------------------------------------------------------------------------
+# Visualisation
+# --------------------------------------------------------------------------------------------------
+_C_ROAD = np.array([90, 90, 90], np.float32)
+_C_ROUTE = np.array([130, 190, 255], np.float32)
+_C_SOLID = np.array([255, 255, 255], np.float32)
+_C_BROKEN = np.array([185, 185, 185], np.float32)
+_C_VEHICLE = np.array([40, 90, 255], np.float32)
+_C_PED = np.array([0, 255, 255], np.float32)
+_C_GREEN = np.array([0, 220, 0], np.float32)
+_C_YELLOW = np.array([255, 220, 0], np.float32)
+_C_RED = np.array([255, 30, 30], np.float32)
+_C_EGO = np.array([245, 245, 245], np.float32)
+
+
+def colorize(
+    bev: np.ndarray,
+    config: BevConfig | None = None,
+    *,
+    ego_size_m: tuple[float, float] = (4.9, 2.1),
+) -> np.ndarray:
+    """A readable (H, W, 3) uint8 RGB image of a BEV (for ``render_mode="rgb_array"``).
+
+    Road dark grey, route light blue, markings white (broken light grey), vehicles blue and
+    pedestrians cyan with older history fainter, lights green / yellow / red by value (red lights and
+    stop signs share value 255 and are both red), and the ego as a white-ish box of ``ego_size_m``
+    (length, width) at the ego pixel. ``config`` gives the layout (default :class:`BevConfig` with the
+    image's height/width).
+    """
+    bev = np.asarray(bev)
+    if bev.ndim != 3:
+        raise ValueError(f"bev: expected (C, H, W), got shape {bev.shape}")
+    nc, h, w = bev.shape
+    if config is None:
+        config = BevConfig(size_px=max(h, w), width_px=w, height_px=h,
+                           ego_from_bottom_px=min(BEV_EGO_FROM_BOTTOM_PX, h - 1))
+    if nc != config.num_channels or (h, w) != (config.height, config.width):
+        raise ValueError(
+            f"bev: shape {bev.shape} does not match config ({config.num_channels}, {config.height}, "
+            f"{config.width})"
+        )
+    n = config.num_slots
+    img = np.zeros((h, w, 3), np.float32)
+
+    def paint(mask: np.ndarray, color: np.ndarray, alpha: float = 1.0) -> None:
+        if alpha >= 1.0:
+            img[mask] = color
+        else:
+            img[mask] = img[mask] * (1.0 - alpha) + color * alpha
+
+    paint(bev[CH_ROAD] > 0, _C_ROAD)
+    paint(bev[CH_ROUTE] > 0, _C_ROUTE, 0.55)
+    mk = bev[CH_MARKINGS]
+    paint((mk > 0) & (mk < 200), _C_BROKEN)
+    paint(mk >= 200, _C_SOLID)
+    alphas = [0.2 + 0.8 * (i + 1) / n for i in range(n)]  # oldest faintest, "now" opaque
+    for i in range(n):
+        a = alphas[i]
+        tl = bev[config.channel_lights + i]
+        paint((tl > 0) & (tl < 125), _C_GREEN, a)
+        paint((tl >= 125) & (tl < 212), _C_YELLOW, a)
+        paint(tl >= 212, _C_RED, a)
+    for i in range(n):
+        paint(bev[config.channel_vehicles + i] > 0, _C_VEHICLE, alphas[i])
+        paint(bev[config.channel_pedestrians + i] > 0, _C_PED, alphas[i])
+    out = img.astype(np.uint8)
+    # ego box, facing up
+    u0, v0 = config.ego_uv
+    p = config.pixels_per_meter
+    hl, hw = 0.5 * ego_size_m[0] * p, 0.5 * ego_size_m[1] * p
+    box = np.array([[u0 - hw, v0 - hl], [u0 + hw, v0 - hl], [u0 + hw, v0 + hl], [u0 - hw, v0 + hl]])
+    cv2.fillPoly(out, [np.rint(box * _SCALE).astype(np.int32)], tuple(int(x) for x in _C_EGO),
+                 cv2.LINE_8, _SHIFT)
+    return out
