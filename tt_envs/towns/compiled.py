@@ -24,6 +24,8 @@ from tt_envs.towns.build import LaneIndex, TownLayout
 #: Centre-line sampling step (m).
 SAMPLE_STEP_M = 1.0
 CONTROL_CODES = {"none": 0, "signal": 1, "stop": 2}
+#: A lane continues onto the lanes starting within this distance of its end (m).
+SUCCESSOR_TOLERANCE_M = 0.5
 
 
 @dataclass(frozen=True)
@@ -84,11 +86,19 @@ class CompiledMap:
         self.lane_approach = np.array([layout.lane_approach.get(i, -1) for i in self.lanes], np.int64)
 
         # lane graph (CSR): successors start where a lane ends
+        # highway-env links every lane ending at node b to every lane starting there; a vehicle can
+        # only continue onto lanes that start where its lane ends, so keep the geometric successors
+        # (for foreign networks with offset lanes, fall back to the nearest start)
         succ: list[list[int]] = [[] for _ in range(L)]
+        first_pt = self.pts[starts]
+        last_pt = self.pts[starts + counts - 1]
         for k, (a, b, _i) in enumerate(self.lanes):
-            for c, ls in network.graph.get(b, {}).items():
-                for i in range(len(ls)):
-                    succ[k].append(self.lane_id[(b, c, i)])
+            cand = [self.lane_id[(b, c, i)] for c, ls in network.graph.get(b, {}).items() for i in range(len(ls))]
+            if not cand:
+                continue
+            gap = np.linalg.norm(first_pt[cand] - last_pt[k], axis=1)
+            tol = max(SUCCESSOR_TOLERANCE_M, float(gap.min()) + 1e-6)
+            succ[k] = [c for c, g in zip(cand, gap) if g <= tol]
         self.succ_ptr = np.concatenate([[0], np.cumsum([len(s) for s in succ])]).astype(np.int64)
         self.succ = np.array([j for s in succ for j in s], np.int64)
         pred: list[list[int]] = [[] for _ in range(L)]

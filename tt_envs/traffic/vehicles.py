@@ -1,0 +1,469 @@
+"""Background vehicles as a struct of arrays: IDM along planned lane paths, signals, stop signs,
+junction yielding, pedestrians.
+
+Why our own and not highway-env's ``IDMVehicle``: highway-env steps every vehicle as a Python object
+and searches neighbours per vehicle per tick; with 120 vehicles that alone is far slower than our
+whole tick budget. Here every rule is an array operation over all vehicles:
+
+* **Lane paths.** Each vehicle drives along lane centre lines at arc length ``s``; ``path[:, 0]`` is
+  its lane and ``path[:, 1:]`` the next lanes of a shortest path to a random destination (an
+  all-pairs Dijkstra predecessor table per town makes re-planning a table walk). On arrival it
+  gets a new destination.
+* **Longitudinal control.** IDM (Treiber) with the tightest of: the leader on the path (vehicles
+  and the tails of vehicles still hanging over a lane end), any vehicle or pedestrian whose body is
+  near the next 15 m of the path (a geometric net that also catches diverging turners and crossing
+  traffic), a virtual stop at the stop line while not cleared to enter the junction, and the lower
+  speed limit of the next lanes. A final clamp never lets a vehicle advance past its leader gap.
+* **Junctions.** A vehicle near its stop line asks to enter. It is cleared when its light is green
+  (or yellow and it cannot stop), after a full stop at stop signs, when its exit lane has room,
+  when no cleared vehicle on a conflicting connector is still inside the conflict zone, and when no
+  conflicting request has priority (straight/right before left at signals, first stopped first at
+  stop signs, then the nearest). Clearance is held until the vehicle's tail leaves the junction.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+from scipy.spatial import cKDTree
+
+from tt_envs.constants import RoadOption, STOPPED_SPEED_MS
+from tt_envs.towns.compiled import CompiledMap
+from tt_envs.traffic.conflicts import ConnectorConflicts
+
+#: Lanes kept in the path buffer.
+PATH_SLOTS = 6
+#: Vehicle classes: (name, length, width, share, speed factor range).
+VEHICLE_TYPES = (
+    ("car", 4.6, 1.9, 0.68, (0.85, 1.1)),
+    ("van", 5.3, 2.1, 0.14, (0.8, 1.0)),
+    ("truck", 8.0, 2.5, 0.10, (0.7, 0.9)),
+    ("bicycle", 1.8, 0.7, 0.08, (0.45, 0.6)),
+)
+# IDM parameters (Treiber et al.)
+IDM_MIN_GAP_M = 2.0
+IDM_TIME_HEADWAY_S = 1.2
+IDM_ACCEL = 2.0
+IDM_COMFORT_DECEL = 3.0
+IDM_DELTA = 4.0
+MAX_DECEL = 8.0
+#: Distance before the stop line at which a vehicle asks to enter the junction (m).
+REQUEST_DISTANCE_M = 30.0
+#: A vehicle this close to its stop line, slower than STOPPED_SPEED_MS, has completed a stop (m).
+STOP_SIGN_DISTANCE_M = 4.0
+#: Free space needed on the exit lane beyond the vehicle's own length (m).
+EXIT_ROOM_M = 3.0
+#: Geometric look-ahead: path sample distances ahead of the front bumper (m).
+LOOKAHEAD_SAMPLES_M = np.array([1.0, 3.0, 5.5, 8.5, 12.0, 15.0])
+PED_CLEARANCE_M = 0.8
+_KEY = 1.0e5  # lane-id multiplier of the (lane, s) sort key; longer than any lane
+VEH_CLEARANCE_M = 0.3
+
+
+def _idm(v, v0, gap, dv):
+    """IDM acceleration; ``gap`` may be inf (free road)."""
+    s_star = IDM_MIN_GAP_M + np.maximum(v * IDM_TIME_HEADWAY_S + v * dv / (2.0 * np.sqrt(IDM_ACCEL * IDM_COMFORT_DECEL)), 0.0)
+    free = 1.0 - (v / np.maximum(v0, 0.1)) ** IDM_DELTA
+    inter = (s_star / np.maximum(gap, 0.05)) ** 2
+    return IDM_ACCEL * (free - inter)
+
+
+class RoutingTable:
+    """All-pairs shortest lane paths (successor edges only, cost = lane length)."""
+
+    def __init__(self, cmap: CompiledMap) -> None:
+        L = cmap.num_lanes
+        rows = np.repeat(np.arange(L), np.diff(cmap.succ_ptr))
+        g = csr_matrix((cmap.lane_length[cmap.succ] + 1e-3, (rows, cmap.succ)), shape=(L, L))
+        self.dist, self.pred = dijkstra(g, directed=True, return_predecessors=True)
+        self.road_lanes = np.nonzero(~cmap.lane_is_connector)[0]
+
+    def path(self, a: int, b: int) -> list[int]:
+        """Lanes after ``a`` up to and including ``b``."""
+        out = []
+        while b != a and b >= 0:
+            out.append(int(b))
+            b = int(self.pred[a, b])
+        return out[::-1]
+
+
+class VehicleFleet:
+    """All background vehicles of a world."""
+
+    def __init__(self, cmap: CompiledMap) -> None:
+        self.cmap = cmap
+        self.conf = ConnectorConflicts(cmap)
+        self.table = RoutingTable(cmap)
+        self.n = 0
+
+    # --- spawning -------------------------------------------------------------------------------
+    def reset(self, n: int, rng: np.random.Generator, keep_out: np.ndarray | None = None, keep_out_radius: float = 30.0) -> None:
+        """Spawn ``n`` vehicles on road lanes, ≥ 12 m apart, away from ``keep_out`` points."""
+        cm = self.cmap
+        lanes = self.table.road_lanes
+        slots_l, slots_s = [], []
+        for lane in lanes:
+            length = cm.lane_length[lane]
+            ss = np.arange(8.0, length - 8.0, 12.0)
+            slots_l.append(np.full(len(ss), lane))
+            slots_s.append(ss)
+        sl, ss = np.concatenate(slots_l), np.concatenate(slots_s)
+        if keep_out is not None and len(keep_out):
+            xy, _ = cm.position(sl, ss)
+            d = np.min(np.linalg.norm(xy[:, None, :] - np.asarray(keep_out)[None], axis=2), axis=1)
+            ok = d > keep_out_radius
+            sl, ss = sl[ok], ss[ok]
+        n = int(min(n, len(sl)))
+        pick = rng.choice(len(sl), size=n, replace=False)
+        self.n = n
+        self.lane = sl[pick].astype(np.int64)
+        self.s = ss[pick] + rng.uniform(-1.5, 1.5, size=n)
+        shares = np.array([t[3] for t in VEHICLE_TYPES])
+        self.kind = rng.choice(len(VEHICLE_TYPES), size=n, p=shares / shares.sum())
+        self.length = np.array([VEHICLE_TYPES[k][1] for k in self.kind])
+        self.width = np.array([VEHICLE_TYPES[k][2] for k in self.kind])
+        lo = np.array([VEHICLE_TYPES[k][4][0] for k in self.kind])
+        hi = np.array([VEHICLE_TYPES[k][4][1] for k in self.kind])
+        self.speed_factor = rng.uniform(lo, hi)
+        self.v = cm.lane_speed[self.lane] * self.speed_factor * rng.uniform(0.0, 0.8, size=n)
+        self.prev_lane = np.full(n, -1, np.int64)
+        self.grant = np.full(n, -1, np.int64)  # connector lane the vehicle is cleared to use
+        self.stop_done = np.zeros(n, dtype=bool)
+        self.stop_time = np.full(n, np.inf)
+        self.stopped_for = np.zeros(n)  # seconds below STOPPED_SPEED_MS (gridlock metric)
+        self.rng = rng
+        self._time = 0.0
+        self.routes: list[list[int]] = [[] for _ in range(n)]
+        self.path = np.zeros((n, PATH_SLOTS), np.int64)
+        for i in range(n):
+            self.routes[i] = [int(self.lane[i])]
+            self._refill(i)
+        self.accel = np.zeros(n)
+        self._update_pose()
+
+    def _new_destination(self, i: int, frm: int) -> list[int]:
+        t = self.table
+        reach = t.road_lanes[np.isfinite(t.dist[frm, t.road_lanes]) & (t.dist[frm, t.road_lanes] > 150.0)]
+        if len(reach) == 0:
+            reach = t.road_lanes[np.isfinite(t.dist[frm, t.road_lanes]) & (t.road_lanes != frm)]
+        dest = int(reach[self.rng.integers(len(reach))])
+        return t.path(frm, dest)
+
+    def _refill(self, i: int) -> None:
+        r = self.routes[i]
+        while len(r) < PATH_SLOTS:
+            r.extend(self._new_destination(i, r[-1]))
+        self.path[i] = r[:PATH_SLOTS]
+
+    # --- geometry ----------------------------------------------------------------------------
+    def _update_pose(self) -> None:
+        self.xy, self.yaw = self.cmap.position(self.lane, self.s)
+
+    def boxes(self) -> np.ndarray:
+        """(n, 5) [x, y, yaw, length, width] world boxes."""
+        return np.column_stack([self.xy, self.yaw, self.length, self.width])
+
+    def velocity(self) -> np.ndarray:
+        return self.v[:, None] * np.column_stack([np.cos(self.yaw), np.sin(self.yaw)])
+
+    def _path_offsets(self) -> np.ndarray:
+        """off[i, k]: path distance from vehicle i to the start of path[i, k]."""
+        lens = self.cmap.lane_length[self.path]
+        off = np.zeros_like(lens)
+        off[:, 1:] = np.cumsum(lens[:, :-1], axis=1)
+        return off - self.s[:, None]
+
+    # --- one tick ----------------------------------------------------------------------------
+    def step(
+        self,
+        dt: float,
+        t: float,
+        approach_state: np.ndarray,
+        obstacles: np.ndarray,
+        obstacle_lane: np.ndarray,
+        obstacle_s: np.ndarray,
+        obstacle_speed: np.ndarray,
+        pedestrians: np.ndarray,
+    ) -> None:
+        """Advance all vehicles by ``dt``; ``t`` is the simulation time (orders stop-sign queues).
+
+        ``approach_state``: per-approach signal state (0 green, 1 yellow, 2 red, 3 uncontrolled).
+        ``obstacles``: extra (M, 5) boxes the fleet must not hit (the ego), with their lane / s
+        projection (lane -1 if off-road) and speed. ``pedestrians``: (P, 5) boxes.
+        """
+        if self.n == 0:
+            return
+        self._time = t
+        cm = self.cmap
+        n = self.n
+        path = self.path
+        off = self._path_offsets()
+        half = self.length / 2.0
+        v = self.v
+
+        # ---- 1. path leader: vehicles (and their tails) on the path lanes ahead
+        gap_path, dv_path = self._path_leader(off, obstacles, obstacle_lane, obstacle_s, obstacle_speed)
+
+        # ---- 2. geometric net: bodies near the next metres of the path
+        look = self._lookahead_points(off)  # (n, S, 2)
+        gap_geo, dv_geo = self._geometric_gaps(look, obstacles, obstacle_speed, pedestrians)
+
+        # ---- 3. junction entry
+        gap_stop = self._junction_gaps(off, approach_state, gap_path)
+
+        # ---- 4. speed limits of this and the next lanes
+        v0 = cm.lane_speed[path[:, 0]] * self.speed_factor
+        for k in (1, 2):
+            vk = cm.lane_speed[path[:, k]] * self.speed_factor
+            dist = np.maximum(off[:, k] - half, 0.0)
+            v0 = np.minimum(v0, np.sqrt(vk**2 + 2.0 * IDM_COMFORT_DECEL * dist))
+
+        self.last_gaps = (gap_path, gap_geo, gap_stop)
+        a = _idm(v, v0, gap_path, dv_path)
+        a = np.minimum(a, _idm(v, v0, gap_geo, dv_geo))
+        a = np.minimum(a, _idm(v, v0, gap_stop, v))
+        a = np.clip(a, -MAX_DECEL, IDM_ACCEL)
+        v_new = np.maximum(v + a * dt, 0.0)
+        ds = v_new * dt
+        # hard clamp: never advance into the leader or past a stop line we may not cross
+        room = np.minimum(np.minimum(gap_path, gap_stop), gap_geo) - 0.25
+        ds = np.minimum(ds, np.maximum(room, 0.0))
+        v_new = np.minimum(v_new, ds / dt)
+        self.accel = (v_new - v) / dt
+        self.v = v_new
+        self.s = self.s + ds
+        self.stopped_for = np.where(v_new < STOPPED_SPEED_MS, self.stopped_for + dt, 0.0)
+        self._advance_lanes()
+        self._update_pose()
+
+    def _path_leader(self, off, obstacles, obstacle_lane, obstacle_s, obstacle_speed):
+        """Gap to the nearest body ahead on the lane path and the closing speed.
+
+        Every body is an entry (lane, s); a vehicle whose tail still hangs over its previous lane
+        is entered there too. Entries sorted by ``lane · KEY + s`` let one ``searchsorted`` find
+        the first entry ahead on each path slot of every vehicle.
+        """
+        cm = self.cmap
+        n = self.n
+        half = self.length / 2.0
+        hang = self.s - half < 0.0
+        ent_lane = np.concatenate([self.lane, self.prev_lane[hang], obstacle_lane])
+        ent_s = np.concatenate([self.s, self.s[hang] + cm.lane_length[self.prev_lane[hang]], obstacle_s])
+        ent_half = np.concatenate([half, half[hang], obstacles[:, 3] / 2.0 if len(obstacles) else np.zeros(0)])
+        ent_v = np.concatenate([self.v, self.v[hang], obstacle_speed])
+        keep = ent_lane >= 0
+        key = ent_lane[keep] * _KEY + ent_s[keep]
+        order = np.argsort(key, kind="stable")
+        key = key[order]
+        e_lane = ent_lane[keep][order]
+        e_s, e_half, e_v = ent_s[keep][order], ent_half[keep][order], ent_v[keep][order]
+        # query: on slot 0 strictly ahead of ourselves, on later slots from the lane start
+        q_s = np.zeros((n, PATH_SLOTS))
+        q_s[:, 0] = self.s + 1e-6
+        q = self.path * _KEY + q_s
+        idx = np.searchsorted(key, q.ravel(), side="left").reshape(n, PATH_SLOTS)
+        idx_c = np.minimum(idx, len(key) - 1)
+        hit = (idx < len(key)) & (e_lane[idx_c] == self.path)
+        d = np.where(hit, off + e_s[idx_c], np.inf)
+        k = np.argmin(d, axis=1)
+        rows = np.arange(n)
+        j = idx_c[rows, k]
+        found = hit[rows, k]
+        gap = np.where(found, d[rows, k] - half - e_half[j], np.inf)
+        dv = np.where(found, self.v - e_v[j], 0.0)
+        return gap, dv
+
+    def _lookahead_points(self, off: np.ndarray) -> np.ndarray:
+        """World points at LOOKAHEAD_SAMPLES_M ahead of each front bumper along the path."""
+        cm = self.cmap
+        n = self.n
+        target = self.length[:, None] / 2.0 + LOOKAHEAD_SAMPLES_M[None, :]  # path distance from centre
+        # which slot holds each target distance: off[:, k] <= target < off[:, k+1]
+        k = (off[:, None, :] <= target[:, :, None]).sum(axis=2) - 1  # (n, S)
+        k = np.clip(k, 0, PATH_SLOTS - 1)
+        rows = np.arange(n)[:, None]
+        lane = self.path[rows, k]
+        s = target - off[rows, k]
+        xy, _ = cm.position(lane, s)
+        return xy
+
+    def _geometric_gaps(self, look, obstacles, obstacle_speed, pedestrians):
+        """Distance along the path to the first body within reach of it, and the closing speed."""
+        n = self.n
+        gap = np.full(n, np.inf)
+        dv = np.zeros(n)
+        bodies = [self.boxes()]
+        speeds = [self.v]
+        owners = [np.arange(n)]
+        clear = [np.full(n, VEH_CLEARANCE_M)]
+        if len(obstacles):
+            bodies.append(obstacles)
+            speeds.append(obstacle_speed)
+            owners.append(np.full(len(obstacles), -1))
+            clear.append(np.full(len(obstacles), VEH_CLEARANCE_M))
+        if len(pedestrians):
+            bodies.append(pedestrians)
+            speeds.append(np.zeros(len(pedestrians)))
+            owners.append(np.full(len(pedestrians), -1))
+            clear.append(np.full(len(pedestrians), PED_CLEARANCE_M))
+        B = np.concatenate(bodies)
+        spd, own, clr = np.concatenate(speeds), np.concatenate(owners), np.concatenate(clear)
+        # candidate pairs (vehicle i, body j) by centre distance, from a KD-tree over all bodies
+        far = LOOKAHEAD_SAMPLES_M[-1] + 12.0
+        pairs = cKDTree(B[:, :2]).query_pairs(far, output_type="ndarray")
+        if len(pairs) == 0:
+            return gap, dv
+        ii = np.concatenate([pairs[:, 0], pairs[:, 1]])
+        jj = np.concatenate([pairs[:, 1], pairs[:, 0]])
+        sel = ii < n  # the first n bodies are our vehicles
+        ii, jj = ii[sel], jj[sel]
+        if len(ii) == 0:
+            return gap, dv
+        # body centre segment of j (rear to front), distance from each look point of i
+        c, s_ = np.cos(B[jj, 2]), np.sin(B[jj, 2])
+        hl = np.maximum(B[jj, 3] / 2.0 - B[jj, 4] / 2.0, 0.0)
+        a = B[jj, :2] - np.column_stack([c, s_]) * hl[:, None]
+        b = B[jj, :2] + np.column_stack([c, s_]) * hl[:, None]
+        p = look[ii]  # (m, S, 2)
+        ab = (b - a)[:, None, :]
+        t = np.clip(((p - a[:, None, :]) * ab).sum(2) / np.maximum((ab * ab).sum(2), 1e-9), 0.0, 1.0)
+        dist = np.linalg.norm(p - (a[:, None, :] + t[..., None] * ab), axis=2)
+        reach = self.width[ii] / 2.0 + B[jj, 4] / 2.0 + clr[jj]
+        hit = dist < reach[:, None]
+        # ignore oncoming bodies beside us (e.g. on curves) that are moving: heading differs > 150°
+        dyaw = np.abs(np.angle(np.exp(1j * (B[jj, 2] - self.yaw[ii]))))
+        hit &= ~((dyaw > np.radians(150.0)) & (spd[jj] > 0.5))[:, None]
+        first = np.where(hit.any(1), np.argmax(hit, axis=1), -1)
+        ok = first >= 0
+        if not ok.any():
+            return gap, dv
+        g = LOOKAHEAD_SAMPLES_M[first[ok]] - 1.0
+        ii_ok = ii[ok]
+        # closing speed: our speed minus the body's speed along our heading
+        along = spd[jj[ok]] * np.cos(B[jj[ok], 2] - self.yaw[ii_ok])
+        order = np.lexsort((-g, ii_ok))  # per i, the smallest gap last
+        ii_s, g_s, al_s = ii_ok[order], g[order], along[order]
+        gap[ii_s] = g_s
+        dv[ii_s] = self.v[ii_s] - np.maximum(al_s, 0.0)
+        return gap, dv
+
+    def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray) -> np.ndarray:
+        """Distance to the stop line for vehicles not cleared to enter their next junction."""
+        cm = self.cmap
+        n = self.n
+        path = self.path
+        is_conn = cm.lane_junction[path] >= 0
+        is_conn[:, 0] = False  # already inside: the current connector is granted
+        pending = is_conn & (path != self.grant[:, None])
+        has = pending.any(axis=1)
+        k = np.argmax(pending, axis=1)
+        rows = np.arange(n)
+        conn = path[rows, k]
+        dist = off[rows, k] - self.length / 2.0  # front bumper to stop line
+        gap = np.where(has, dist, np.inf)
+
+        # release clearance once the tail has left the connector
+        held = self.grant >= 0
+        on_it = self.lane == self.grant
+        tail_out = held & ~on_it & (self.prev_lane == self.grant) & (self.s - self.length / 2.0 > 0.0)
+        lost = held & ~on_it & (self.prev_lane != self.grant) & ~(path == self.grant[:, None]).any(axis=1)
+        self.grant[tail_out | lost] = -1
+
+        ask = has & (dist < REQUEST_DISTANCE_M) & (self.grant < 0)
+        if not ask.any():
+            return gap
+        cand = np.nonzero(ask)[0]
+        c_lane = conn[cand]
+        c_dist = dist[cand]
+        c_app = cm.lane_approach[c_lane]
+        c_ctrl = cm.approach_control[c_app]
+        # stop signs: completed stop
+        stopped_here = (c_ctrl == 2) & (self.v[cand] < STOPPED_SPEED_MS) & (c_dist < STOP_SIGN_DISTANCE_M)
+        newly = stopped_here & ~self.stop_done[cand]
+        self.stop_done[cand[newly]] = True
+        self.stop_time[cand[newly]] = self._time
+        state = approach_state[c_app]
+        can_stop = c_dist > self.v[cand] ** 2 / (2.0 * IDM_COMFORT_DECEL) + 1.0
+        ready = np.where(
+            c_ctrl == 1,
+            (state == 0) | ((state == 1) & ~can_stop),
+            np.where(c_ctrl == 2, self.stop_done[cand], True),
+        )
+        # must be first in the queue (no body between us and the line) and close to the line
+        ready &= gap_path[cand] > c_dist
+        ready &= c_dist < np.maximum(self.v[cand] ** 2 / (2.0 * IDM_COMFORT_DECEL) + 6.0, 8.0)
+        # exit room
+        exit_lane = np.where(k[cand] + 1 < PATH_SLOTS, path[cand, np.minimum(k[cand] + 1, PATH_SLOTS - 1)], -1)
+        ready &= self._exit_room(exit_lane, self.length[cand])
+        # conflicts with vehicles holding a clearance
+        holders = np.nonzero(self.grant >= 0)[0]
+        if len(holders):
+            h_lane = self.grant[holders]
+            # position of each holder along its granted connector (negative before the line)
+            on = self.lane[holders] == h_lane
+            after = self.prev_lane[holders] == h_lane
+            s_h = np.where(on, self.s[holders], np.where(after, self.s[holders] + cm.lane_length[h_lane], -1.0))
+            tail = s_h - self.length[holders] / 2.0
+            blocked = self.conf.conflict[c_lane[:, None], h_lane[None, :]] & (tail[None, :] < self.conf.clear_s[c_lane[:, None], h_lane[None, :]])
+            ready &= ~blocked.any(axis=1)
+        # priority among ready conflicting candidates
+        r_idx = np.nonzero(ready)[0]
+        if len(r_idx) > 1:
+            rl = c_lane[r_idx]
+            move_rank = (cm.lane_movement[rl] == int(RoadOption.LEFT)).astype(float)
+            key = np.where(c_ctrl[r_idx] == 2, self.stop_time[cand[r_idx]] * 1e3, move_rank * 1e6 + c_dist[r_idx])
+            key = key + cand[r_idx] * 1e-6
+            cf = self.conf.conflict[rl[:, None], rl[None, :]] | self.conf.conflict[rl[None, :], rl[:, None]]
+            same_exit = exit_lane[r_idx][:, None] == exit_lane[r_idx][None, :]
+            cf |= same_exit & (rl[:, None] != rl[None, :])
+            beaten = (cf & (key[None, :] < key[:, None])).any(axis=1)
+            ready[r_idx[beaten]] = False
+        go = cand[ready]
+        self.grant[go] = c_lane[ready]
+        self.stop_done[go] = False
+        self.stop_time[go] = np.inf
+        gap[go] = np.inf
+        return gap
+
+    def _exit_room(self, exit_lane: np.ndarray, own_length: np.ndarray) -> np.ndarray:
+        """Whether each exit lane has room for one more vehicle beyond those already heading there."""
+        cm = self.cmap
+        ok = np.ones(len(exit_lane), dtype=bool)
+        valid = exit_lane >= 0
+        if not valid.any():
+            return ok
+        L = cm.num_lanes
+        # rear of the last vehicle on each lane
+        rear = np.full(L, np.inf)
+        np.minimum.at(rear, self.lane, self.s - self.length / 2.0)
+        # vehicles holding clearance and not yet on their exit lane count as load on it
+        held = np.nonzero((self.grant >= 0) & (self.lane == self.grant))[0]
+        load = np.zeros(L)
+        if len(held):
+            nxt = self._next_after_grant(held)
+            np.add.at(load, nxt, self.length[held] + EXIT_ROOM_M)
+        need = own_length + EXIT_ROOM_M + load[np.maximum(exit_lane, 0)]
+        free = np.minimum(rear[np.maximum(exit_lane, 0)], cm.lane_length[np.maximum(exit_lane, 0)])
+        ok[valid] = (free >= need)[valid]
+        return ok
+
+    def _next_after_grant(self, idx: np.ndarray) -> np.ndarray:
+        p = self.path[idx]
+        k = np.argmax(p == self.grant[idx][:, None], axis=1)
+        return p[np.arange(len(idx)), np.minimum(k + 1, PATH_SLOTS - 1)]
+
+    def _advance_lanes(self) -> None:
+        cm = self.cmap
+        while True:
+            over = self.s > cm.lane_length[self.lane]
+            if not over.any():
+                return
+            idx = np.nonzero(over)[0]
+            self.s[idx] -= cm.lane_length[self.lane[idx]]
+            self.prev_lane[idx] = self.lane[idx]
+            for i in idx:
+                r = self.routes[i]
+                del r[0]
+                self._refill(int(i))
+            self.lane[idx] = self.path[idx, 0]
