@@ -130,6 +130,9 @@ class EgoDynamics:
         accel_lon, accel_lat: ego-frame (x forward, y right) acceleration of the centre over the
             last step [m/s^2]; ``accel_lat`` is positive when turning right.
         yaw_rate: mean yaw rate over the last step [rad/s].
+
+    The velocity accessors use the slip angle of the last step (the traction-limited one when the
+    curvature cap was active), so they agree with how the pose actually moved.
     """
 
     __slots__ = ("params", "x", "y", "yaw", "speed", "steer_angle", "accel_lon", "accel_lat",
@@ -173,7 +176,10 @@ class EgoDynamics:
         return throttle * drive * governor - brake * p.max_brake_decel - resist
 
     def slip_angle(self, steer_angle: float | None = None) -> float:
-        """Slip angle beta of the centre point for a wheel angle (default: the current one)."""
+        """Geometric slip angle ``atan(l_r tan(delta) / L)`` of the centre (default: current wheel angle).
+
+        This is the no-slip value; the last step's possibly traction-limited value is :attr:`beta`.
+        """
         p = self.params
         d = self.steer_angle if steer_angle is None else steer_angle
         return math.atan(p.rear_axle_offset * math.tan(d) / p.wheelbase)
@@ -252,6 +258,11 @@ class EgoDynamics:
         self.accel_lat = a_t * sb + a_n * cb
 
     # ------------------------------------------------------------------------------------------
+    @property
+    def beta(self) -> float:
+        """Slip angle of the centre's velocity w.r.t. the heading used by the last step [rad]."""
+        return self._beta
+
     @property
     def forward_speed(self) -> float:
         """Speed along the heading [m/s], what CARLA's speedometer reports (``v cos beta``)."""

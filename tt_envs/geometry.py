@@ -123,8 +123,9 @@ def box_corners(
     positive shoelace area, i.e. it runs clockwise seen from above in CARLA's y-south frame; any
     consumer (polygon fill, SAT) can rely on this fixed order. Scalars give ``N = 1``.
     """
-    x, y, yaw, length, width = (np.atleast_1d(np.asarray(v, dtype=np.float64)) for v in (x, y, yaw, length, width))
-    x, y, yaw, length, width = np.broadcast_arrays(x, y, yaw, length, width)
+    x, y, yaw, length, width = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(v, dtype=np.float64)) for v in (x, y, yaw, length, width))
+    )
     c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
     lx = _CORNER_SIGNS[None, :, 0] * (0.5 * length)[:, None]  # (N,4) box-frame x
     ly = _CORNER_SIGNS[None, :, 1] * (0.5 * width)[:, None]  # (N,4) box-frame y

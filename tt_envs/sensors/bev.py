@@ -33,6 +33,7 @@ the pixel index; subtract 0.5 to get cv2 centre coordinates).
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import Sequence
 
@@ -214,33 +215,54 @@ class StaticLayers:
     ``road``: (H, W) uint8, 255 on drivable area. ``markings``: (H, W) uint8, solid lines 255, broken
     120. ``origin_xy``: world coordinate of the top-left *corner* of pixel (0, 0); pixel (row, col)
     covers world ``x in origin_x + [col, col+1)/ppm``, ``y in origin_y + [row, row+1)/ppm``.
+
+    For speed both layers are interleaved into one (H, W) uint16 raster ``packed`` (road in the high
+    byte, markings in the low byte) that the renderer warps with a single cv2 call; after construction
+    ``road`` and ``markings`` are *views* into ``packed`` (2 bytes per pixel in all, no extra copy
+    kept). Those views are not C-contiguous: pass ``np.ascontiguousarray(layers.road)`` to cv2.
     """
 
     road: np.ndarray
     markings: np.ndarray
     pixels_per_meter: float
     origin_xy: tuple[float, float]
+    packed: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         for name in ("road", "markings"):
             a = getattr(self, name)
             if not isinstance(a, np.ndarray) or a.dtype != np.uint8 or a.ndim != 2:
                 raise ValueError(f"StaticLayers.{name}: expected a 2-D uint8 array")
-            if not a.flags.c_contiguous:
-                setattr(self, name, np.ascontiguousarray(a))
         if self.road.shape != self.markings.shape:
             raise ValueError(
                 f"StaticLayers.markings: shape {self.markings.shape} differs from road {self.road.shape}"
             )
-        if max(self.road.shape) >= 32767:
-            raise ValueError(f"StaticLayers.road: raster {self.road.shape} too large for cv2.warpAffine")
+        if min(self.road.shape) < 1 or max(self.road.shape) >= 32767:
+            raise ValueError(f"StaticLayers.road: raster shape {self.road.shape} unsupported by cv2 "
+                             "(each side must be 1..32766 px)")
         ppm = self.pixels_per_meter
-        if not isinstance(ppm, (int, float)) or not math.isfinite(ppm) or ppm <= 0:
+        if (not isinstance(ppm, (int, float, np.floating)) or isinstance(ppm, bool)
+                or not math.isfinite(ppm) or ppm <= 0):
             raise ValueError(f"StaticLayers.pixels_per_meter: expected a finite number > 0, got {ppm!r}")
         self.pixels_per_meter = float(ppm)
-        if len(self.origin_xy) != 2:
-            raise ValueError(f"StaticLayers.origin_xy: expected (x, y), got {self.origin_xy!r}")
+        if len(self.origin_xy) != 2 or not all(math.isfinite(float(v)) for v in self.origin_xy):
+            raise ValueError(f"StaticLayers.origin_xy: expected finite (x, y), got {self.origin_xy!r}")
         self.origin_xy = (float(self.origin_xy[0]), float(self.origin_xy[1]))
+        h, w = self.road.shape
+        packed = np.empty((h, w), np.uint16)
+        pv = packed.view(np.uint8).reshape(h, w, 2)
+        hi, lo = (1, 0) if sys.byteorder == "little" else (0, 1)
+        pv[:, :, hi] = self.road
+        pv[:, :, lo] = self.markings
+        self.packed = packed
+        self.road = pv[:, :, hi]
+        self.markings = pv[:, :, lo]
+
+    @property
+    def packed_u8(self) -> np.ndarray:
+        """``packed`` as a contiguous (H, W, 2) uint8 image (byte order of the machine)."""
+        h, w = self.packed.shape
+        return self.packed.view(np.uint8).reshape(h, w, 2)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -354,13 +376,19 @@ class BevRenderer:
         self._n = c.num_slots
         self._buf = np.zeros((c.num_channels, self._h, self._w), np.uint8)
         self._dirty = np.zeros(c.num_channels, bool)
-        self._flags = _INTERP[c.interpolation] | cv2.WARP_INVERSE_MAP
+        self._nearest = c.interpolation == "nearest"
+        self._tmp16 = np.zeros((self._h, self._w), np.uint16)
+        self._tmp2 = np.zeros((self._h, self._w, 2), np.uint8)
+        self._hi, self._lo = (1, 0) if sys.byteorder == "little" else (0, 1)
         self._ch_veh = c.channel_vehicles
         self._ch_ped = c.channel_pedestrians
         self._ch_tl = c.channel_lights
-        # view rectangle in cv2 pixel coordinates (with half a pixel of slack)
-        self._umin, self._umax = -0.5, self._w - 0.5
-        self._vmin, self._vmax = -0.5, self._h - 0.5
+        # box channel of each batch index k (0..n-1 vehicles, n..2n-1 pedestrians)
+        self._box_channels = [self._ch_veh + k for k in range(self._n)] + [
+            self._ch_ped + k for k in range(self._n)]
+        # view rectangle (cv2 pixel coordinates, centre and half-size, with half a pixel of slack)
+        self._view_c = np.array([(self._w - 1) / 2.0, (self._h - 1) / 2.0])
+        self._view_h = np.array([self._w / 2.0, self._h / 2.0])
 
     # -- transforms -----------------------------------------------------------------------------
     def world_to_bev_matrix(self, ego_xy: Sequence[float], ego_yaw: float) -> np.ndarray:
@@ -369,9 +397,15 @@ class BevRenderer:
         p = self._ppm
         ex, ey = float(ego_xy[0]), float(ego_xy[1])
         # u = u0 + p * y_ego,  y_ego = -s*dx + c*dy ;  v = v0 - p * x_ego,  x_ego = c*dx + s*dy
-        a = np.array([[-s * p, c * p], [-c * p, -s * p]])
-        b = np.array([self._u0, self._v0]) - a @ np.array([ex, ey])
-        return np.concatenate([a, b[:, None]], axis=1)
+        return np.array([
+            [-s * p, c * p, self._u0 + p * (s * ex - c * ey)],
+            [-c * p, -s * p, self._v0 + p * (c * ex + s * ey)],
+        ])
+
+    def world_to_bev(self, xy: np.ndarray, ego_xy: Sequence[float], ego_yaw: float) -> np.ndarray:
+        """World ``(..., 2)`` points -> BEV cv2 ``(..., 2)`` ``(u, v)`` (column, row; centres at ints)."""
+        m = self.world_to_bev_matrix(ego_xy, ego_yaw)
+        return np.asarray(xy, dtype=np.float64) @ m[:, :2].T + m[:, 2]
 
     def _bev_to_static_matrix(self, ego_xy: Sequence[float], ego_yaw: float) -> np.ndarray:
         """(2, 3) matrix mapping BEV ``(u, v, 1)`` to global-raster cv2 (centre) coordinates."""
@@ -381,12 +415,10 @@ class BevRenderer:
         ox, oy = self.static.origin_xy
         ps = self.static.pixels_per_meter
         # world = ego + (c*xe - s*ye, s*xe + c*ye), xe = (v0 - v)/p, ye = (u - u0)/p
-        m = np.empty((2, 3))
-        m[0, 0], m[0, 1] = -s * k, -c * k
-        m[1, 0], m[1, 1] = c * k, -s * k
-        m[0, 2] = (ex - ox) * ps - 0.5 + k * (c * self._v0 + s * self._u0)
-        m[1, 2] = (ey - oy) * ps - 0.5 + k * (s * self._v0 - c * self._u0)
-        return m
+        return np.array([
+            [-s * k, -c * k, (ex - ox) * ps - 0.5 + k * (c * self._v0 + s * self._u0)],
+            [c * k, -s * k, (ey - oy) * ps - 0.5 + k * (s * self._v0 - c * self._u0)],
+        ])
 
     # -- rendering ------------------------------------------------------------------------------
     def render(
@@ -405,10 +437,11 @@ class BevRenderer:
 
         ``route_xy``: (K, 2) world route points ahead of the ego; the first ``route_points`` are drawn.
         ``vehicles`` / ``pedestrians``: one (N, 5) ``[x, y, yaw, length, width]`` world array per
-        history slot, oldest first (``None`` or empty = nothing); the ego must not be included.
-        ``lights``: one ``(segments (K, 2, 2), values (K,))`` per slot (stop-line segments, value 80 /
-        170 / 255; higher values are drawn on top). ``stop_signs``: one list of (P, 2) world polygons
-        per slot (un-completed stop signs), filled with 255 in the light channel of that slot.
+        history slot, oldest first (``None`` or empty = nothing); length/width are full sizes in
+        metres; the ego must not be included. ``lights``: one ``(segments (K, 2, 2), values (K,))`` per
+        slot (world stop-line segments, value 80 / 170 / 255; higher values are drawn on top) or
+        ``None``. ``stop_signs``: one list of (P, 2) world polygons (or an (M, P, 2) array) per slot
+        (un-completed stop signs), filled with 255 in the light channel of that slot.
 
         Returns the internal (C, H, W) uint8 buffer, overwritten by the next call, or a copy if ``copy``.
         """
@@ -420,116 +453,157 @@ class BevRenderer:
             )
         buf = self._buf
         dirty = self._dirty
-        if dirty.any():
-            for ch in np.flatnonzero(dirty):
-                buf[ch].fill(0)
-            dirty[:] = False
+        for ch in np.flatnonzero(dirty):
+            buf[ch].fill(0)
+        dirty[:] = False
 
-        # static layers: one warp each straight into the output buffer
-        m_static = self._bev_to_static_matrix(ego_xy, ego_yaw)
-        size = (self._w, self._h)
-        cv2.warpAffine(self.static.road, m_static, size, dst=buf[CH_ROAD], flags=self._flags,
-                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-        cv2.warpAffine(self.static.markings, m_static, size, dst=buf[CH_MARKINGS], flags=self._flags,
-                       borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-
+        self._draw_static(ego_xy, ego_yaw)
         m = self.world_to_bev_matrix(ego_xy, ego_yaw)
         a = m[:, :2].T  # row-vector form: uv = xy @ a + b
         b = m[:, 2]
 
-        # route
         if route_xy is not None and len(route_xy) > 0 and self.config.route_points > 0:
             r = np.asarray(route_xy, dtype=np.float64)[: self.config.route_points, :2]
-            pts = np.rint((r @ a + b) * _SCALE).astype(np.int32)
+            pts = ((r @ a + b) * _SCALE).round().astype(np.int32)
             cv2.polylines(buf[CH_ROUTE], [pts], False, 255, self.config.route_thickness_px,
                           cv2.LINE_8, _SHIFT)
             dirty[CH_ROUTE] = True
 
-        # actor boxes: all slots of vehicles and pedestrians in one batch
         self._draw_boxes(vehicles, pedestrians, ego_yaw, a, b)
+        self._draw_lights(lights, a, b)
 
-        # traffic lights and stop signs
-        tl0 = self._ch_tl
         for i in range(n):
-            ch = tl0 + i
-            item = lights[i]
-            if item is not None:
-                segs, vals = item
-                if len(vals) > 0:
-                    segs = np.asarray(segs, dtype=np.float64).reshape(-1, 2, 2)
-                    vals = np.asarray(vals).reshape(-1)
-                    pix = np.rint((segs @ a + b) * _SCALE).astype(np.int32)
-                    for val in np.unique(vals):
-                        sel = pix[vals == val]
-                        cv2.polylines(buf[ch], sel, False, int(val), self.config.light_thickness_px,
-                                      cv2.LINE_8, _SHIFT)
-                    dirty[ch] = True
             polys = stop_signs[i]
-            if polys is not None and len(polys) > 0:
-                if isinstance(polys, np.ndarray) and polys.ndim == 3:
-                    pp = np.rint((polys.astype(np.float64) @ a + b) * _SCALE).astype(np.int32)
-                else:
-                    pp = [np.rint((np.asarray(p, np.float64).reshape(-1, 2) @ a + b) * _SCALE)
-                          .astype(np.int32) for p in polys]
-                cv2.fillPoly(buf[ch], pp, BEV_STOP_SIGN, cv2.LINE_8, _SHIFT)
-                dirty[ch] = True
+            if polys is None or len(polys) == 0:
+                continue
+            ch = self._ch_tl + i
+            if isinstance(polys, np.ndarray) and polys.ndim == 3:
+                pp = ((polys.astype(np.float64) @ a + b) * _SCALE).round().astype(np.int32)
+            else:
+                pp = [((np.asarray(p, np.float64).reshape(-1, 2) @ a + b) * _SCALE).round()
+                      .astype(np.int32) for p in polys]
+            cv2.fillPoly(buf[ch], pp, BEV_STOP_SIGN, cv2.LINE_8, _SHIFT)
+            dirty[ch] = True
 
         return buf.copy() if copy else buf
+
+    def _draw_static(self, ego_xy, ego_yaw) -> None:
+        buf = self._buf
+        m = self._bev_to_static_matrix(ego_xy, ego_yaw)
+        size = (self._w, self._h)
+        if self._nearest:
+            # one warp of the interleaved uint16 raster, then split the bytes (exact with nearest)
+            t = self._tmp16
+            cv2.warpAffine(self.static.packed, m, size, dst=t,
+                           flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP,
+                           borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+            np.right_shift(t, 8, out=buf[CH_ROAD], casting="unsafe")
+            np.copyto(buf[CH_MARKINGS], t, casting="unsafe")  # low byte
+        else:
+            t2 = self._tmp2
+            cv2.warpAffine(self.static.packed_u8, m, size, dst=t2,
+                           flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                           borderMode=cv2.BORDER_CONSTANT, borderValue=0)
+            np.copyto(buf[CH_ROAD], t2[:, :, self._hi])
+            np.copyto(buf[CH_MARKINGS], t2[:, :, self._lo])
 
     def _draw_boxes(self, vehicles, pedestrians, ego_yaw: float, a: np.ndarray, b: np.ndarray) -> None:
         n = self._n
         arrays = []
-        counts = np.zeros(2 * n, np.int64)
+        counts = [0] * (2 * n)
+        n_veh = 0
         for j, src in enumerate((vehicles, pedestrians)):
             for i in range(n):
                 arr = src[i]
                 if arr is None or len(arr) == 0:
                     continue
-                arr = np.asarray(arr, dtype=np.float64)
-                if arr.ndim != 2 or arr.shape[1] < 5:
-                    kind = "vehicles" if j == 0 else "pedestrians"
-                    raise ValueError(f"render: {kind}[{i}] must be (N, 5) [x, y, yaw, length, width]")
-                if j == 1:  # pedestrians: scale, then clamp to the minimum side
-                    arr = arr[:, :5].copy()
-                    np.maximum(arr[:, 3:5] * self.config.pedestrian_scale,
-                               self.config.pedestrian_min_side_m, out=arr[:, 3:5])
-                arrays.append(arr[:, :5])
+                if not (isinstance(arr, np.ndarray) and arr.ndim == 2 and arr.shape[1] == 5):
+                    arr = np.asarray(arr, dtype=np.float64)
+                    if arr.ndim != 2 or arr.shape[1] != 5:
+                        kind = "vehicles" if j == 0 else "pedestrians"
+                        raise ValueError(f"render: {kind}[{i}] must be (N, 5) [x, y, yaw, length, width]")
+                arrays.append(arr)
                 counts[j * n + i] = len(arr)
+                if j == 0:
+                    n_veh += len(arr)
         if not arrays:
             return
-        boxes = np.concatenate(arrays, axis=0) if len(arrays) > 1 else arrays[0]
-        chan = np.repeat(np.arange(2 * n), counts)  # 0..n-1 vehicles, n..2n-1 pedestrians
+        boxes = np.concatenate(arrays, axis=0).astype(np.float64, copy=False)
+        if n_veh < len(boxes):  # pedestrians: scale x2, then clamp each side to the minimum
+            if boxes is arrays[0]:
+                boxes = boxes.copy()
+            ped = boxes[n_veh:, 3:5]
+            np.maximum(ped * self.config.pedestrian_scale, self.config.pedestrian_min_side_m, out=ped)
         uv = boxes[:, :2] @ a + b
-        p = self._ppm
-        half_l = boxes[:, 3] * (0.5 * p)
-        half_w = boxes[:, 4] * (0.5 * p)
-        margin = np.hypot(half_l, half_w)
-        u, v = uv[:, 0], uv[:, 1]
-        keep = (u > self._umin - margin) & (u < self._umax + margin) & (v > self._vmin - margin) & (
-            v < self._vmax + margin)
-        if not keep.any():
+        half = boxes[:, 3:5] * (0.5 * self._ppm)  # (half length, half width) in px
+        # cheap conservative cull: box centre within the view rectangle grown by l/2 + w/2
+        margin = half.sum(axis=1, keepdims=True)
+        keep = (np.abs(uv - self._view_c) < self._view_h + margin).all(axis=1)
+        idx = np.flatnonzero(keep)
+        if idx.size == 0:
             return
-        uv, chan, half_l, half_w = uv[keep], chan[keep], half_l[keep], half_w[keep]
-        rel = boxes[keep, 2] - ego_yaw
+        chan = np.repeat(np.arange(2 * n), counts)[idx]
+        uv, half = uv[idx], half[idx]
+        rel = boxes[idx, 2] - ego_yaw
         sr, cr = np.sin(rel), np.cos(rel)
-        # forward of the box in BEV pixels: (sin r, -cos r); right: (cos r, sin r)
-        fu, fv = sr * half_l, -cr * half_l
-        ru, rv = cr * half_w, sr * half_w
-        corners = np.empty((len(uv), 4, 2))
-        corners[:, :, 0] = uv[:, 0:1] + _SF * fu[:, None] + _SR * ru[:, None]
-        corners[:, :, 1] = uv[:, 1:2] + _SF * fv[:, None] + _SR * rv[:, None]
-        pts = np.rint(corners * _SCALE).astype(np.int32)
-        kept_counts = np.bincount(chan, minlength=2 * n)
-        ends = np.cumsum(kept_counts)
+        hl, hw = half[:, 0], half[:, 1]
+        # box forward in BEV pixels: (sin r, -cos r) * hl; box right: (cos r, sin r) * hw
+        f = np.stack([sr * hl, -cr * hl], axis=1)[:, None, :]
+        g = np.stack([cr * hw, sr * hw], axis=1)[:, None, :]
+        corners = uv[:, None, :] + _SF[None, :, None] * f + _SR[None, :, None] * g
+        pts = (corners * _SCALE).round().astype(np.int32)
+        ends = np.cumsum(np.bincount(chan, minlength=2 * n)).tolist()
         buf = self._buf
         start = 0
-        for k in range(2 * n):
-            end = int(ends[k])
+        for k, end in enumerate(ends):
             if end > start:
-                ch = (self._ch_veh + k) if k < n else (self._ch_ped + k - n)
+                ch = self._box_channels[k]
                 cv2.fillPoly(buf[ch], pts[start:end], 255, cv2.LINE_8, _SHIFT)
                 self._dirty[ch] = True
             start = end
+
+    def _draw_lights(self, lights, a: np.ndarray, b: np.ndarray) -> None:
+        segs_l, vals_l, slot_l = [], [], []
+        for i, item in enumerate(lights):
+            if item is None:
+                continue
+            segs, vals = item
+            if len(vals) == 0:
+                continue
+            segs = np.asarray(segs, dtype=np.float64).reshape(-1, 2, 2)
+            vals = np.asarray(vals).reshape(-1)
+            if len(vals) != len(segs):
+                raise ValueError(f"render: lights[{i}] has {len(segs)} segments but {len(vals)} values")
+            segs_l.append(segs)
+            vals_l.append(vals)
+            slot_l.append(np.full(len(vals), i))
+        if not segs_l:
+            return
+        if len(segs_l) == 1:
+            segs, vals, slot = segs_l[0], vals_l[0], slot_l[0]
+        else:
+            segs, vals, slot = np.concatenate(segs_l), np.concatenate(vals_l), np.concatenate(slot_l)
+        uv = segs @ a + b  # (S, 2, 2)
+        mid = uv.mean(axis=1)
+        reach = np.abs(uv[:, 0] - uv[:, 1]).max(axis=1, keepdims=True) * 0.5 + (
+            self.config.light_thickness_px)
+        keep = np.flatnonzero((np.abs(mid - self._view_c) < self._view_h + reach).all(axis=1))
+        if keep.size == 0:
+            return
+        key = slot[keep] * 256 + vals[keep].astype(np.int64)
+        order = np.argsort(key, kind="stable")
+        key = key[order]
+        pts = (uv[keep[order]] * _SCALE).round().astype(np.int32)
+        bounds = np.flatnonzero(np.diff(key)) + 1
+        starts = [0] + bounds.tolist()
+        stops = bounds.tolist() + [len(key)]
+        buf = self._buf
+        thick = self.config.light_thickness_px
+        for s0, s1 in zip(starts, stops):
+            kk = int(key[s0])
+            ch = self._ch_tl + kk // 256
+            cv2.polylines(buf[ch], pts[s0:s1], False, kk % 256, thick, cv2.LINE_8, _SHIFT)
+            self._dirty[ch] = True
 
 
 # --------------------------------------------------------------------------------------------------

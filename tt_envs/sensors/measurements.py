@@ -12,9 +12,11 @@ equator, i.e. they assume the CARLA >= 0.9.10 towns' ``lat_0 = lon_0 = 0``; the 
 CARLA 0.9.9 (``lat_0 = 49``) used ``111319.49 * cos(49 deg) = 73032.16`` for longitude. Since a
 Mercator projection at reference latitude ``phi0`` scales x by ``1 / cos(phi0)`` in degrees,
 :func:`gnss_to_local` applies the ``cos(lat_ref)`` factor to the longitude scale by default, which
-reduces *exactly* to the TCP/ThinkTwice formula at ``lat_ref = 0`` and keeps the round trip within a
-few centimetres over +-1 km for any reference (the residual is the 0.005 % mismatch of the latitude
-scale and the Mercator curvature). Pass ``correct_lon_scale=False`` for the agents' literal formula.
+reduces *exactly* to the TCP/ThinkTwice formula at ``lat_ref = 0``. The round-trip error left over
++-1 km is all in y: the 0.0046 % excess of the latitude scale (<= 4.6 cm, the whole error at
+``lat_ref = 0``) plus the Mercator curvature, which grows with ``tan(lat_ref)`` (<= 12 cm in total at
+the default 42 deg). Without the cos factor x would be off by 1/cos(42 deg) - 1 = 35 % at the default
+reference; pass ``correct_lon_scale=False`` for the agents' literal formula.
 
 IMU. CARLA's ``sensor.other.imu`` returns ``[ax, ay, az, gx, gy, gz, compass]``: acceleration in
 the sensor (ego) frame *including* gravity (``+9.81`` on z at rest, since the accelerometer measures

@@ -23,6 +23,8 @@ whole tick budget. Here every rule is an array operation over all vehicles:
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
@@ -88,13 +90,18 @@ class RoutingTable:
         return out[::-1]
 
 
+_TABLES: "weakref.WeakKeyDictionary[CompiledMap, tuple[ConnectorConflicts, RoutingTable]]" = weakref.WeakKeyDictionary()
+
+
 class VehicleFleet:
-    """All background vehicles of a world."""
+    """All background vehicles of a world. The static conflict and routing tables are shared by
+    every fleet on the same map (built on first use)."""
 
     def __init__(self, cmap: CompiledMap) -> None:
         self.cmap = cmap
-        self.conf = ConnectorConflicts(cmap)
-        self.table = RoutingTable(cmap)
+        if cmap not in _TABLES:
+            _TABLES[cmap] = (ConnectorConflicts(cmap), RoutingTable(cmap))
+        self.conf, self.table = _TABLES[cmap]
         self.n = 0
 
     # --- spawning -------------------------------------------------------------------------------

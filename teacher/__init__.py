@@ -1,0 +1,1 @@
+"""The Roach-like privileged teacher trained with stable-baselines3 PPO (arrives with the teacher issue)."""

@@ -1,0 +1,376 @@
+"""The simulation core: one town, its signals, background vehicles and pedestrians, and the ego.
+
+:class:`World` owns every part and runs the tick in a fixed order (ego dynamics → signals →
+vehicles → pedestrians → events → history), so the same seed gives the same episode bit for bit.
+Everything expensive and static (the compiled town, its conflict table, routing table, BEV rasters)
+is built once per process and cached; :meth:`World.reset` only draws a new episode.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections import deque
+from dataclasses import dataclass, field, fields
+from functools import lru_cache
+
+import numpy as np
+
+from tt_envs import constants as C
+from tt_envs.ego_dynamics import EgoDynamics, EgoParams
+from tt_envs.events import Collision, RedLight, StopSignPass, TickEvents
+from tt_envs.geometry import boxes_overlap, points_in_boxes, segments_intersect, world_to_ego
+from tt_envs.route.planning import DenseRoute, RoutePlanner, global_plan, plan_route, random_route
+from tt_envs.sensors.bev import BevConfig, BevRenderer, StaticLayers, rasterize_static_layers
+from tt_envs.sensors.measurements import imu_reading, location_to_gnss
+from tt_envs.towns import CompiledMap, get_town
+from tt_envs.traffic.pedestrians import PedestrianCrowd
+from tt_envs.traffic.signals import GREEN, RED, YELLOW, SignalController
+from tt_envs.traffic.vehicles import VehicleFleet
+
+#: Default traffic of the held-out town (SPEC §5: ≈120 vehicles); other towns scale by lane length.
+TOWN05_VEHICLES = 120
+TOWN05_PEDESTRIANS = 60
+#: Keep-out radius around the ego's start when spawning traffic (m).
+SPAWN_KEEP_OUT_M = 25.0
+#: History frames kept for the BEV (SPEC §7: up to 16 ticks back).
+HISTORY_LEN = 17
+
+
+@dataclass
+class WorldConfig:
+    """Configuration of a world; every field is also a ``gym.make`` keyword of the envs.
+
+    ``vehicles`` / ``pedestrians`` ``None`` mean the town's default density (120 / 60 in
+    ``town05``, other towns scaled by their total lane length). ``route_length`` is the (min, max)
+    length in metres of the random route drawn at each reset when no route is given.
+    """
+
+    town: str = "town05"
+    vehicles: int | None = None
+    pedestrians: int | None = None
+    tick_hz: float = C.DEFAULT_TICK_HZ
+    bev_size: int = C.BEV_SIZE_PX
+    bev_pixels_per_meter: float = C.BEV_PIXELS_PER_METER
+    route_length: tuple[float, float] = (400.0, 1200.0)
+    jaywalk_share: float = 0.05
+
+    @classmethod
+    def from_kwargs(cls, **kwargs) -> "WorldConfig":
+        known = {f.name for f in fields(cls)}
+        for k in kwargs:
+            if k not in known:
+                raise ValueError(f"unknown config key {k!r}; known keys: {', '.join(sorted(known))}")
+        cfg = cls(**kwargs)
+        cfg.validate()
+        return cfg
+
+    def validate(self) -> None:
+        if not (isinstance(self.tick_hz, (int, float)) and 1.0 <= self.tick_hz <= 100.0):
+            raise ValueError(f"tick_hz: must be in [1, 100] Hz, got {self.tick_hz!r}")
+        for name in ("vehicles", "pedestrians"):
+            v = getattr(self, name)
+            if v is not None and (not isinstance(v, (int, np.integer)) or v < 0):
+                raise ValueError(f"{name}: must be a non-negative int or None, got {v!r}")
+        if not (isinstance(self.bev_size, int) and 32 <= self.bev_size <= 1024):
+            raise ValueError(f"bev_size: must be an int in [32, 1024], got {self.bev_size!r}")
+        if not (0.5 <= float(self.bev_pixels_per_meter) <= 20.0):
+            raise ValueError(f"bev_pixels_per_meter: must be in [0.5, 20], got {self.bev_pixels_per_meter!r}")
+        lo, hi = self.route_length
+        if not (50.0 <= lo <= hi):
+            raise ValueError(f"route_length: need 50 <= min <= max, got {self.route_length!r}")
+        if not 0.0 <= self.jaywalk_share <= 1.0:
+            raise ValueError(f"jaywalk_share: must be in [0, 1], got {self.jaywalk_share!r}")
+
+
+@lru_cache(maxsize=None)
+def _default_density(town: str) -> tuple[int, int]:
+    ref = get_town("town05").lane_length[~get_town("town05").lane_is_connector].sum()
+    m = get_town(town)
+    share = m.lane_length[~m.lane_is_connector].sum() / ref
+    return int(round(TOWN05_VEHICLES * share)), int(round(TOWN05_PEDESTRIANS * share))
+
+
+_STATIC_CACHE: "weakref.WeakKeyDictionary[CompiledMap, dict[float, StaticLayers]]" = weakref.WeakKeyDictionary()
+
+
+def static_layers(cmap: CompiledMap, pixels_per_meter: float) -> StaticLayers:
+    """Road and lane-marking rasters of a town (cached per town and resolution)."""
+    per_map = _STATIC_CACHE.setdefault(cmap, {})
+    ppm = float(pixels_per_meter)
+    if ppm not in per_map:
+        solid, broken = cmap.marking_polylines
+        per_map[ppm] = rasterize_static_layers(cmap.lane_polygons(), solid, broken, cmap.bounds, ppm)
+    return per_map[ppm]
+
+
+@dataclass
+class _Frame:
+    vehicles: np.ndarray
+    pedestrians: np.ndarray
+    light_values: np.ndarray
+    stop_mask: np.ndarray
+
+
+@dataclass
+class EgoMeasurements:
+    speed: float
+    velocity: np.ndarray  # ego frame (x forward, y right)
+    control: np.ndarray  # previous (throttle, steer, brake)
+    target_point: np.ndarray  # ego frame
+    command: int  # RoadOption
+    gnss: np.ndarray  # (lat, lon, alt)
+    imu: np.ndarray  # (7,)
+    extra: dict = field(default_factory=dict)
+
+
+class World:
+    """A town with traffic and one ego vehicle driving a route."""
+
+    def __init__(self, config: WorldConfig | None = None, cmap: CompiledMap | None = None) -> None:
+        self.config = config if config is not None else WorldConfig()
+        self.config.validate()
+        self.cmap = cmap if cmap is not None else get_town(self.config.town)
+        self.dt = 1.0 / float(self.config.tick_hz)
+        self.signals = SignalController(self.cmap)
+        self.fleet = VehicleFleet(self.cmap)
+        if self.config.vehicles is None or self.config.pedestrians is None:
+            dv, dp = _default_density(self.cmap.name) if self.cmap.name in _town_names() else (20, 0)
+        self.n_vehicles = self.config.vehicles if self.config.vehicles is not None else dv
+        self.n_pedestrians = self.config.pedestrians if self.config.pedestrians is not None else dp
+        self.bev_config = BevConfig(size_px=self.config.bev_size, pixels_per_meter=self.config.bev_pixels_per_meter)
+        self.bev = BevRenderer(self.bev_config, static_layers(self.cmap, self.config.bev_pixels_per_meter))
+        self.ego = EgoDynamics(EgoParams())
+        self.crowd: PedestrianCrowd | None = None
+        m = self.cmap
+        self._sig_app = np.nonzero(m.approach_control == 1)[0]
+        self._stop_app = np.nonzero(m.approach_control == 2)[0]
+        self._light_segments = m.approach_stop_line[self._sig_app]
+        self._light_mid = self._light_segments.mean(axis=1)
+        self._stop_boxes = _quads_to_boxes(m.approach_trigger[self._stop_app])
+        self._light_value = np.array([C.BEV_LIGHT_GREEN, C.BEV_LIGHT_YELLOW, C.BEV_LIGHT_RED, 0], np.uint8)
+        self.route: DenseRoute | None = None
+
+    # --- episode ------------------------------------------------------------------------------
+    def reset(self, seed: int | None = None, route_keypoints: np.ndarray | None = None) -> None:
+        rng = np.random.default_rng(seed)
+        route_rng, fleet_rng, ped_rng, self.noise_rng = rng.spawn(4)
+        if route_keypoints is not None:
+            self.route = plan_route(self.cmap, np.asarray(route_keypoints, dtype=float))
+        else:
+            lo, hi = self.config.route_length
+            self.route = random_route(self.cmap, route_rng, lo, hi)
+        r = self.route
+        self.ego.reset(float(r.xy[0, 0]), float(r.xy[0, 1]), float(r.yaw[0]), 0.0)
+        self.fleet.reset(self.n_vehicles, fleet_rng, keep_out=r.xy[: int(SPAWN_KEEP_OUT_M)], keep_out_radius=SPAWN_KEEP_OUT_M)
+        if self.crowd is None:
+            self.crowd = PedestrianCrowd(self.cmap, self.n_pedestrians, ped_rng, jaywalk_share=self.config.jaywalk_share)
+        else:
+            self.crowd.reset(ped_rng, self.n_pedestrians)
+        self.time = 0.0
+        self.frame = 0
+        self.control = np.zeros(3)
+        idx, gxy, gopt = global_plan(r)
+        self.plan_xy, self.plan_options = gxy, gopt
+        self.target_planner = RoutePlanner(*C.TARGET_POINT_PLANNER)
+        self.target_planner.set_route(gxy, gopt)
+        self.command_planner = RoutePlanner(*C.COMMAND_PLANNER)
+        self.command_planner.set_route(gxy, gopt)
+        self.route_index = 0
+        self._ran_lights: set[int] = set()
+        self._stop_active = -1
+        self._stop_done = False
+        self._approach_state = self.signals.approach_states(self.time)
+        self.history: deque[_Frame] = deque(maxlen=HISTORY_LEN)
+        self._rear = self._rear_point()
+        self._push_history()
+        self.last_events = self._events([])
+        self._target, self._command = self._plan_step()
+
+    # --- tick ---------------------------------------------------------------------------------
+    def step(self, throttle: float, steer: float, brake: float) -> TickEvents:
+        """Advance one tick with a CARLA-style control (already validated and clipped)."""
+        dt = self.dt
+        rear_prev = self._rear
+        self.ego.step(throttle, steer, brake, dt)
+        self.control = np.array([throttle, steer, brake])
+        self.time += dt
+        self.frame += 1
+        m = self.cmap
+        self._approach_state = st = self.signals.approach_states(self.time)
+        ego_box = self.ego.box()[None, :]
+        proj = m.project(ego_box[:, :2], np.array([self.ego.yaw]))
+        on_lane = proj.distance[0] < m.lane_width[proj.lane[0]] / 2.0 + 0.5
+        self.fleet.step(
+            dt,
+            self.time,
+            st,
+            ego_box,
+            np.array([proj.lane[0] if on_lane else -1]),
+            proj.s,
+            np.array([self.ego.speed]),
+            self.crowd.boxes(),
+        )
+        vb = np.concatenate([self.fleet.boxes(), ego_box])
+        vs = np.concatenate([self.fleet.v, [self.ego.speed]])
+        self.crowd.step(dt, self.time, self.signals.walk_allowed(self.time), vb, vs)
+        self._rear = self._rear_point()
+        events = self._events([(rear_prev, self._rear)])
+        self._push_history()
+        self._target, self._command = self._plan_step()
+        self.last_events = events
+        return events
+
+    # --- events -------------------------------------------------------------------------------
+    def _rear_point(self) -> np.ndarray:
+        e = self.ego
+        return np.array([e.x, e.y]) - np.array([math.cos(e.yaw), math.sin(e.yaw)]) * e.params.length / 2.0
+
+    def _events(self, moves: list[tuple[np.ndarray, np.ndarray]]) -> TickEvents:
+        m = self.cmap
+        e = self.ego
+        box = e.box()
+        xy = box[:2]
+        ev = TickEvents(frame=self.frame, time=self.time, x=e.x, y=e.y, yaw=e.yaw, speed=e.speed)
+        # collisions (exact oriented-box overlap, after a cheap distance cull)
+        reach = 12.0
+        for kind, boxes in (("vehicle", self.fleet.boxes()), ("pedestrian", self.crowd.boxes()), ("layout", m.static_boxes)):
+            if len(boxes) == 0:
+                continue
+            near = np.nonzero((np.abs(boxes[:, 0] - xy[0]) < reach + boxes[:, 3]) & (np.abs(boxes[:, 1] - xy[1]) < reach + boxes[:, 3]))[0]
+            if len(near):
+                hit = near[boxes_overlap(box, boxes[near])]
+                ev.collisions.extend(Collision(kind, int(i), float(boxes[i, 0]), float(boxes[i, 1])) for i in hit)
+        # red lights: the rear point crosses the stop line of a red light, moving along its lane
+        fwd = np.array([math.cos(e.yaw), math.sin(e.yaw)])
+        if moves and len(self._sig_app):
+            p0, p1 = moves[0]
+            near = np.nonzero(np.linalg.norm(self._light_mid - xy, axis=1) < C.RED_LIGHT_CHECK_DISTANCE_M)[0]
+            for k in near:
+                a = int(self._sig_app[k])
+                if a in self._ran_lights or self._approach_state[a] != RED:
+                    continue
+                seg = self._light_segments[k]
+                if float(np.dot(fwd, m.approach_direction[a])) <= 0.0:
+                    continue
+                if segments_intersect(p0[None], p1[None], seg[0][None], seg[1][None])[0]:
+                    self._ran_lights.add(a)
+                    ev.red_lights.append(RedLight(a, float(xy[0]), float(xy[1])))
+        # stop signs: affected while the ego or its look-ahead is in a trigger area
+        if len(self._stop_app):
+            look = self._lookahead_point()
+            inside = points_in_boxes(np.stack([xy, look]), self._stop_boxes)  # (2, S)
+            ego_in = inside[0]
+            affected = ego_in | inside[1]
+            if self._stop_active >= 0:
+                k = self._stop_active
+                if ego_in[k] and e.speed < C.STOPPED_SPEED_MS:
+                    self._stop_done = True
+                if not affected[k]:
+                    ev.stop_signs.append(StopSignPass(int(self._stop_app[k]), self._stop_done, float(xy[0]), float(xy[1])))
+                    self._stop_active = -1
+            if self._stop_active < 0 and affected.any():
+                self._stop_active = int(np.argmax(affected))
+                self._stop_done = bool(ego_in[self._stop_active] and e.speed < C.STOPPED_SPEED_MS)
+        # lane distance / wrong way
+        p = m.project(xy[None])
+        lane = int(p.lane[0])
+        ev.lane_distance = float(p.distance[0])
+        ev.lane_width = float(m.lane_width[lane])
+        ev.outside_lane = ev.lane_distance > ev.lane_width / 2.0 + C.OUTSIDE_LANE_MARGIN_M
+        ev.in_junction = bool(m.lane_junction[lane] >= 0 or m.in_junction(xy[None])[0] >= 0)
+        dh = abs(math.remainder(e.yaw - float(p.heading[0]), 2 * math.pi))
+        ev.wrong_way = (not ev.in_junction) and dh > math.radians(C.WRONG_WAY_HEADING_DEG)
+        # route position (SPEC §3: the current index advances over the next 3 points once passed)
+        r = self.route
+        i0 = self.route_index
+        cand = np.arange(i0, min(i0 + 3, len(r.xy)))
+        passed = ((xy - r.xy[cand]) * np.column_stack([np.cos(r.yaw[cand]), np.sin(r.yaw[cand])])).sum(1) > 0
+        if passed.any():
+            self.route_index = int(cand[np.nonzero(passed)[0].max()])
+        ev.route_index = self.route_index
+        ev.route_progress_m = float(r.s_along[self.route_index])
+        ev.route_length_m = float(r.length)
+        nxt = r.xy[self.route_index : self.route_index + 5]
+        ev.route_distance_m = float(np.linalg.norm(nxt - xy, axis=1).min())
+        ev.route_completed = bool(ev.route_progress_m / max(r.length, 1e-6) > 0.99 and np.linalg.norm(r.xy[-1] - xy) < 10.0)
+        return ev
+
+    def _lookahead_point(self) -> np.ndarray:
+        """The ego's point 20 m ahead along its route (straight ahead once off the route's end)."""
+        r = self.route
+        j = min(self.route_index + int(C.STOP_SIGN_LOOKAHEAD_M / C.DENSE_ROUTE_SPACING_M), len(r.xy) - 1)
+        return r.xy[j]
+
+    # --- observation parts --------------------------------------------------------------------
+    def _push_history(self) -> None:
+        st = self._approach_state
+        stop_mask = np.ones(len(self._stop_app), bool)
+        if self._stop_active >= 0 and self._stop_done:
+            stop_mask[self._stop_active] = False
+        self.history.append(
+            _Frame(self.fleet.boxes(), self.crowd.boxes(), self._light_value[st[self._sig_app]], stop_mask)
+        )
+
+    def _plan_step(self) -> tuple[np.ndarray, int]:
+        xy = np.array([self.ego.x, self.ego.y])
+        target, _ = self.target_planner.run_step(xy)
+        _, command = self.command_planner.run_step(xy)
+        return np.asarray(target, float), int(command)
+
+    def render_bev(self) -> np.ndarray:
+        """The 15-channel privileged BEV (SPEC §7) at the current tick."""
+        h = self.history
+        frames = [h[max(len(h) + k, 0)] for k in C.BEV_HISTORY_TICKS]
+        e = self.ego
+        r = self.route
+        route_xy = r.xy[self.route_index : self.route_index + C.BEV_ROUTE_POINTS]
+        stop_quads = self.cmap.approach_trigger[self._stop_app]
+        return self.bev.render(
+            (e.x, e.y),
+            e.yaw,
+            route_xy,
+            [f.vehicles for f in frames],
+            [f.pedestrians for f in frames],
+            [(self._light_segments, f.light_values) for f in frames],
+            [stop_quads[f.stop_mask] for f in frames],
+        )
+
+    def measurements(self) -> EgoMeasurements:
+        e = self.ego
+        lat, lon, alt = location_to_gnss(e.x, e.y, 0.0)
+        tp = world_to_ego(self._target[None], np.array([e.x, e.y]), e.yaw)[0]
+        return EgoMeasurements(
+            speed=float(e.forward_speed),
+            velocity=np.asarray(e.velocity_ego(), float),
+            control=self.control.copy(),
+            target_point=tp,
+            command=self._command,
+            gnss=np.array([lat, lon, alt], float),
+            imu=np.asarray(imu_reading(e.accel_ego(), e.gyro(), e.yaw), float),
+        )
+
+    @property
+    def timeout_s(self) -> float:
+        """Leaderboard route timeout (SPEC §3): int(0.8 s/m · length + 5 s)."""
+        return float(int(0.8 * self.route.length + 5.0))
+
+
+def _town_names() -> set[str]:
+    from tt_envs.towns import town_names
+
+    return set(town_names())
+
+
+def _quads_to_boxes(quads: np.ndarray) -> np.ndarray:
+    """(K, 4, 2) rectangles (consecutive corners) → (K, 5) oriented boxes."""
+    if len(quads) == 0:
+        return np.zeros((0, 5))
+    c = quads.mean(axis=1)
+    e1 = quads[:, 1] - quads[:, 0]
+    e2 = quads[:, 3] - quads[:, 0]
+    yaw = np.arctan2(e2[:, 1], e2[:, 0])
+    return np.column_stack([c, yaw, np.linalg.norm(e2, axis=1), np.linalg.norm(e1, axis=1)])
+
+
+__all__ = ["World", "WorldConfig", "static_layers", "GREEN", "YELLOW", "RED"]
