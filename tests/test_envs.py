@@ -1,0 +1,119 @@
+"""The registered Gymnasium envs: API checks, errors, determinism, BEV geometry in the live env."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+
+import tt_envs  # noqa: F401
+from tt_envs import constants as C
+
+ENV_IDS = ["ThinkTwice-Privileged-v0", "ThinkTwice-Route-v0"]
+SMALL = dict(town="town01", vehicles=10, pedestrians=5, route_length=(150.0, 300.0))
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_gymnasium_check_env(env_id):
+    env = gym.make(env_id, **SMALL)
+    gym_check_env(env.unwrapped, skip_render_check=True)
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_sb3_check_env(env_id):
+    from stable_baselines3.common.env_checker import check_env
+
+    env = gym.make(env_id, **SMALL)
+    check_env(env.unwrapped, warn=True)
+
+
+def test_render_rgb_array():
+    env = gym.make("ThinkTwice-Privileged-v0", render_mode="rgb_array", **SMALL)
+    env.reset(seed=0)
+    img = env.render()
+    assert img.dtype == np.uint8 and img.ndim == 3 and img.shape[2] == 3
+    assert img.std() > 0  # a drawn scene, not a blank frame
+
+
+def test_nan_action_raises():
+    env = gym.make("ThinkTwice-Privileged-v0", **SMALL)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan, 0.0, 0.0], np.float32))
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([0.0, np.inf, 0.0], np.float32))
+
+
+def test_out_of_range_action_is_clipped():
+    env = gym.make("ThinkTwice-Privileged-v0", **SMALL).unwrapped
+    env.reset(seed=0)
+    env.step(np.array([3.0, -7.0, -1.0], np.float32))
+    assert env.world.control.tolist() == [1.0, -1.0, 0.0]
+
+
+def test_unknown_town_and_key_are_named():
+    with pytest.raises(ValueError, match="town99"):
+        gym.make("ThinkTwice-Privileged-v0", town="town99")
+    with pytest.raises(ValueError, match="trafic"):
+        gym.make("ThinkTwice-Privileged-v0", trafic=3)
+    with pytest.raises(ValueError, match="tick_hz"):
+        gym.make("ThinkTwice-Privileged-v0", tick_hz=0)
+
+
+def _rollout(seed: int, n: int = 60):
+    env = gym.make("ThinkTwice-Privileged-v0", **SMALL)
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    events = []
+    for k in range(n):
+        obs, r, term, trunc, info = env.step(np.array([0.6, 0.1 * np.sin(k / 5), 0.0], np.float32))
+        out.append(obs)
+        events.append(info["events"].as_dict())
+    return out, events
+
+
+def test_same_seed_same_episode_bit_for_bit():
+    a, ea = _rollout(3)
+    b, eb = _rollout(3)
+    for oa, ob in zip(a, b):
+        for k in oa:
+            assert np.array_equal(np.asarray(oa[k]), np.asarray(ob[k])), k
+    assert ea == eb
+    c, _ = _rollout(4)
+    assert not np.array_equal(a[-1]["bev"], c[-1]["bev"])
+
+
+def test_bev_vehicle_ten_metres_ahead_is_fifty_pixels_up():
+    env = gym.make("ThinkTwice-Privileged-v0", town="town06", vehicles=1, pedestrians=0, route_length=(300.0, 600.0)).unwrapped
+    env.reset(seed=1)
+    w = env.world
+    e = w.ego
+    fwd = np.array([np.cos(e.yaw), np.sin(e.yaw)])
+    f = w.fleet
+    proj = w.cmap.project((np.array([e.x, e.y]) + 10.0 * fwd)[None], np.array([e.yaw]))
+    f.lane[:] = proj.lane
+    f.s[:] = proj.s
+    f.v[:] = 0.0
+    f._update_pose()
+    w._push_history()
+    bev = w.render_bev()
+    ch = bev[3 + 3]  # vehicles, history slot "now"
+    rows, cols = np.nonzero(ch)
+    ego_row = w.bev_config.height - 1 - C.BEV_EGO_FROM_BOTTOM_PX
+    # the box centre along the true lane offset: forward distance projected on the ego axis
+    d_fwd = float(np.dot(f.xy[0] - [e.x, e.y], fwd))
+    assert abs(d_fwd - 10.0) < 0.2
+    assert abs((ego_row - rows.mean()) - d_fwd * C.BEV_PIXELS_PER_METER) < 1.5
+
+
+def test_route_reset_option_and_timeout():
+    env = gym.make("ThinkTwice-Privileged-v0", **SMALL).unwrapped
+    env.reset(seed=0)
+    r = env.world.route
+    kp = r.xy[[0, len(r.xy) // 2, -1]]
+    env.reset(seed=1, options={"route": kp})
+    assert abs(env.world.route.length - r.length) < 0.02 * r.length
+    assert env.world.timeout_s == float(int(0.8 * env.world.route.length + 5.0))
+    with pytest.raises(ValueError, match="unknown key"):
+        env.reset(options={"rout": kp})
