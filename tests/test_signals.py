@@ -186,3 +186,15 @@ def test_foreign_network_without_signals():
     s = SignalController(cm)
     assert (s.approach_states(3.0) == UNCONTROLLED).all()
     assert s.walk_allowed(3.0).shape == (0,)
+
+
+def test_crosswalk_group_from_geometry_when_arm_has_no_approach(cmap):
+    """An arm with outgoing lanes only has no approach: its crosswalk's group comes from the geometry."""
+    import copy
+    import dataclasses
+
+    ref = SignalController(cmap)
+    m2 = copy.copy(cmap)
+    m2.layout = copy.copy(cmap.layout)
+    m2.layout.crosswalks = [dataclasses.replace(c, approach=-1) for c in cmap.layout.crosswalks]
+    np.testing.assert_array_equal(SignalController(m2).crosswalk_group, ref.crosswalk_group)

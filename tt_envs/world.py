@@ -184,7 +184,7 @@ class World:
         self.history: deque[_Frame] = deque(maxlen=HISTORY_LEN)
         self._rear = self._rear_point()
         self._push_history()
-        self.last_events = self._events([])
+        self.last_events = self._events([], self.cmap.project(np.array([[self.ego.x, self.ego.y]])))
         self._target, self._command = self._plan_step()
 
     # --- tick ---------------------------------------------------------------------------------
@@ -199,23 +199,20 @@ class World:
         m = self.cmap
         self._approach_state = st = self.signals.approach_states(self.time)
         ego_box = self.ego.box()[None, :]
-        proj = m.project(ego_box[:, :2], np.array([self.ego.yaw]))
-        on_lane = proj.distance[0] < m.lane_width[proj.lane[0]] / 2.0 + 0.5
-        self.fleet.step(
-            dt,
-            self.time,
-            st,
-            ego_box,
-            np.array([proj.lane[0] if on_lane else -1]),
-            proj.s,
-            np.array([self.ego.speed]),
-            self.crowd.boxes(),
-        )
+        # one nearest-lane query per tick serves the fleet (the ego as an obstacle on its lane,
+        # when it drives along it) and the lane events
+        proj = m.project(ego_box[:, :2])
+        lane = int(proj.lane[0])
+        along = abs(math.remainder(self.ego.yaw - float(proj.heading[0]), 2 * math.pi)) < math.pi / 2
+        on_lane = along and proj.distance[0] < m.lane_width[lane] / 2.0 + 0.5
+        # sidewalk pedestrians are out of every lane's reach: only those on the road matter
+        peds = self.crowd.boxes()[self.crowd.on_road_mask()]
+        self.fleet.step(dt, self.time, st, ego_box, np.array([lane if on_lane else -1]), proj.s, np.array([self.ego.speed]), peds)
         vb = np.concatenate([self.fleet.boxes(), ego_box])
         vs = np.concatenate([self.fleet.v, [self.ego.speed]])
         self.crowd.step(dt, self.time, self.signals.walk_allowed(self.time), vb, vs)
         self._rear = self._rear_point()
-        events = self._events([(rear_prev, self._rear)])
+        events = self._events([(rear_prev, self._rear)], proj)
         self._push_history()
         self._target, self._command = self._plan_step()
         self.last_events = events
@@ -226,7 +223,7 @@ class World:
         e = self.ego
         return np.array([e.x, e.y]) - np.array([math.cos(e.yaw), math.sin(e.yaw)]) * e.params.length / 2.0
 
-    def _events(self, moves: list[tuple[np.ndarray, np.ndarray]]) -> TickEvents:
+    def _events(self, moves: list[tuple[np.ndarray, np.ndarray]], p) -> TickEvents:
         m = self.cmap
         e = self.ego
         box = e.box()
@@ -272,8 +269,7 @@ class World:
             if self._stop_active < 0 and affected.any():
                 self._stop_active = int(np.argmax(affected))
                 self._stop_done = bool(ego_in[self._stop_active] and e.speed < C.STOPPED_SPEED_MS)
-        # lane distance / wrong way
-        p = m.project(xy[None])
+        # lane distance / wrong way (p: the ego's nearest-lane projection)
         lane = int(p.lane[0])
         ev.lane_distance = float(p.distance[0])
         ev.lane_width = float(m.lane_width[lane])
@@ -325,15 +321,20 @@ class World:
         e = self.ego
         r = self.route
         route_xy = r.xy[self.route_index : self.route_index + C.BEV_ROUTE_POINTS]
+        # only lights and stop areas around the ego can land in the view
+        view_r = self.bev_config.size_px / self.bev_config.pixels_per_meter + 10.0
+        near_l = np.abs(self._light_mid - (e.x, e.y)).max(axis=1) < view_r
         stop_quads = self.cmap.approach_trigger[self._stop_app]
+        near_s = np.abs(stop_quads.mean(axis=1) - (e.x, e.y)).max(axis=1) < view_r if len(stop_quads) else np.zeros(0, bool)
+        segs = self._light_segments[near_l]
         return self.bev.render(
             (e.x, e.y),
             e.yaw,
             route_xy,
             [f.vehicles for f in frames],
             [f.pedestrians for f in frames],
-            [(self._light_segments, f.light_values) for f in frames],
-            [stop_quads[f.stop_mask] for f in frames],
+            [(segs, f.light_values[near_l]) for f in frames],
+            [stop_quads[f.stop_mask & near_s] for f in frames],
         )
 
     def measurements(self) -> EgoMeasurements:

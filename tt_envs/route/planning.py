@@ -52,6 +52,11 @@ from tt_envs.constants import (
 from tt_envs.geometry import world_to_ego
 from tt_envs.towns.compiled import CompiledMap
 
+try:  # the map's own tolerance for "a lane starts where another ends"
+    from tt_envs.towns.compiled import SUCCESSOR_TOLERANCE_M
+except ImportError:  # pragma: no cover
+    SUCCESSOR_TOLERANCE_M = 0.5
+
 __all__ = [
     "LANE_CHANGE_COST_M",
     "LANE_CHANGE_LENGTH_M",
@@ -122,6 +127,7 @@ class DenseRoute:
 class _LaneGraph:
     adj: list[list[tuple[int, int]]]  # lane -> [(neighbour node, edge kind)]
     length: list[float]
+    succ: list[list[int]]  # drivable successors (start where the lane ends)
     pred: list[list[int]]
     left: list[int]
     right: list[int]
@@ -146,16 +152,28 @@ def _graph(cmap: CompiledMap) -> _LaneGraph:
 
     left = [int(n) if ok(k, int(n)) else -1 for k, n in enumerate(cmap.left_neighbor)]
     right = [int(n) if ok(k, int(n)) else -1 for k, n in enumerate(cmap.right_neighbor)]
+    # CompiledMap falls back to the nearest lane start when no lane starts where a lane ends (e.g.
+    # the middle lane of a three-lane road at a T junction); such a hop sideways is no route
+    first = cmap.pts[cmap.lane_start]
+    last = cmap.pts[cmap.lane_start + cmap.lane_count - 1]
+    succ: list[list[int]] = []
+    for k in range(L):
+        nxt = cmap.successors(k)
+        gap = np.hypot(*(first[nxt] - last[k]).T) if len(nxt) else np.zeros(0)
+        succ.append([int(j) for j, d in zip(nxt, gap) if d <= SUCCESSOR_TOLERANCE_M])
+    pred: list[list[int]] = [[] for _ in range(L)]
+    for k, s in enumerate(succ):
+        for j in s:
+            pred[j].append(k)
     adj: list[list[tuple[int, int]]] = []
     for k in range(L):
-        edges = [(int(j), _SUCC) for j in cmap.successors(k)]
+        edges = [(j, _SUCC) for j in succ[k]]
         if left[k] >= 0:
             edges.append((left[k], _LEFT))
         if right[k] >= 0:
             edges.append((right[k], _RIGHT))
         adj.append(edges)
-    pred = [[int(j) for j in cmap.predecessors(k)] for k in range(L)]
-    g = _LaneGraph(adj, length, pred, left, right, can_change)
+    g = _LaneGraph(adj, length, succ, pred, left, right, can_change)
     _GRAPHS[cmap] = g
     return g
 
@@ -179,6 +197,7 @@ class _Snap:
 
 
 def _snap(cmap: CompiledMap, xy: FloatArray, yaw: FloatArray | None, max_distance: float) -> list[_Snap]:
+    g = _graph(cmap)
     proj = cmap.project(xy, yaw)
     out = []
     tol = 0.05
@@ -191,11 +210,11 @@ def _snap(cmap: CompiledMap, xy: FloatArray, yaw: FloatArray | None, max_distanc
             )
         # a point shared by a connector's end and a road lane's start belongs to the road lane
         if cmap.lane_is_connector[lane]:
-            succ, pred = cmap.successors(lane), cmap.predecessors(lane)
+            succ, pred = g.succ[lane], g.pred[lane]
             if s >= cmap.lane_length[lane] - tol and len(succ) == 1:
-                lane, s = int(succ[0]), 0.0
+                lane, s = succ[0], 0.0
             elif s <= tol and len(pred) == 1:
-                lane, s = int(pred[0]), float(cmap.lane_length[pred[0]])
+                lane, s = pred[0], float(cmap.lane_length[pred[0]])
         s = float(np.clip(s, 0.0, cmap.lane_length[lane]))
         out.append(_Snap(lane, s, xy[k]))
     return out
@@ -371,7 +390,9 @@ def _run_pieces(cmap: CompiledMap, run: _Run, lc_length: float) -> list[tuple[Fl
         return [_traverse(cmap, lane, run.u0 * L0, run.u1 * L0)]
     room = max(run.u1 - run.u0, 0.0) * L0
     t = min(lc_length, room / k)
-    lead = min(LANE_CHANGE_LEAD_IN_M, max(room - k * t, 0.0) / 2.0)
+    # start changing LANE_CHANGE_LEAD_IN_M into the road (not into the run, which may begin at a
+    # keypoint), or halfway through the slack when the run is too short for that
+    lead = min(max(LANE_CHANGE_LEAD_IN_M - run.u0 * L0, 0.0), max(room - k * t, 0.0) / 2.0)
     pieces = []
     u = run.u0
     for m in range(k):
@@ -510,52 +531,70 @@ def random_route(
     *,
     max_tries: int = 20,
     margin: float = 5.0,
-    lane_change_cost: float = LANE_CHANGE_COST_M,
     lane_change_length: float = LANE_CHANGE_LENGTH_M,
     spacing: float = DENSE_ROUTE_SPACING_M,
 ) -> DenseRoute:
-    """A random route of length in ``[min_length, max_length]`` m between two road-lane points.
+    """A random route of length in ``[min_length, max_length]`` m, from a road-lane point to a road-lane point.
 
-    The start is a uniform road lane and position (``margin`` m clear of its ends); the end is a
-    uniform road lane among those whose reachable stretch falls in the length range, at a uniform
-    position there. Deterministic given ``rng``; raises ``RuntimeError`` after ``max_tries`` misses.
+    The start is a uniform road lane and position (``margin`` m clear of its ends); the route then
+    walks the lane graph, at every lane end taking a uniform successor among those reachable from
+    any lane of the current road (changing lanes to get there), preferring roads it has not driven
+    yet, until a length drawn uniformly in the range is reached; it ends on a road lane. The end is
+    thus reachable by construction and the route may be longer than the shortest path between its
+    ends (that is what :func:`route_keypoints` is for). Deterministic given ``rng``; raises
+    ``RuntimeError`` after ``max_tries`` failed walks (dead ends).
     """
     if not 0.0 <= min_length <= max_length:
         raise ValueError(f"random_route: need 0 <= min_length <= max_length, got {min_length}, {max_length}")
     g = _graph(cmap)
     length = cmap.lane_length
-    road = np.flatnonzero(~cmap.lane_is_connector & (length > 2.0 * margin))
+    conn = cmap.lane_is_connector
+    road = np.flatnonzero(~conn & (length > 2.0 * margin))
     if len(road) == 0:
         raise RuntimeError(f"random_route: map {cmap.name!r} has no road lane longer than {2 * margin} m")
-    pred_ptr, pred = cmap.pred_ptr, cmap.pred
+
+    def next_road(c: int) -> int:
+        if not conn[c]:
+            return c
+        s = g.succ[c]
+        return int(s[0]) if len(s) else c
+
     for _ in range(max_tries):
-        i = int(road[rng.integers(len(road))])
-        s0 = float(rng.uniform(margin, length[i] - margin))
-        start = _Snap(i, s0, cmap.position(np.array([i]), np.array([s0]))[0][0])
-        sources, _ = _source_costs(g, start, lane_change_cost)
-        dist, *_ = _dijkstra(g, sources, None, math.inf, lane_change_cost)
-        dist = np.asarray(dist)
-        # entry cost of each lane: cheapest predecessor end
-        entry = np.full(cmap.num_lanes, np.inf)
-        counts = np.diff(pred_ptr)
-        has = counts > 0
-        if pred.size:
-            seg_min = np.minimum.reduceat(dist[pred], pred_ptr[:-1][has]) if has.any() else np.zeros(0)
-            entry[has] = seg_min
-        lo = np.maximum(margin, min_length - entry[road])
-        hi = np.minimum(length[road] - margin, max_length - entry[road])
-        ok = np.isfinite(entry[road]) & (lo <= hi)
-        cand = np.flatnonzero(ok)
-        if len(cand) == 0:
+        cur = int(road[rng.integers(len(road))])
+        s0 = float(rng.uniform(margin, length[cur] - margin))
+        goal = float(rng.uniform(min_length, max_length))
+        u0, total = s0 / length[cur], 0.0
+        runs: list[_Run] = []
+        visited: set[int] = set()
+        done = False
+        for _step in range(10 * cmap.num_lanes):
+            L = float(length[cur])
+            rest = (1.0 - u0) * L
+            if total + rest >= goal and not conn[cur]:
+                end = min(max(goal - total, min(margin, rest)), rest)
+                runs.append(_Run([cur], [_SUCC], u0, u0 + end / L))
+                done = True
+                break
+            group = _road_group(g, cur) if not conn[cur] else [(cur, [cur], _SUCC)]
+            visited.update(lane for lane, _c, _k in group)
+            cands = []
+            for lane, chain, kind in group:
+                k = len(chain) - 1
+                if k and rest < k * LANE_CHANGE_MIN_M:
+                    continue
+                for c in g.succ[lane]:
+                    cands.append((c, chain, kind))
+            if not cands:
+                break  # dead end
+            fresh = [c for c in cands if next_road(c[0]) not in visited]
+            pool = fresh or cands
+            c, chain, kind = pool[int(rng.integers(len(pool)))]
+            runs.append(_Run(list(chain), [_SUCC] + [kind] * (len(chain) - 1), u0, 1.0))
+            total += rest
+            cur, u0 = c, 0.0
+        if not done:
             continue
-        c = int(cand[rng.integers(len(cand))])
-        j = int(road[c])
-        s1 = float(rng.uniform(lo[c], hi[c]))
-        end = _Snap(j, s1, cmap.position(np.array([j]), np.array([s1]))[0][0])
-        try:
-            route = _plan_snapped(cmap, [start, end], lane_change_cost, lane_change_length, spacing)
-        except ValueError:
-            continue
+        route = _densify(cmap, [runs], lane_change_length, spacing)
         if min_length <= route.length <= max_length:
             return route
     raise RuntimeError(
