@@ -117,3 +117,23 @@ def test_route_reset_option_and_timeout():
     assert env.world.timeout_s == float(int(0.8 * env.world.route.length + 5.0))
     with pytest.raises(ValueError, match="unknown key"):
         env.reset(options={"rout": kp})
+
+
+def test_parallel_equals_serial():
+    """AsyncVectorEnv workers (separate processes) reproduce the serial episodes bit for bit."""
+    fns = [lambda: gym.make("ThinkTwice-Privileged-v0", **SMALL) for _ in range(2)]
+    venv = gym.vector.AsyncVectorEnv(fns)
+    try:
+        obs_p, _ = venv.reset(seed=[11, 12])
+        act = np.array([[0.5, 0.05, 0.0], [0.3, -0.05, 0.0]], np.float32)
+        for _ in range(20):
+            obs_p, *_ = venv.step(act)
+    finally:
+        venv.close()
+    for i, seed in enumerate((11, 12)):
+        env = gym.make("ThinkTwice-Privileged-v0", **SMALL)
+        obs, _ = env.reset(seed=seed)
+        for _ in range(20):
+            obs, *_ = env.step(act[i])
+        assert np.array_equal(obs["bev"], obs_p["bev"][i])
+        assert np.array_equal(obs["state"], obs_p["state"][i])

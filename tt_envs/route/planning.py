@@ -577,15 +577,19 @@ def random_route(
                 break
             group = _road_group(g, cur) if not conn[cur] else [(cur, [cur], _SUCC)]
             visited.update(lane for lane, _c, _k in group)
-            cands = []
+            # candidate continuations by the road they lead to; per road, the fewest lane changes
+            best: dict[tuple[str, str], tuple[int, list[int], int]] = {}
             for lane, chain, kind in group:
                 k = len(chain) - 1
                 if k and rest < k * LANE_CHANGE_MIN_M:
                     continue
                 for c in g.succ[lane]:
-                    cands.append((c, chain, kind))
-            if not cands:
+                    key = cmap.lanes[next_road(c)][:2]
+                    if key not in best or len(chain) < len(best[key][1]):
+                        best[key] = (c, chain, kind)
+            if not best:
                 break  # dead end
+            cands = list(best.values())
             fresh = [c for c in cands if next_road(c[0]) not in visited]
             pool = fresh or cands
             c, chain, kind = pool[int(rng.integers(len(pool)))]
@@ -605,8 +609,9 @@ def random_route(
 def route_keypoint_indices(route: DenseRoute, spacing: float | None = None) -> IntArray:
     """Dense indices of sparse keypoints from which :func:`plan_route` rebuilds ``route``.
 
-    Start, end, and a point :data:`KEYPOINT_EXIT_OFFSET_M` into the road after every junction exit
-    (which pins the lanes the route takes). With ``spacing``, also a keypoint once ``spacing`` m have
+    Start, end, a point :data:`KEYPOINT_EXIT_OFFSET_M` into the road after every junction exit
+    (which pins the lanes the route takes) and the points just before and after every lane change
+    (which pin the road it happens on). With ``spacing``, also a keypoint once ``spacing`` m have
     passed since the previous one, at the first point after that which is on a road lane and not
     in a lane change (a safe place to snap to).
     """
@@ -618,6 +623,15 @@ def route_keypoint_indices(route: DenseRoute, spacing: float | None = None) -> I
     off = max(int(math.ceil(KEYPOINT_EXIT_OFFSET_M / step)), 1)
     plain = opt == int(RoadOption.LANEFOLLOW)
     is_turn = np.isin(opt, _TURN_OPTIONS)
+    is_lc = np.isin(opt, _LC_OPTIONS)
+    # bracket every lane change (a run of CHANGELANE* points) by the plain points next to it, so
+    # the change happens on the same road when replanned
+    lc_pins: set[int] = set()
+    for i in range(1, n - 1):
+        if is_lc[i] and not is_lc[i - 1] and plain[i - 1]:
+            lc_pins.add(i - 1)
+        if is_lc[i] and not is_lc[i + 1] and plain[i + 1]:
+            lc_pins.add(i + 1)
     keep = [0]
     last_s = 0.0
     pending_exit = -1
@@ -634,6 +648,9 @@ def route_keypoint_indices(route: DenseRoute, spacing: float | None = None) -> I
                     keep.append(i)
                     last_s = route.s_along[i]
                 pending_exit = -1
+        elif i in lc_pins:
+            keep.append(i)
+            last_s = route.s_along[i]
         elif spacing is not None and plain[i] and route.s_along[i] - last_s >= spacing and not is_turn[i]:
             if route.s_along[n - 1] - route.s_along[i] > KEYPOINT_EXIT_OFFSET_M:
                 keep.append(i)
