@@ -25,8 +25,9 @@ than ``DENSE_ROUTE_SPACING_M`` (1 m) apart. Labels: connector points carry the c
 (LEFT / RIGHT / STRAIGHT; LANEFOLLOW on bends), lane-change points CHANGELANELEFT / CHANGELANERIGHT,
 all others LANEFOLLOW. During a change a point's lane is the lane it is nearer to.
 
-Performance: the graph build is a few ms once per map; after it, planning a 2 km route in ``town05``
-(one Dijkstra leg plus densification) takes ~3 ms on a laptop-class CPU, well under 50 ms.
+Performance (2-core Xeon, measured): the graph build takes ~4 ms once per map; after it, a 2.3 km
+route through 3 keypoints in ``town05`` plans in ~2 ms and a 2 km route through its ~35
+:func:`route_keypoints` in ~3-7 ms, well under the 50 ms budget; ``random_route`` takes ~2 ms.
 """
 
 from __future__ import annotations
@@ -360,17 +361,23 @@ def _smoothstep(t: FloatArray) -> FloatArray:
     return t * t * (3.0 - 2.0 * t)
 
 
-def _traverse(cmap: CompiledMap, lane: int, s0: float, s1: float) -> tuple[FloatArray, IntArray, IntArray]:
+# A piece of the fine polyline: points, option, (from lane, to lane) and blend weight per vertex.
+_Piece = tuple[FloatArray, IntArray, IntArray, IntArray, FloatArray]
+
+
+def _traverse(cmap: CompiledMap, lane: int, s0: float, s1: float) -> _Piece:
     st = cmap.lane_start[lane]
     ss = cmap.sample_s[st : st + cmap.lane_count[lane]]
     inner = ss[(ss > s0 + 1e-9) & (ss < s1 - 1e-9)]
     s = np.concatenate([[s0], inner, [s1]]) if s1 > s0 else np.array([s0])
     xy, _ = cmap.position(np.full(len(s), lane), s)
     n = len(s)
-    return xy, np.full(n, cmap.lane_movement[lane], np.int64), np.full(n, lane, np.int64)
+    ln = np.full(n, lane, np.int64)
+    # weight 1 (on the "to" lane, the same lane here) so a segment leaving a lane change stays on its lane
+    return xy, np.full(n, cmap.lane_movement[lane], np.int64), ln, ln, np.ones(n)
 
 
-def _change(cmap: CompiledMap, a: int, b: int, kind: int, u0: float, u1: float) -> tuple[FloatArray, IntArray, IntArray]:
+def _change(cmap: CompiledMap, a: int, b: int, kind: int, u0: float, u1: float) -> _Piece:
     La, Lb = cmap.lane_length[a], cmap.lane_length[b]
     n = max(int(math.ceil((u1 - u0) * La / _LC_STEP_M)), 2) + 1
     u = np.linspace(u0, u1, n)
@@ -379,10 +386,10 @@ def _change(cmap: CompiledMap, a: int, b: int, kind: int, u0: float, u1: float) 
     pb, _ = cmap.position(np.full(n, b), u * Lb)
     xy = (1.0 - w) * pa + w * pb
     opt = int(RoadOption.CHANGELANELEFT) if kind == _LEFT else int(RoadOption.CHANGELANERIGHT)
-    return xy, np.full(n, opt, np.int64), np.where(w[:, 0] < 0.5, a, b).astype(np.int64)
+    return xy, np.full(n, opt, np.int64), np.full(n, a, np.int64), np.full(n, b, np.int64), w[:, 0]
 
 
-def _run_pieces(cmap: CompiledMap, run: _Run, lc_length: float) -> list[tuple[FloatArray, IntArray, IntArray]]:
+def _run_pieces(cmap: CompiledMap, run: _Run, lc_length: float) -> list[_Piece]:
     k = len(run.lanes) - 1
     L0 = float(cmap.lane_length[run.lanes[0]])
     if k == 0:
@@ -414,47 +421,35 @@ def _run_pieces(cmap: CompiledMap, run: _Run, lc_length: float) -> list[tuple[Fl
 def _densify(
     cmap: CompiledMap, legs: list[list[_Run]], lc_length: float, spacing: float
 ) -> DenseRoute:
-    xs: list[FloatArray] = []
-    opts: list[IntArray] = []
-    lanes: list[IntArray] = []
-    leg_first: list[int] = []
+    pieces: list[_Piece] = []
+    leg_first: list[int] = []  # fine vertex index where each leg starts
     count = 0
-
-    def add(piece: tuple[FloatArray, IntArray, IntArray]) -> None:
-        nonlocal count
-        xy, o, ln = piece
-        if count and np.hypot(*(xs[-1][-1] - xy[0])) < 1e-6:
-            # a shared point belongs to the later piece: drop it from the earlier one
-            xs[-1], opts[-1], lanes[-1] = xs[-1][:-1], opts[-1][:-1], lanes[-1][:-1]
-            count -= 1
-            if len(xs[-1]) == 0:
-                xs.pop(), opts.pop(), lanes.pop()
-        xs.append(xy)
-        opts.append(o)
-        lanes.append(ln)
-        count += len(xy)
-
     for runs in legs:
-        first = True
+        leg_first.append(count)
         for run in runs:
             for piece in _run_pieces(cmap, run, lc_length):
-                add(piece)
-                if first:
-                    leg_first.append(count - len(piece[0]))
-                    first = False
-    fine = np.concatenate(xs)
-    f_opt = np.concatenate(opts)
-    f_lane = np.concatenate(lanes)
+                pieces.append(piece)
+                count += len(piece[0])
+    # pieces meet at shared points: the duplicate vertices make zero-length segments, so a sample on
+    # a piece boundary takes the later piece's labels and one inside a piece its own
+    fine, f_opt, f_a, f_b, f_w = (np.concatenate(x) for x in zip(*pieces))
     seg = np.hypot(*np.diff(fine, axis=0).T) if len(fine) > 1 else np.zeros(0)
     cum = np.concatenate([[0.0], np.cumsum(seg)])
     total = float(cum[-1])
     n_seg = max(int(math.ceil(total / spacing - 1e-9)), 1) if total > 1e-9 else 0
     s = np.linspace(0.0, total, n_seg + 1)
-    xy = np.stack([np.interp(s, cum, fine[:, 0]), np.interp(s, cum, fine[:, 1])], axis=1)
-    # a sample takes the labels of the fine segment it lies on (its start vertex)
-    vi = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(fine) - 1)
-    # the last point is on the last segment
-    option, lane = f_opt[vi], f_lane[vi]
+    if len(fine) > 1:
+        j = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(fine) - 2)
+        seg_len = cum[j + 1] - cum[j]
+        frac = np.clip(np.divide(s - cum[j], seg_len, out=np.zeros_like(s), where=seg_len > 0), 0.0, 1.0)
+        xy = fine[j] * (1.0 - frac[:, None]) + fine[j + 1] * frac[:, None]
+        w = f_w[j] * (1.0 - frac) + f_w[j + 1] * frac
+    else:
+        j = np.zeros(1, np.int64)
+        xy, w = fine.copy(), f_w.copy()
+    # a sample takes the labels of the fine segment it lies on; during a change, the nearer lane
+    option = f_opt[j]
+    lane = np.where(w < 0.5, f_a[j], f_b[j])
     d = np.diff(xy, axis=0)
     if len(xy) >= 3:
         c = xy[2:] - xy[:-2]

@@ -84,6 +84,8 @@ _INTERP = {"nearest": cv2.INTER_NEAREST, "linear": cv2.INTER_LINEAR}
 # Box corner signs along (forward, right) half-extents: a closed convex quad.
 _SF = np.array([1.0, 1.0, -1.0, -1.0])
 _SR = np.array([1.0, -1.0, -1.0, 1.0])
+#: corners = _CORNER_COEF @ [forward_half; right_half] (a closed convex quad)
+_CORNER_COEF = np.stack([_SF, _SR], axis=1)
 _EMPTY5 = np.zeros((0, 5), np.float64)
 
 
@@ -389,6 +391,7 @@ class BevRenderer:
         # view rectangle (cv2 pixel coordinates, centre and half-size, with half a pixel of slack)
         self._view_c = np.array([(self._w - 1) / 2.0, (self._h - 1) / 2.0])
         self._view_h = np.array([self._w / 2.0, self._h / 2.0])
+        self._view_radius_m = math.hypot(self._w / 2.0 + 1.0, self._h / 2.0 + 1.0) / self._ppm
 
     # -- transforms -----------------------------------------------------------------------------
     def world_to_bev_matrix(self, ego_xy: Sequence[float], ego_yaw: float) -> np.ndarray:
@@ -469,8 +472,8 @@ class BevRenderer:
                           cv2.LINE_8, _SHIFT)
             dirty[CH_ROUTE] = True
 
-        self._draw_boxes(vehicles, pedestrians, ego_yaw, a, b)
-        self._draw_lights(lights, a, b)
+        self._draw_boxes(vehicles, pedestrians, ego_xy, ego_yaw, m)
+        self._draw_lights(lights, m)
 
         for i in range(n):
             polys = stop_signs[i]
@@ -507,9 +510,9 @@ class BevRenderer:
             np.copyto(buf[CH_ROAD], t2[:, :, self._hi])
             np.copyto(buf[CH_MARKINGS], t2[:, :, self._lo])
 
-    def _draw_boxes(self, vehicles, pedestrians, ego_yaw: float, a: np.ndarray, b: np.ndarray) -> None:
+    def _draw_boxes(self, vehicles, pedestrians, ego_xy, ego_yaw: float, m: np.ndarray) -> None:
         n = self._n
-        arrays = []
+        cols = []  # (5, N_i) column blocks, so that every per-field array below is contiguous
         counts = [0] * (2 * n)
         n_veh = 0
         for j, src in enumerate((vehicles, pedestrians)):
@@ -522,37 +525,59 @@ class BevRenderer:
                     if arr.ndim != 2 or arr.shape[1] != 5:
                         kind = "vehicles" if j == 0 else "pedestrians"
                         raise ValueError(f"render: {kind}[{i}] must be (N, 5) [x, y, yaw, length, width]")
-                arrays.append(arr)
+                cols.append(arr.T)
                 counts[j * n + i] = len(arr)
                 if j == 0:
                     n_veh += len(arr)
-        if not arrays:
+        if not cols:
             return
-        boxes = np.concatenate(arrays, axis=0).astype(np.float64, copy=False)
-        if n_veh < len(boxes):  # pedestrians: scale x2, then clamp each side to the minimum
-            if boxes is arrays[0]:
-                boxes = boxes.copy()
-            ped = boxes[n_veh:, 3:5]
+        n_total = sum(counts)
+        bt = np.empty((5, n_total), np.float64)  # fresh C-order (5, N): contiguous field rows
+        np.concatenate(cols, axis=1, out=bt)
+        if n_veh < bt.shape[1]:  # pedestrians: scale x2, then clamp each side to the minimum
+            ped = bt[3:5, n_veh:]
             np.maximum(ped * self.config.pedestrian_scale, self.config.pedestrian_min_side_m, out=ped)
-        uv = boxes[:, :2] @ a + b
-        half = boxes[:, 3:5] * (0.5 * self._ppm)  # (half length, half width) in px
-        # cheap conservative cull: box centre within the view rectangle grown by l/2 + w/2
-        margin = half.sum(axis=1, keepdims=True)
-        keep = (np.abs(uv - self._view_c) < self._view_h + margin).all(axis=1)
-        idx = np.flatnonzero(keep)
+        # stage 1: circle around the view centre (world frame, no rotation), radius grown by the
+        # largest box half-extents; stage 2 (on the survivors): exact-ish view-rectangle test.
+        cx, cy, r_view = self._view_circle(ego_xy, ego_yaw)
+        r = r_view + 0.5 * (float(bt[3].max()) + float(bt[4].max()))
+        dx = bt[0] - cx
+        dy = bt[1] - cy
+        dx *= dx
+        dy *= dy
+        dx += dy
+        idx = np.flatnonzero(dx < r * r)
         if idx.size == 0:
             return
-        chan = np.repeat(np.arange(2 * n), counts)[idx]
-        uv, half = uv[idx], half[idx]
-        rel = boxes[idx, 2] - ego_yaw
+        sub = bt[:, idx]
+        x, y, yaw, hl, hw = sub
+        u = m[0, 0] * x + m[0, 1] * y + m[0, 2]
+        v = m[1, 0] * x + m[1, 1] * y + m[1, 2]
+        hl = hl * (0.5 * self._ppm)
+        hw = hw * (0.5 * self._ppm)
+        margin = hl + hw
+        ok = (np.abs(u - self._view_c[0]) < self._view_h[0] + margin) & (
+            np.abs(v - self._view_c[1]) < self._view_h[1] + margin)
+        sel = np.flatnonzero(ok)
+        if sel.size == 0:
+            return
+        if sel.size < idx.size:
+            u, v, yaw, hl, hw, idx = u[sel], v[sel], yaw[sel], hl[sel], hw[sel], idx[sel]
+        rel = yaw - ego_yaw
         sr, cr = np.sin(rel), np.cos(rel)
-        hl, hw = half[:, 0], half[:, 1]
         # box forward in BEV pixels: (sin r, -cos r) * hl; box right: (cos r, sin r) * hw
-        f = np.stack([sr * hl, -cr * hl], axis=1)[:, None, :]
-        g = np.stack([cr * hw, sr * hw], axis=1)[:, None, :]
-        corners = uv[:, None, :] + _SF[None, :, None] * f + _SR[None, :, None] * g
-        pts = (corners * _SCALE).round().astype(np.int32)
-        ends = np.cumsum(np.bincount(chan, minlength=2 * n)).tolist()
+        basis = np.empty((len(u), 2, 2))
+        basis[:, 0, 0] = sr * hl
+        basis[:, 0, 1] = -cr * hl
+        basis[:, 1, 0] = cr * hw
+        basis[:, 1, 1] = sr * hw
+        corners = _CORNER_COEF @ basis  # (k, 4, 2)
+        corners[:, :, 0] += u[:, None]
+        corners[:, :, 1] += v[:, None]
+        corners *= _SCALE
+        pts = np.rint(corners, out=corners).astype(np.int32)
+        # idx is sorted and the batch is laid out slot by slot: split points per channel
+        ends = np.searchsorted(idx, np.cumsum(counts)).tolist()
         buf = self._buf
         start = 0
         for k, end in enumerate(ends):
@@ -562,7 +587,18 @@ class BevRenderer:
                 self._dirty[ch] = True
             start = end
 
-    def _draw_lights(self, lights, a: np.ndarray, b: np.ndarray) -> None:
+    def _view_circle(self, ego_xy, ego_yaw: float) -> tuple[float, float, float]:
+        """World centre and radius (m) of the circle circumscribing the view rectangle."""
+        p = self._ppm
+        # view centre in ego frame
+        xe = (self._v0 - self._view_c[1]) / p
+        ye = (self._view_c[0] - self._u0) / p
+        c, s = math.cos(ego_yaw), math.sin(ego_yaw)
+        cx = float(ego_xy[0]) + c * xe - s * ye
+        cy = float(ego_xy[1]) + s * xe + c * ye
+        return cx, cy, self._view_radius_m
+
+    def _draw_lights(self, lights, m: np.ndarray) -> None:
         segs_l, vals_l, slot_l = [], [], []
         for i, item in enumerate(lights):
             if item is None:
@@ -570,39 +606,64 @@ class BevRenderer:
             segs, vals = item
             if len(vals) == 0:
                 continue
-            segs = np.asarray(segs, dtype=np.float64).reshape(-1, 2, 2)
+            segs = np.asarray(segs, dtype=np.float64).reshape(-1, 4)  # x0, y0, x1, y1
             vals = np.asarray(vals).reshape(-1)
             if len(vals) != len(segs):
                 raise ValueError(f"render: lights[{i}] has {len(segs)} segments but {len(vals)} values")
-            segs_l.append(segs)
+            segs_l.append(segs.T)
             vals_l.append(vals)
             slot_l.append(np.full(len(vals), i))
         if not segs_l:
             return
         if len(segs_l) == 1:
-            segs, vals, slot = segs_l[0], vals_l[0], slot_l[0]
+            st, vals, slot = segs_l[0], vals_l[0], slot_l[0]
         else:
-            segs, vals, slot = np.concatenate(segs_l), np.concatenate(vals_l), np.concatenate(slot_l)
-        uv = segs @ a + b  # (S, 2, 2)
-        mid = uv.mean(axis=1)
-        reach = np.abs(uv[:, 0] - uv[:, 1]).max(axis=1, keepdims=True) * 0.5 + (
-            self.config.light_thickness_px)
-        keep = np.flatnonzero((np.abs(mid - self._view_c) < self._view_h + reach).all(axis=1))
+            st, vals, slot = np.concatenate(segs_l, axis=1), np.concatenate(vals_l), np.concatenate(slot_l)
+        x0, y0, x1, y1 = st
+        m00, m01, m02, m10, m11, m12 = m.ravel().tolist()
+        u0 = m00 * x0 + m01 * y0 + m02
+        v0 = m10 * x0 + m11 * y0 + m12
+        u1 = m00 * x1 + m01 * y1 + m02
+        v1 = m10 * x1 + m11 * y1 + m12
+        du = u1 - u0
+        dv = v1 - v0
+        half_t = 0.5 * self.config.light_thickness_px
+        reach = 0.5 * (np.abs(du) + np.abs(dv)) + half_t
+        ok = (np.abs(0.5 * (u0 + u1) - self._view_c[0]) < self._view_h[0] + reach) & (
+            np.abs(0.5 * (v0 + v1) - self._view_c[1]) < self._view_h[1] + reach)
+        keep = np.flatnonzero(ok)
         if keep.size == 0:
             return
         key = slot[keep] * 256 + vals[keep].astype(np.int64)
-        order = np.argsort(key, kind="stable")
-        key = key[order]
-        pts = (uv[keep[order]] * _SCALE).round().astype(np.int32)
-        bounds = np.flatnonzero(np.diff(key)) + 1
-        starts = [0] + bounds.tolist()
-        stops = bounds.tolist() + [len(key)]
+        order = keep[np.argsort(key, kind="stable")]
+        key = np.sort(key, kind="stable")
+        u0, v0, u1, v1, du, dv = u0[order], v0[order], u1[order], v1[order], du[order], dv[order]
+        # each segment as a filled quad of the line thickness (butt ends, like a thick cv2.line
+        # without round caps); zero-length segments become a thickness x thickness square
+        length = np.hypot(du, dv)
+        safe = np.where(length > 1e-9, length, 1.0)
+        nu = np.where(length > 1e-9, -dv / safe, 0.0) * half_t
+        nv = np.where(length > 1e-9, du / safe, 1.0) * half_t
+        eu = np.where(length > 1e-9, 0.0, half_t)  # stretch degenerate segments along u
+        quad = np.empty((len(u0), 4, 2))
+        quad[:, 0, 0] = u0 + nu - eu
+        quad[:, 0, 1] = v0 + nv
+        quad[:, 1, 0] = u1 + nu + eu
+        quad[:, 1, 1] = v1 + nv
+        quad[:, 2, 0] = u1 - nu + eu
+        quad[:, 2, 1] = v1 - nv
+        quad[:, 3, 0] = u0 - nu - eu
+        quad[:, 3, 1] = v0 - nv
+        quad *= _SCALE
+        pts = np.rint(quad, out=quad).astype(np.int32)
+        bounds = (np.flatnonzero(np.diff(key)) + 1).tolist()
+        starts = [0] + bounds
+        stops = bounds + [len(key)]
+        keys = key[starts].tolist()
         buf = self._buf
-        thick = self.config.light_thickness_px
-        for s0, s1 in zip(starts, stops):
-            kk = int(key[s0])
+        for s0, s1, kk in zip(starts, stops, keys):
             ch = self._ch_tl + kk // 256
-            cv2.polylines(buf[ch], pts[s0:s1], False, kk % 256, thick, cv2.LINE_8, _SHIFT)
+            cv2.fillPoly(buf[ch], pts[s0:s1], kk % 256, cv2.LINE_8, _SHIFT)
             self._dirty[ch] = True
 
 

@@ -147,6 +147,34 @@ def _movement(d_in: np.ndarray, d_out: np.ndarray) -> int | None:
     return int(RoadOption.RIGHT) if turn > 0 else int(RoadOption.LEFT)
 
 
+def _lane_pairs(lanes_in: int, moves: dict[int, tuple[int, int]]) -> dict[int, list[tuple[int, int]]]:
+    """Incoming → outgoing lane pairs per exit arm: straight k→k, right turns from the rightmost
+    lane, left turns from the leftmost; an incoming lane left with no movement (e.g. the middle
+    lane of a T junction's stem) becomes an extra turn lane (double left / double right), so every
+    lane has somewhere to go."""
+    pairs: dict[int, list[tuple[int, int]]] = {}
+    for bi, (move, lanes_out) in moves.items():
+        if move in (RoadOption.STRAIGHT, RoadOption.LANEFOLLOW):
+            pairs[bi] = [(k, k) for k in range(min(lanes_in, lanes_out))]
+        elif move == RoadOption.RIGHT:
+            pairs[bi] = [(lanes_in - 1, lanes_out - 1)]
+        else:
+            pairs[bi] = [(0, 0)]
+    covered = {ki for ps in pairs.values() for ki, _ in ps}
+    for ki in range(lanes_in):
+        if ki in covered:
+            continue
+        want = RoadOption.LEFT if ki < lanes_in / 2 else RoadOption.RIGHT
+        options = [bi for bi, (m, _) in moves.items() if m == want] or [bi for bi, (m, _) in moves.items() if m in (RoadOption.LEFT, RoadOption.RIGHT)]
+        if not options:
+            continue
+        bi = options[0]
+        move, lanes_out = moves[bi]
+        ko = min(ki, lanes_out - 1) if move == RoadOption.LEFT else max(lanes_out - (lanes_in - ki), 0)
+        pairs[bi].append((ki, ko))
+    return pairs
+
+
 def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
     """Build the highway-env road network and the layout of a town (deterministic)."""
     spec.validate()
@@ -251,22 +279,17 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
                 continue
             d_in = -dirs[ai]
             aid = next((a for a in app_ids if approaches[a].road == (nb_in, name)), -1)
+            moves: dict[int, tuple[int, int]] = {}
             for bi, (nb_out, lanes_out, _li, road_out) in enumerate(arm_list):
                 if bi == ai or lanes_out == 0:
                     continue
+                move = _movement(d_in, dirs[bi])
+                if move is not None:
+                    moves[bi] = (int(RoadOption.LANEFOLLOW) if not is_junction else move, lanes_out)
+            for bi, pairs in _lane_pairs(lanes_in, moves).items():
+                nb_out, _lo2, _li2, road_out = arm_list[bi]
                 d_out = dirs[bi]
-                move = _movement(d_in, d_out)
-                if move is None:
-                    continue
-                if move == RoadOption.STRAIGHT:
-                    pairs = [(k, k) for k in range(min(lanes_in, lanes_out))]
-                elif move == RoadOption.RIGHT:
-                    pairs = [(lanes_in - 1, lanes_out - 1)]
-                else:
-                    pairs = [(0, 0)]
-                if not is_junction:  # a bend: every lane follows through
-                    pairs = [(k, k) for k in range(min(lanes_in, lanes_out))]
-                    move = int(RoadOption.LANEFOLLOW)
+                move = moves[bi][0]
                 speed = min(road_in.speed_limit, road_out.speed_limit)
                 for i, (ki, ko) in enumerate(pairs):
                     src = net.get_lane((f"{nb_in}>{name}:s", f"{nb_in}>{name}:e", ki))

@@ -88,7 +88,6 @@ class CompiledMap:
         # lane graph (CSR): successors start where a lane ends
         # highway-env links every lane ending at node b to every lane starting there; a vehicle can
         # only continue onto lanes that start where its lane ends, so keep the geometric successors
-        # (for foreign networks with offset lanes, fall back to the nearest start)
         succ: list[list[int]] = [[] for _ in range(L)]
         first_pt = self.pts[starts]
         last_pt = self.pts[starts + counts - 1]
@@ -97,8 +96,7 @@ class CompiledMap:
             if not cand:
                 continue
             gap = np.linalg.norm(first_pt[cand] - last_pt[k], axis=1)
-            tol = max(SUCCESSOR_TOLERANCE_M, float(gap.min()) + 1e-6)
-            succ[k] = [c for c, g in zip(cand, gap) if g <= tol]
+            succ[k] = [c for c, g in zip(cand, gap) if g <= SUCCESSOR_TOLERANCE_M]
         self.succ_ptr = np.concatenate([[0], np.cumsum([len(s) for s in succ])]).astype(np.int64)
         self.succ = np.array([j for s in succ for j in s], np.int64)
         pred: list[list[int]] = [[] for _ in range(L)]

@@ -71,13 +71,18 @@ class TownSpec:
             raise ValueError(f"town {self.name!r}: duplicate node names")
         known = set(names)
         degree = {n: 0 for n in names}
+        lanes_at: dict[str, set[tuple[int, int]]] = {n: set() for n in names}
         for r in self.roads:
             for end in (r.a, r.b):
                 if end not in known:
                     raise ValueError(f"town {self.name!r}: road {r.a}-{r.b} names unknown node {end!r}")
                 degree[end] += 1
+                lanes_at[end].add(tuple(sorted((r.lanes_ab, r.lanes_ba))))
             if not (0 <= r.lanes_ab <= 3 and 0 <= r.lanes_ba <= 3 and r.lanes_ab + r.lanes_ba >= 1):
                 raise ValueError(f"town {self.name!r}: road {r.a}-{r.b} lane counts must be 0..3")
         for n, d in degree.items():
             if d < 2:
                 raise ValueError(f"town {self.name!r}: node {n!r} has degree {d}; dead ends are not supported")
+            if d == 2 and len(lanes_at[n]) > 1:
+                # a bend joins its two roads lane by lane; unequal counts would leave dead-end lanes
+                raise ValueError(f"town {self.name!r}: bend {n!r} joins roads with different lane counts")

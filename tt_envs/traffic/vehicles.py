@@ -80,6 +80,11 @@ class RoutingTable:
         g = csr_matrix((cmap.lane_length[cmap.succ] + 1e-3, (rows, cmap.succ)), shape=(L, L))
         self.dist, self.pred = dijkstra(g, directed=True, return_predecessors=True)
         self.road_lanes = np.nonzero(~cmap.lane_is_connector)[0]
+        has_succ = np.diff(cmap.succ_ptr) > 0
+        self.continues = has_succ[self.road_lanes]
+        no_pred = np.diff(cmap.pred_ptr) == 0
+        entries = self.road_lanes[no_pred[self.road_lanes]]
+        self.entries = entries if len(entries) else self.road_lanes
 
     def path(self, a: int, b: int) -> list[int]:
         """Lanes after ``a`` up to and including ``b``."""
@@ -149,18 +154,27 @@ class VehicleFleet:
         self.accel = np.zeros(n)
         self._update_pose()
 
-    def _new_destination(self, i: int, frm: int) -> list[int]:
+    def _new_destination(self, frm: int) -> list[int]:
+        """Lanes from ``frm`` to a random destination ≥ 150 m away that is not a dead end.
+
+        On maps with dead ends (foreign highway-env networks, whose exits leave the map) a vehicle
+        at a dead end re-enters at a random entry lane, as highway-env's own traffic respawns.
+        """
         t = self.table
-        reach = t.road_lanes[np.isfinite(t.dist[frm, t.road_lanes]) & (t.dist[frm, t.road_lanes] > 150.0)]
+        d = t.dist[frm, t.road_lanes]
+        ok = np.isfinite(d) & (t.road_lanes != frm) & t.continues
+        reach = t.road_lanes[ok & (d > 150.0)]
         if len(reach) == 0:
-            reach = t.road_lanes[np.isfinite(t.dist[frm, t.road_lanes]) & (t.road_lanes != frm)]
+            reach = t.road_lanes[ok]
+        if len(reach) == 0:
+            return [int(t.entries[self.rng.integers(len(t.entries))])]
         dest = int(reach[self.rng.integers(len(reach))])
         return t.path(frm, dest)
 
     def _refill(self, i: int) -> None:
         r = self.routes[i]
         while len(r) < PATH_SLOTS:
-            r.extend(self._new_destination(i, r[-1]))
+            r.extend(self._new_destination(r[-1]))
         self.path[i] = r[:PATH_SLOTS]
 
     # --- geometry ----------------------------------------------------------------------------
