@@ -59,6 +59,7 @@ EXIT_ROOM_M = 3.0
 #: Geometric look-ahead: path sample distances ahead of the front bumper (m).
 LOOKAHEAD_SAMPLES_M = np.array([1.0, 3.0, 5.5, 8.5, 12.0, 15.0])
 PED_CLEARANCE_M = 0.8
+_COS_ONCOMING = float(np.cos(np.radians(150.0)))
 _KEY = 1.0e5  # lane-id multiplier of the (lane, s) sort key; longer than any lane
 VEH_CLEARANCE_M = 0.3
 
@@ -310,29 +311,20 @@ class VehicleFleet:
         return xy
 
     def _geometric_gaps(self, look, obstacles, obstacle_speed, pedestrians):
-        """Distance along the path to the first body within reach of it, and the closing speed."""
+        """Distance along the path to the first body within reach of it, and the closing speed.
+
+        Bodies are our vehicles, the extra obstacles (the ego) and the pedestrians on the road.
+        Each body is its centre segment (rear to front, shortened by half its width) plus a radius;
+        a look-ahead point of vehicle i is blocked when it lies within i's half width + that radius.
+        """
         n = self.n
         gap = np.full(n, np.inf)
         dv = np.zeros(n)
-        bodies = [self.boxes()]
-        speeds = [self.v]
-        owners = [np.arange(n)]
-        clear = [np.full(n, VEH_CLEARANCE_M)]
-        if len(obstacles):
-            bodies.append(obstacles)
-            speeds.append(obstacle_speed)
-            owners.append(np.full(len(obstacles), -1))
-            clear.append(np.full(len(obstacles), VEH_CLEARANCE_M))
-        if len(pedestrians):
-            bodies.append(pedestrians)
-            speeds.append(np.zeros(len(pedestrians)))
-            owners.append(np.full(len(pedestrians), -1))
-            clear.append(np.full(len(pedestrians), PED_CLEARANCE_M))
-        B = np.concatenate(bodies)
-        spd, own, clr = np.concatenate(speeds), np.concatenate(owners), np.concatenate(clear)
-        # candidate pairs (vehicle i, body j) by centre distance, from a KD-tree over all bodies
-        far = LOOKAHEAD_SAMPLES_M[-1] + 12.0
-        pairs = cKDTree(B[:, :2]).query_pairs(far, output_type="ndarray")
+        m_o, m_p = len(obstacles), len(pedestrians)
+        B = np.concatenate([self.boxes(), obstacles, pedestrians]) if (m_o or m_p) else self.boxes()
+        spd = np.concatenate([self.v, obstacle_speed, np.zeros(m_p)]) if (m_o or m_p) else self.v
+        clr = np.concatenate([np.full(n + m_o, VEH_CLEARANCE_M), np.full(m_p, PED_CLEARANCE_M)])
+        pairs = cKDTree(B[:, :2]).query_pairs(LOOKAHEAD_SAMPLES_M[-1] + 12.0, output_type="ndarray")
         if len(pairs) == 0:
             return gap, dv
         ii = np.concatenate([pairs[:, 0], pairs[:, 1]])
@@ -341,32 +333,32 @@ class VehicleFleet:
         ii, jj = ii[sel], jj[sel]
         if len(ii) == 0:
             return gap, dv
-        # body centre segment of j (rear to front), distance from each look point of i
-        c, s_ = np.cos(B[jj, 2]), np.sin(B[jj, 2])
-        hl = np.maximum(B[jj, 3] / 2.0 - B[jj, 4] / 2.0, 0.0)
-        a = B[jj, :2] - np.column_stack([c, s_]) * hl[:, None]
-        b = B[jj, :2] + np.column_stack([c, s_]) * hl[:, None]
-        p = look[ii]  # (m, S, 2)
-        ab = (b - a)[:, None, :]
-        t = np.clip(((p - a[:, None, :]) * ab).sum(2) / np.maximum((ab * ab).sum(2), 1e-9), 0.0, 1.0)
-        dist = np.linalg.norm(p - (a[:, None, :] + t[..., None] * ab), axis=2)
+        # body segments, once per body
+        cs = np.column_stack([np.cos(B[:, 2]), np.sin(B[:, 2])])
+        hl = np.maximum(B[:, 3] - B[:, 4], 0.0)[:, None] / 2.0
+        a_all = B[:, :2] - cs * hl
+        ab_all = 2.0 * cs * hl
+        ab2_all = np.maximum(4.0 * hl[:, 0] ** 2, 1e-9)
+        a, ab = a_all[jj][:, None, :], ab_all[jj][:, None, :]
+        rel = look[ii] - a  # (m, S, 2)
+        t = np.clip((rel * ab).sum(2) / ab2_all[jj][:, None], 0.0, 1.0)
+        d = rel - t[..., None] * ab
+        dist2 = (d * d).sum(2)
         reach = self.width[ii] / 2.0 + B[jj, 4] / 2.0 + clr[jj]
-        hit = dist < reach[:, None]
-        # ignore oncoming bodies beside us (e.g. on curves) that are moving: heading differs > 150°
-        dyaw = np.abs(np.angle(np.exp(1j * (B[jj, 2] - self.yaw[ii]))))
-        hit &= ~((dyaw > np.radians(150.0)) & (spd[jj] > 0.5))[:, None]
-        first = np.where(hit.any(1), np.argmax(hit, axis=1), -1)
-        ok = first >= 0
-        if not ok.any():
+        hit = dist2 < (reach * reach)[:, None]
+        # ignore moving oncoming bodies beside us (e.g. on curves): heading differs > 150°
+        cos_rel = cs[jj, 0] * cs[ii, 0] + cs[jj, 1] * cs[ii, 1]
+        hit &= ~((cos_rel < _COS_ONCOMING) & (spd[jj] > 0.5))[:, None]
+        any_hit = hit.any(1)
+        if not any_hit.any():
             return gap, dv
-        g = LOOKAHEAD_SAMPLES_M[first[ok]] - 1.0
-        ii_ok = ii[ok]
-        # closing speed: our speed minus the body's speed along our heading
-        along = spd[jj[ok]] * np.cos(B[jj[ok], 2] - self.yaw[ii_ok])
-        order = np.lexsort((-g, ii_ok))  # per i, the smallest gap last
-        ii_s, g_s, al_s = ii_ok[order], g[order], along[order]
-        gap[ii_s] = g_s
-        dv[ii_s] = self.v[ii_s] - np.maximum(al_s, 0.0)
+        first = np.argmax(hit[any_hit], axis=1)
+        g = LOOKAHEAD_SAMPLES_M[first] - 1.0
+        ii_ok, jj_ok = ii[any_hit], jj[any_hit]
+        along = spd[jj_ok] * cos_rel[any_hit]  # the body's speed along our heading
+        order = np.lexsort((-g, ii_ok))  # per vehicle, its smallest gap is written last
+        gap[ii_ok[order]] = g[order]
+        dv[ii_ok[order]] = self.v[ii_ok[order]] - np.maximum(along[order], 0.0)
         return gap, dv
 
     def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray) -> np.ndarray:
