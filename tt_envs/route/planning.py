@@ -783,15 +783,16 @@ class RoutePlanner:
         if len(self.route) == 1:
             p, o = self.route[0]
             return p.copy(), RoadOption(o)
-        gps = np.asarray(ego_xy, dtype=np.float64).reshape(2)
+        gx, gy = (float(v) for v in np.asarray(ego_xy, dtype=np.float64).reshape(2))
         to_pop = 0
         farthest_in_range = -np.inf
         cumulative_distance = 0.0
         for i in range(1, len(self.route)):
             if cumulative_distance > self.max_distance:
                 break
-            cumulative_distance += float(np.linalg.norm(self.route[i][0] - self.route[i - 1][0]))
-            distance = float(np.linalg.norm(self.route[i][0] - gps))
+            (x1, y1), (x0, y0) = self.route[i][0], self.route[i - 1][0]
+            cumulative_distance += math.hypot(x1 - x0, y1 - y0)  # scalar maths: this runs every tick
+            distance = math.hypot(x1 - gx, y1 - gy)
             if distance <= self.min_distance and distance > farthest_in_range:
                 farthest_in_range = distance
                 to_pop = i
