@@ -57,7 +57,7 @@ STOP_SIGN_DISTANCE_M = 4.0
 #: Free space needed on the exit lane beyond the vehicle's own length (m).
 EXIT_ROOM_M = 3.0
 #: Geometric look-ahead: path sample distances ahead of the front bumper (m).
-LOOKAHEAD_SAMPLES_M = np.array([1.0, 3.0, 5.5, 8.5, 12.0, 15.0])
+LOOKAHEAD_SAMPLES_M = np.array([1.0, 3.0, 5.5, 8.5, 12.0, 17.0, 24.0])  # 24 m: ~comfortable stop from 50 km/h
 PED_CLEARANCE_M = 0.8
 _COS_ONCOMING = float(np.cos(np.radians(150.0)))
 _KEY = 1.0e5  # lane-id multiplier of the (lane, s) sort key; longer than any lane
@@ -430,6 +430,8 @@ class VehicleFleet:
             cf = self.conf.conflict[rl[:, None], rl[None, :]] | self.conf.conflict[rl[None, :], rl[:, None]]
             same_exit = exit_lane[r_idx][:, None] == exit_lane[r_idx][None, :]
             cf |= same_exit & (rl[:, None] != rl[None, :])
+            cf |= rl[:, None] == rl[None, :]  # two lanes feeding one connector: one at a time
+            np.fill_diagonal(cf, False)
             beaten = (cf & (key[None, :] < key[:, None])).any(axis=1)
             ready[r_idx[beaten]] = False
         go = cand[ready]
