@@ -267,3 +267,55 @@ def test_colorize(renderer):
     assert img[ROW0, COL0].min() > 200  # ego white-ish
     b = img[ROW0 - 50, COL0]
     assert b[2] > b[0] and b[2] > 200  # vehicle blue
+
+
+def test_static_and_dynamic_layers_agree_at_any_yaw():
+    # a world-axis-aligned 3 m road square and a 3 m x 3 m vehicle with yaw 0 at the same world point
+    # must land on the same BEV pixels although one is warped and the other drawn
+    ego, yaw = np.array([10.0, -20.0]), 0.7
+    pos = ego + 9.0 * fwd(yaw) + 5.0 * right(yaw)
+    sq = pos + 1.5 * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1.0]])
+    static = rasterize_static_layers([sq], [], [], (-40, -70, 60, 30), 10.0)
+    r = BevRenderer(CFG, static)
+    bev = r.render(ego, yaw, None, [None, None, None, np.array([[pos[0], pos[1], 0.0, 3.0, 3.0]])],
+                   empty_slots(), empty_slots(), empty_slots())
+    road, veh = bev[0] > 0, bev[6] > 0
+    iou = (road & veh).sum() / (road | veh).sum()
+    assert iou > 0.85
+    (r0, c0), (r1, c1) = centroid(road), centroid(veh)
+    assert abs(r0 - r1) < 0.5 and abs(c0 - c1) < 0.5
+    assert abs(r1 - (ROW0 - 45)) < 0.5 and abs(c1 - (COL0 + 25)) < 0.5
+    uv = r.world_to_bev(pos, ego, yaw)
+    assert np.allclose(uv, [COL0 + 25, ROW0 - 45])
+
+
+def test_lights_shared_geometry_per_slot_values(renderer):
+    a = EGO + 12.0 * fwd(YAW) - 3.0 * right(YAW)
+    b = EGO + 12.0 * fwd(YAW) + 3.0 * right(YAW)
+    far = EGO + 300.0 * fwd(YAW)
+    segs = np.array([[a, b], [far, far + 3.0]])  # shared by all slots, the far one is culled
+    lights = [(segs, np.array([80, 80], np.uint8)), None, (segs, np.array([170, 80], np.uint8)),
+              (segs, np.array([255, 255], np.uint8))]
+    bev = render(renderer, lights=lights)
+    assert set(np.unique(bev[11])) == {0, 80}
+    assert not bev[12].any()
+    assert set(np.unique(bev[13])) == {0, 170}
+    assert set(np.unique(bev[14])) == {0, 255}
+    rows, cols = np.nonzero(bev[14])
+    # 6 m = 30 px plus half the 6 px thickness at each end
+    assert abs(rows.mean() - (ROW0 - 60)) < 0.5 and 36 <= cols.max() - cols.min() + 1 <= 38
+    with pytest.raises(ValueError, match="lights"):
+        render(renderer, lights=[(segs, np.array([80], np.uint8)), None, None, None])
+
+
+def test_linear_interpolation_config():
+    ego = np.array([0.0, 0.0])
+    strip = np.array([[-100, 8.0], [100, 8.0], [100, 12.0], [-100, 12.0]])  # 10 m ahead at yaw +90 deg
+    static = rasterize_static_layers([strip], [], [], (-50, -50, 50, 50), 5.0)
+    cfg = BevConfig(interpolation="linear")
+    bev = BevRenderer(cfg, static).render(ego, math.pi / 2, None, empty_slots(), empty_slots(),
+                                          empty_slots(), empty_slots())
+    rows = np.nonzero((bev[0] > 127).any(axis=1))[0]
+    # cv2 fills every pixel a polygon overlaps (as Roach's cv2 drawing): up to +1 px per side
+    assert abs(rows.mean() - (ROW0 - 50)) <= 1.0 and 20 <= rows.size <= 23
+    assert (bev[0][rows] > 127).all()

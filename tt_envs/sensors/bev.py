@@ -20,6 +20,17 @@ W//2)`` = (151, 96) at the default 192 px, and at 5 px/m a point 10 m ahead lies
 that pixel and a point 2 m to the right exactly 10 px right of it. With the defaults the image covers
 x_ego in [-8, 30.4] m and y_ego in [-19.2, 19.2] m.
 
+Drawing follows Roach's cv2 calls: boxes are filled with the cv2 rule (every pixel the box overlaps,
+sub-pixel vertices with 4 fractional bits), so a 2 m wide car spans 10-11 px; stop lines are
+``light_thickness_px`` (6, as Roach's ``cv2.line(thickness=6)``) wide rectangles extended by half the
+thickness past each end; the route is a ``cv2.polylines`` of thickness ``route_thickness_px``. Static
+layers are sampled with one ``cv2.warpAffine`` (nearest by default; ``interpolation="linear"`` is
+slower and blends values). Actors are culled with a vectorized distance test before drawing.
+
+Pedestrians: SPEC §7 / the brief say "boxes x2, min 0.8 m", implemented as a minimum *side* of
+``pedestrian_min_side_m`` = 0.8 m after scaling. (Roach's code clamps the CARLA half-extent to 0.8 m,
+i.e. a 1.6 m minimum side; set ``pedestrian_min_side_m=1.6`` for that.)
+
 The world frame is CARLA's (see ``tt_envs.constants``): x east, y south, ``yaw = atan2(dy, dx)``
 positive clockwise seen from above. The ego frame is x forward, y right.
 
@@ -86,7 +97,6 @@ _SF = np.array([1.0, 1.0, -1.0, -1.0])
 _SR = np.array([1.0, -1.0, -1.0, 1.0])
 #: corners = _CORNER_COEF @ [forward_half; right_half] (a closed convex quad)
 _CORNER_COEF = np.stack([_SF, _SR], axis=1)
-_EMPTY5 = np.zeros((0, 5), np.float64)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -210,7 +220,7 @@ def world_to_pixel(xy: np.ndarray, origin_xy: Sequence[float], pixels_per_meter:
     return (xy - np.asarray(origin_xy, dtype=np.float64)) * float(pixels_per_meter)
 
 
-@dataclass
+@dataclass(eq=False)
 class StaticLayers:
     """World-aligned global rasters of one town, built once and cached by the caller.
 
@@ -475,16 +485,20 @@ class BevRenderer:
         self._draw_boxes(vehicles, pedestrians, ego_xy, ego_yaw, m)
         self._draw_lights(lights, m)
 
+        stop_cache: dict[int, object] = {}  # the same polygon list is often shared by all slots
         for i in range(n):
             polys = stop_signs[i]
             if polys is None or len(polys) == 0:
                 continue
+            pp = stop_cache.get(id(polys))
+            if pp is None:
+                if isinstance(polys, np.ndarray) and polys.ndim == 3:
+                    pp = ((polys.astype(np.float64) @ a + b) * _SCALE).round().astype(np.int32)
+                else:
+                    pp = [((np.asarray(p, np.float64).reshape(-1, 2) @ a + b) * _SCALE).round()
+                          .astype(np.int32) for p in polys]
+                stop_cache[id(polys)] = pp
             ch = self._ch_tl + i
-            if isinstance(polys, np.ndarray) and polys.ndim == 3:
-                pp = ((polys.astype(np.float64) @ a + b) * _SCALE).round().astype(np.int32)
-            else:
-                pp = [((np.asarray(p, np.float64).reshape(-1, 2) @ a + b) * _SCALE).round()
-                      .astype(np.int32) for p in polys]
             cv2.fillPoly(buf[ch], pp, BEV_STOP_SIGN, cv2.LINE_8, _SHIFT)
             dirty[ch] = True
 
@@ -598,29 +612,15 @@ class BevRenderer:
         cy = float(ego_xy[1]) + s * xe + c * ye
         return cx, cy, self._view_radius_m
 
-    def _draw_lights(self, lights, m: np.ndarray) -> None:
-        segs_l, vals_l, slot_l = [], [], []
-        for i, item in enumerate(lights):
-            if item is None:
-                continue
-            segs, vals = item
-            if len(vals) == 0:
-                continue
-            segs = np.asarray(segs, dtype=np.float64).reshape(-1, 4)  # x0, y0, x1, y1
-            vals = np.asarray(vals).reshape(-1)
-            if len(vals) != len(segs):
-                raise ValueError(f"render: lights[{i}] has {len(segs)} segments but {len(vals)} values")
-            segs_l.append(segs.T)
-            vals_l.append(vals)
-            slot_l.append(np.full(len(vals), i))
-        if not segs_l:
-            return
-        if len(segs_l) == 1:
-            st, vals, slot = segs_l[0], vals_l[0], slot_l[0]
-        else:
-            st, vals, slot = np.concatenate(segs_l, axis=1), np.concatenate(vals_l), np.concatenate(slot_l)
-        x0, y0, x1, y1 = st
+    def _light_quads(self, segs, m: np.ndarray):
+        """Visible stop-line segments of one (K, 2, 2) world array as cv2 quads: (keep, (k, 4, 2) int32).
+
+        Each segment becomes a ``light_thickness_px`` wide rectangle extended by half the thickness
+        beyond both end points (Roach draws ``cv2.line(..., thickness=6)``, which has round caps).
+        """
+        st = np.asarray(segs, dtype=np.float64).reshape(-1, 4).T  # rows x0, y0, x1, y1
         m00, m01, m02, m10, m11, m12 = m.ravel().tolist()
+        x0, y0, x1, y1 = st
         u0 = m00 * x0 + m01 * y0 + m02
         v0 = m10 * x0 + m11 * y0 + m12
         u1 = m00 * x1 + m01 * y1 + m02
@@ -628,58 +628,88 @@ class BevRenderer:
         du = u1 - u0
         dv = v1 - v0
         half_t = 0.5 * self.config.light_thickness_px
-        reach = 0.5 * (np.abs(du) + np.abs(dv)) + half_t
-        ok = (np.abs(0.5 * (u0 + u1) - self._view_c[0]) < self._view_h[0] + reach) & (
-            np.abs(0.5 * (v0 + v1) - self._view_c[1]) < self._view_h[1] + reach)
+        # cull: midpoint within the view grown by the half-extent of the segment plus its thickness
+        reach = (np.abs(du) + np.abs(dv)) * 0.5 + half_t
+        (cu, cv), (hu, hv) = self._view_c.tolist(), self._view_h.tolist()
+        ok = np.abs((u0 + u1) * 0.5 - cu) < hu + reach
+        ok &= np.abs((v0 + v1) * 0.5 - cv) < hv + reach
         keep = np.flatnonzero(ok)
         if keep.size == 0:
-            return
-        key = slot[keep] * 256 + vals[keep].astype(np.int64)
-        order = keep[np.argsort(key, kind="stable")]
-        key = np.sort(key, kind="stable")
-        u0, v0, u1, v1, du, dv = u0[order], v0[order], u1[order], v1[order], du[order], dv[order]
-        # each segment as a filled quad of the line thickness (butt ends, like a thick cv2.line
-        # without round caps); zero-length segments become a thickness x thickness square
-        length = np.hypot(du, dv)
-        safe = np.where(length > 1e-9, length, 1.0)
-        nu = np.where(length > 1e-9, -dv / safe, 0.0) * half_t
-        nv = np.where(length > 1e-9, du / safe, 1.0) * half_t
-        eu = np.where(length > 1e-9, 0.0, half_t)  # stretch degenerate segments along u
-        quad = np.empty((len(u0), 4, 2))
-        quad[:, 0, 0] = u0 + nu - eu
-        quad[:, 0, 1] = v0 + nv
-        quad[:, 1, 0] = u1 + nu + eu
-        quad[:, 1, 1] = v1 + nv
-        quad[:, 2, 0] = u1 - nu + eu
-        quad[:, 2, 1] = v1 - nv
-        quad[:, 3, 0] = u0 - nu - eu
-        quad[:, 3, 1] = v0 - nv
+            return keep, None
+        if keep.size < ok.size:
+            u0, v0, u1, v1, du, dv = u0[keep], v0[keep], u1[keep], v1[keep], du[keep], dv[keep]
+        # each segment as a filled quad of the line thickness, extended by half the thickness at
+        # both ends (square caps: Roach's thick cv2.line has round caps of that radius);
+        # t = d / |d| * thickness / 2 along the segment, n = (-t_v, t_u) across it
+        scale = half_t / np.maximum(np.hypot(du, dv), 1e-9)
+        tu = du * scale
+        tv = dv * scale
+        au, av = u0 - tu, v0 - tv  # start, pushed back
+        bu, bv = u1 + tu, v1 + tv  # end, pushed forward
+        quad = np.empty((keep.size, 4, 2))
+        quad[:, 0, 0] = au - tv
+        quad[:, 0, 1] = av + tu
+        quad[:, 1, 0] = bu - tv
+        quad[:, 1, 1] = bv + tu
+        quad[:, 2, 0] = bu + tv
+        quad[:, 2, 1] = bv - tu
+        quad[:, 3, 0] = au + tv
+        quad[:, 3, 1] = av - tu
         quad *= _SCALE
-        pts = np.rint(quad, out=quad).astype(np.int32)
-        bounds = (np.flatnonzero(np.diff(key)) + 1).tolist()
-        starts = [0] + bounds
-        stops = bounds + [len(key)]
-        keys = key[starts].tolist()
+        return keep, np.rint(quad, out=quad).astype(np.int32)
+
+    def _draw_lights(self, lights, m: np.ndarray) -> None:
+        # the stop-line geometry is usually one array shared by all history slots (only the values
+        # change): transform and cull each distinct segments object once per render
+        cache: dict[int, tuple] = {}
         buf = self._buf
-        for s0, s1, kk in zip(starts, stops, keys):
-            ch = self._ch_tl + kk // 256
-            cv2.fillPoly(buf[ch], pts[s0:s1], kk % 256, cv2.LINE_8, _SHIFT)
+        for i, item in enumerate(lights):
+            if item is None:
+                continue
+            segs, vals = item
+            if len(vals) == 0:
+                continue
+            key = id(segs)
+            got = cache.get(key)
+            if got is None:
+                if np.size(segs) != 4 * len(vals):
+                    raise ValueError(f"render: lights[{i}] needs (K, 2, 2) segments for its {len(vals)} "
+                                     f"values, got {np.shape(segs)}")
+                got = cache[key] = self._light_quads(segs, m)
+            keep, quads = got
+            if quads is None:
+                continue
+            v = np.asarray(vals)[keep]
+            ch = self._ch_tl + i
+            lo, hi = int(v.min()), int(v.max())
+            if lo == hi:
+                if lo:
+                    cv2.fillPoly(buf[ch], quads, lo, cv2.LINE_8, _SHIFT)
+            else:  # ascending values: red (255) is drawn over yellow over green
+                for val in np.unique(v).tolist():
+                    if val:
+                        cv2.fillPoly(buf[ch], quads[v == val], val, cv2.LINE_8, _SHIFT)
             self._dirty[ch] = True
 
 
 # --------------------------------------------------------------------------------------------------
 # Visualisation
 # --------------------------------------------------------------------------------------------------
-_C_ROAD = np.array([90, 90, 90], np.float32)
-_C_ROUTE = np.array([130, 190, 255], np.float32)
-_C_SOLID = np.array([255, 255, 255], np.float32)
-_C_BROKEN = np.array([185, 185, 185], np.float32)
-_C_VEHICLE = np.array([40, 90, 255], np.float32)
-_C_PED = np.array([0, 255, 255], np.float32)
-_C_GREEN = np.array([0, 220, 0], np.float32)
-_C_YELLOW = np.array([255, 220, 0], np.float32)
-_C_RED = np.array([255, 30, 30], np.float32)
-_C_EGO = np.array([245, 245, 245], np.float32)
+_C_BLACK = (0, 0, 0)
+_C_ROAD = (90, 90, 90)
+_C_ROUTE = (120, 180, 255)
+_C_SOLID = (255, 255, 255)
+_C_BROKEN = (185, 185, 185)
+_C_VEHICLE = (40, 90, 255)
+_C_PED = (0, 255, 255)
+_C_GREEN = (0, 220, 0)
+_C_YELLOW = (255, 220, 0)
+_C_RED = (255, 30, 30)
+_C_EGO = (245, 245, 245)
+
+
+def _fade(color, alpha: float, under=_C_ROAD) -> tuple[int, int, int]:
+    return tuple(int(round(u + (c - u) * alpha)) for c, u in zip(color, under))  # type: ignore[return-value]
 
 
 def colorize(
@@ -690,11 +720,12 @@ def colorize(
 ) -> np.ndarray:
     """A readable (H, W, 3) uint8 RGB image of a BEV (for ``render_mode="rgb_array"``).
 
-    Road dark grey, route light blue, markings white (broken light grey), vehicles blue and
-    pedestrians cyan with older history fainter, lights green / yellow / red by value (red lights and
-    stop signs share value 255 and are both red), and the ego as a white-ish box of ``ego_size_m``
-    (length, width) at the ego pixel. ``config`` gives the layout (default :class:`BevConfig` with the
-    image's height/width).
+    Road dark grey, route light blue, markings white (broken light grey), lights green / yellow /
+    red by value (red lights and un-completed stop signs share the value 255 and are both red),
+    vehicles blue and pedestrians cyan, older history slots fainter (blended towards the road grey;
+    newer slots are painted over older ones), and the ego as a white-ish box of ``ego_size_m``
+    (length, width) at the ego pixel. ``config`` gives the layout (default: :class:`BevConfig` with
+    the image's height and width).
     """
     bev = np.asarray(bev)
     if bev.ndim != 3:
@@ -709,35 +740,33 @@ def colorize(
             f"{config.width})"
         )
     n = config.num_slots
-    img = np.zeros((h, w, 3), np.float32)
+    palette = [_C_BLACK]
+    label = np.zeros((h, w), np.uint8)
 
-    def paint(mask: np.ndarray, color: np.ndarray, alpha: float = 1.0) -> None:
-        if alpha >= 1.0:
-            img[mask] = color
-        else:
-            img[mask] = img[mask] * (1.0 - alpha) + color * alpha
+    def paint(mask: np.ndarray, color) -> None:
+        palette.append(color)
+        np.putmask(label, mask, len(palette) - 1)
 
     paint(bev[CH_ROAD] > 0, _C_ROAD)
-    paint(bev[CH_ROUTE] > 0, _C_ROUTE, 0.55)
+    paint(bev[CH_ROUTE] > 0, _C_ROUTE)
     mk = bev[CH_MARKINGS]
     paint((mk > 0) & (mk < 200), _C_BROKEN)
     paint(mk >= 200, _C_SOLID)
-    alphas = [0.2 + 0.8 * (i + 1) / n for i in range(n)]  # oldest faintest, "now" opaque
+    alphas = [0.25 + 0.75 * (i + 1) / n for i in range(n)]  # oldest faintest, "now" full colour
     for i in range(n):
-        a = alphas[i]
         tl = bev[config.channel_lights + i]
-        paint((tl > 0) & (tl < 125), _C_GREEN, a)
-        paint((tl >= 125) & (tl < 212), _C_YELLOW, a)
-        paint(tl >= 212, _C_RED, a)
+        if tl.any():
+            paint((tl > 0) & (tl < 125), _fade(_C_GREEN, alphas[i]))
+            paint((tl >= 125) & (tl < 212), _fade(_C_YELLOW, alphas[i]))
+            paint(tl >= 212, _fade(_C_RED, alphas[i]))
     for i in range(n):
-        paint(bev[config.channel_vehicles + i] > 0, _C_VEHICLE, alphas[i])
-        paint(bev[config.channel_pedestrians + i] > 0, _C_PED, alphas[i])
-    out = img.astype(np.uint8)
+        paint(bev[config.channel_vehicles + i] > 0, _fade(_C_VEHICLE, alphas[i]))
+        paint(bev[config.channel_pedestrians + i] > 0, _fade(_C_PED, alphas[i]))
+    out = np.asarray(palette, np.uint8)[label]
     # ego box, facing up
     u0, v0 = config.ego_uv
     p = config.pixels_per_meter
     hl, hw = 0.5 * ego_size_m[0] * p, 0.5 * ego_size_m[1] * p
     box = np.array([[u0 - hw, v0 - hl], [u0 + hw, v0 - hl], [u0 + hw, v0 + hl], [u0 - hw, v0 + hl]])
-    cv2.fillPoly(out, [np.rint(box * _SCALE).astype(np.int32)], tuple(int(x) for x in _C_EGO),
-                 cv2.LINE_8, _SHIFT)
+    cv2.fillPoly(out, [np.rint(box * _SCALE).astype(np.int32)], _C_EGO, cv2.LINE_8, _SHIFT)
     return out
