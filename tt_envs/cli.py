@@ -1,7 +1,8 @@
 """The ``thinktwice`` command line.
 
-``thinktwice towns`` lists the towns, ``thinktwice town-png`` draws one, ``thinktwice simulate``
-runs a town's background traffic (and a parked ego) and reports collisions, gridlock and speed.
+``towns`` lists the towns, ``town-png`` draws one, ``simulate`` runs a town's background traffic (and
+a parked ego) and reports collisions, gridlock and speed, ``routes`` generates / draws the benchmark
+routes, ``eval`` scores an agent on a suite (CARLA LB 1.0 rules), ``merge`` joins sharded runs.
 """
 
 from __future__ import annotations
@@ -17,6 +18,15 @@ from rich.table import Table
 
 app = typer.Typer(help="thinktwice-gym: ThinkTwice / Roach / CARLA-LB-1.0 without CARLA.", no_args_is_help=True)
 console = Console()
+
+
+def _add_subapps() -> None:
+    from tt_envs.leaderboard.cli_routes import routes_app
+
+    app.add_typer(routes_app, name="routes", help="Generate and draw the benchmark route files.")
+
+
+_add_subapps()
 
 
 @app.command()
@@ -94,6 +104,62 @@ def simulate(
     table.add_row("mean speed now (m/s)", f"{world.fleet.v.mean():.2f}")
     table.add_row("ticks/s (incl. collision check)", f"{ticks / wall:.0f}")
     console.print(table)
+
+
+@app.command("eval")
+def eval_(
+    agent: str = typer.Option(..., help="agent short name (autopilot, ...) or module:Class"),
+    suite: str = typer.Option(..., help="suite name from benchmarks.yaml"),
+    repetitions: int | None = typer.Option(None, help="override the suite's repetitions"),
+    workers: int = typer.Option(1, help="parallel worker processes"),
+    out: Path | None = typer.Option(None, help="folder for results.json, summary.md and records/"),
+    resume: bool = typer.Option(False, help="skip the records already in --out"),
+    shard: str | None = typer.Option(None, help="run shard i/n of the records, e.g. 0/4"),
+    benchmarks: Path | None = typer.Option(None, help="benchmarks.yaml to use (default: the project's)"),
+) -> None:
+    """Score an agent on a suite under CARLA Leaderboard 1.0 rules."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    from tt_envs.leaderboard.runner import run_suite
+
+    sh = None
+    if shard is not None:
+        try:
+            i, n = (int(v) for v in shard.split("/"))
+        except ValueError as e:
+            raise typer.BadParameter(f"--shard: expected i/n, got {shard!r}") from e
+        sh = (i, n)
+    t0 = time.perf_counter()
+    with Progress("[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console) as bar:
+        task = bar.add_task(f"{agent} on {suite}", total=None)
+        results = run_suite(
+            agent, suite, repetitions=repetitions, workers=workers, out=out, resume=resume, shard=sh,
+            benchmarks_path=benchmarks, progress=lambda k, n: bar.update(task, completed=k, total=n),
+        )
+    _print_results(results, time.perf_counter() - t0)
+
+
+@app.command()
+def merge(out: Path = typer.Argument(..., help="merged output folder"), inputs: list[Path] = typer.Argument(..., help="shard folders"), total: int | None = typer.Option(None, help="records in the full suite")) -> None:
+    """Merge the record folders of sharded runs into one result."""
+    from tt_envs.leaderboard.runner import merge_results
+
+    _print_results(merge_results(out, list(inputs), total), None)
+
+
+def _print_results(results: dict, wall: float | None) -> None:
+    g = results["global_record"]
+    sc, sd = g["scores"], g.get("scores_std_dev", {})
+    table = Table("route", "rep", "status", "DS", "RC", "IS")
+    for r in results["_checkpoint"]["records"]:
+        s = r["scores"]
+        table.add_row(str(r["route_id"]), str(r["meta"].get("repetition", "")), r["status"], f"{s['score_composed']:.1f}", f"{s['score_route']:.1f}", f"{s['score_penalty']:.3f}")
+    console.print(table)
+    console.print(
+        f"DS {sc['score_composed']:.2f} ± {sd.get('score_composed', 0):.2f}   RC {sc['score_route']:.2f} ± {sd.get('score_route', 0):.2f}   "
+        f"IS {sc['score_penalty']:.3f} ± {sd.get('score_penalty', 0):.3f}   entry_status: {results['entry_status']}"
+        + (f"   wall {wall:.1f} s" if wall is not None else "")
+    )
 
 
 def _town_or_exit(town, get_town):

@@ -1,0 +1,175 @@
+"""``thinktwice routes``: generate the benchmark route/scenario files and draw a route to PNG.
+
+``generate --suite NAME|all [--seed S] [--out DIR]`` writes ``routes_<suite>.xml`` and
+``scenarios_<suite>.json`` (default: the packaged ``tt_envs/leaderboard/data/``; same seed, same
+bytes). ``show --suite NAME --route ID --out route.png`` draws the route over its town with its
+scenario triggers labelled. The lead wires :data:`routes_app` into ``tt_envs.cli`` as ``routes``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from tt_envs.leaderboard.routes_io import DEFAULT_SEED, SCENARIO_TYPES, SUITE_NAMES
+
+routes_app = typer.Typer(help="Benchmark routes and scenarios: generate the files, draw a route.", no_args_is_help=True)
+console = Console()
+
+#: BGR colours
+_ROUTE_BGR = (255, 0, 255)
+_START_BGR = (60, 220, 60)
+_END_BGR = (40, 40, 240)
+_SCENARIO_BGR = {
+    1: (255, 200, 0),
+    2: (0, 165, 255),
+    3: (180, 105, 255),
+    4: (0, 255, 255),
+    7: (0, 0, 255),
+    8: (255, 255, 0),
+    9: (0, 255, 128),
+    10: (255, 128, 128),
+}
+_CONTROL_BGR = {1: (0, 200, 230), 2: (40, 40, 200)}
+
+
+@routes_app.command()
+def generate(
+    suite: str = typer.Option("all", "--suite", help=f"suite name or 'all' ({', '.join(SUITE_NAMES)})"),
+    seed: int = typer.Option(DEFAULT_SEED, "--seed", help="generation seed"),
+    out: Path | None = typer.Option(None, "--out", help="output folder (default: the packaged data folder)"),
+) -> None:
+    """Generate the routes XML and scenario JSON of one suite (or all), deterministically."""
+    from tt_envs.leaderboard.routes_io import generate_suite, save_routes, save_scenarios, suite_filenames, DATA_DIR
+
+    names = list(SUITE_NAMES) if suite == "all" else [suite]
+    unknown = [n for n in names if n not in SUITE_NAMES]
+    if unknown:
+        console.print(f"[red]unknown suite {unknown[0]!r}; known suites: {', '.join(SUITE_NAMES)}, all[/red]")
+        raise typer.Exit(2)
+    folder = out if out is not None else DATA_DIR
+    table = Table("suite", "routes", "min m", "mean m", "max m", "scenarios", "files")
+    for name in names:
+        routes, scen = generate_suite(name, seed)
+        xml_name, json_name = suite_filenames(name)
+        save_routes(folder / xml_name, routes, suite=name, seed=seed)
+        save_scenarios(folder / json_name, scen, suite=name, seed=seed)
+        lengths = np.array([r.length for r in routes])
+        table.add_row(
+            name,
+            str(len(routes)),
+            f"{lengths.min():.0f}",
+            f"{lengths.mean():.0f}",
+            f"{lengths.max():.0f}",
+            str(sum(len(v) for v in scen.values())),
+            f"{xml_name}, {json_name}",
+        )
+    console.print(table)
+    console.print(f"written to {folder}")
+
+
+@routes_app.command("sync-yaml")
+def sync_yaml() -> None:
+    """Rewrite the packaged copy of benchmarks.yaml from the checkout's top-level file."""
+    from tt_envs.leaderboard.benchmarks import _CHECKOUT_YAML, _PACKAGED_YAML, load_benchmarks, packaged_yaml_text
+    from tt_envs.leaderboard.routes_io import atomic_write_bytes
+
+    if not _CHECKOUT_YAML.is_file():
+        console.print(f"[red]no {_CHECKOUT_YAML}: run this from a source checkout[/red]")
+        raise typer.Exit(2)
+    atomic_write_bytes(_PACKAGED_YAML, packaged_yaml_text(_CHECKOUT_YAML.read_text()).encode())
+    load_benchmarks(_PACKAGED_YAML)  # must validate where it lies
+    console.print(f"wrote {_PACKAGED_YAML}")
+
+
+def render_route(cmap, dense, scenarios=(), title: str = "", pixels_per_meter: float | None = None) -> np.ndarray:
+    """BGR image of ``cmap``'s lanes with ``dense`` (a DenseRoute) and its scenario triggers."""
+    import cv2
+
+    xmin, ymin, xmax, ymax = cmap.bounds
+    ppm = pixels_per_meter or min(2.0, 2400.0 / max(xmax - xmin, ymax - ymin))
+    w, h = int(np.ceil((xmax - xmin) * ppm)), int(np.ceil((ymax - ymin) * ppm))
+    img = np.full((h, w, 3), 30, np.uint8)
+    origin = np.array([xmin, ymin])
+
+    def px(xy: np.ndarray) -> np.ndarray:
+        return np.round((np.asarray(xy, float) - origin) * ppm).astype(np.int32)
+
+    for poly in cmap.lane_polygons():
+        cv2.fillPoly(img, [px(poly)], (85, 85, 85), lineType=cv2.LINE_AA)
+    for k in range(cmap.num_lanes):
+        if not cmap.lane_is_connector[k]:
+            cv2.polylines(img, [px(cmap.lane_polyline(k))], False, (120, 120, 120), 1, cv2.LINE_AA)
+    for c, r, ctl in zip(cmap.junction_center, cmap.junction_radius, cmap.junction_control):
+        if int(ctl) in _CONTROL_BGR:
+            cv2.circle(img, tuple(int(v) for v in px(c)), int(r * ppm), _CONTROL_BGR[int(ctl)], 1, cv2.LINE_AA)
+    thick = max(2, int(round(1.5 * ppm)))
+    cv2.polylines(img, [px(dense.xy)], False, _ROUTE_BGR, thick, cv2.LINE_AA)
+    rad = max(5, int(round(4 * ppm)))
+    font, fs, ft = cv2.FONT_HERSHEY_SIMPLEX, max(0.45, 0.3 * ppm), 1
+    start, end = px(dense.xy[0]), px(dense.xy[-1])
+    cv2.circle(img, tuple(int(v) for v in start), rad, _START_BGR, -1, cv2.LINE_AA)
+    cv2.circle(img, tuple(int(v) for v in end), rad, _END_BGR, -1, cv2.LINE_AA)
+    cv2.putText(img, "start", (int(start[0]) + rad + 2, int(start[1]) - rad), font, fs, _START_BGR, ft + 1, cv2.LINE_AA)
+    cv2.putText(img, "end", (int(end[0]) + rad + 2, int(end[1]) - rad), font, fs, _END_BGR, ft + 1, cv2.LINE_AA)
+    for k, s in enumerate(scenarios):
+        p = px([s.x, s.y])
+        col = _SCENARIO_BGR.get(s.type, (255, 255, 255))
+        cv2.circle(img, (int(p[0]), int(p[1])), rad, (0, 0, 0), -1, cv2.LINE_AA)
+        cv2.circle(img, (int(p[0]), int(p[1])), rad, col, 2, cv2.LINE_AA)
+        cv2.putText(img, f"{k}:S{s.type}", (int(p[0]) + rad + 2, int(p[1]) + rad), font, fs, (0, 0, 0), ft + 2, cv2.LINE_AA)
+        cv2.putText(img, f"{k}:S{s.type}", (int(p[0]) + rad + 2, int(p[1]) + rad), font, fs, col, ft, cv2.LINE_AA)
+    # header and legend
+    lines = [title] if title else []
+    lines += [f"S{t} {name}" for t, name in SCENARIO_TYPES.items()]
+    y = 22
+    for i, text in enumerate(lines):
+        col = (255, 255, 255) if i == 0 and title else _SCENARIO_BGR.get(int(text[1:].split()[0]), (255, 255, 255))
+        cv2.putText(img, text, (10, y), font, 0.55, (0, 0, 0), 3, cv2.LINE_AA)
+        cv2.putText(img, text, (10, y), font, 0.55, col, 1, cv2.LINE_AA)
+        y += 20
+    return img
+
+
+@routes_app.command()
+def show(
+    suite: str = typer.Option(..., "--suite", help="suite name in the benchmarks file"),
+    route: str = typer.Option(..., "--route", help="route id"),
+    out: Path = typer.Option(Path("route.png"), "--out", help="PNG to write"),
+    benchmarks: Path | None = typer.Option(None, "--benchmarks", help="benchmarks.yaml (default: the project's)"),
+    ppm: float | None = typer.Option(None, "--ppm", help="pixels per metre (default: fit ~2400 px)"),
+) -> None:
+    """Draw one route of a suite over its town, scenario triggers labelled, to a PNG."""
+    import cv2
+
+    from tt_envs.leaderboard.benchmarks import BenchmarkError, load_benchmarks
+    from tt_envs.leaderboard.routes_io import plan_route_def
+    from tt_envs.towns import get_town
+
+    try:
+        s = load_benchmarks(benchmarks).suite(suite)
+        rdef = s.route(route)
+    except (BenchmarkError, KeyError) as e:
+        console.print(f"[red]{e.args[0] if isinstance(e, KeyError) else e}[/red]")
+        raise typer.Exit(2) from e
+    cmap = get_town(rdef.town)
+    dense = plan_route_def(rdef, cmap)
+    scen = s.scenario_defs.get(rdef.id, [])
+    title = (
+        f"{suite} route {rdef.id} | {rdef.town} | {dense.length:.0f} m | {rdef.weather} {rdef.daylight} | "
+        f"{len(scen)} scenarios"
+    )
+    img = render_route(cmap, dense, scen, title, ppm)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(out), img):
+        console.print(f"[red]could not write {out} (use a .png name in a writable folder)[/red]")
+        raise typer.Exit(1)
+    console.print(f"wrote {out} ({img.shape[1]}x{img.shape[0]} px): {title}")
+
+
+if __name__ == "__main__":
+    routes_app()
