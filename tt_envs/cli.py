@@ -140,6 +140,59 @@ def eval_(
 
 
 @app.command()
+def drive(
+    agent: str = typer.Option(..., help="agent short name or module:Class"),
+    suite: str = typer.Option(..., help="suite name from benchmarks.yaml"),
+    route: str = typer.Option(..., help="route id within the suite"),
+    repetition: int = typer.Option(0, help="repetition (selects the seed)"),
+    video: Path | None = typer.Option(None, help="write the dashboard video here (.mp4)"),
+    fps: int = typer.Option(10, help="video frames per second"),
+) -> None:
+    """Drive one route of a suite, optionally recording the dashboard to a video; print its score."""
+    import cv2
+
+    from tt_envs.leaderboard.benchmarks import load_benchmarks
+    from tt_envs.leaderboard.runner import evaluate_route, suite_jobs
+    from tt_envs.sensors.suite import SensorSuite, SuiteConfig
+    from tt_envs.sensors.weather import WeatherSpec
+
+    s = load_benchmarks().suite(suite)
+    jobs = [j for j in suite_jobs(s) if j.route_id == str(route) and j.repetition == repetition]
+    if not jobs:
+        raise typer.BadParameter(f"--route/--repetition: suite {suite!r} has no route {route!r} repetition {repetition}")
+    rdef = s.route(route)
+    writer = None
+    state: dict = {}
+
+    def record(world) -> None:
+        nonlocal writer
+        from tt_envs.envs.dashboard import dashboard
+
+        if "suite" not in state:
+            state["suite"] = SensorSuite(world, SuiteConfig(weather=WeatherSpec.from_names(*s.weather_for(rdef, repetition))))
+        frame = dashboard(world, state["suite"])
+        if writer is None:
+            writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (frame.shape[1], frame.shape[0]))
+            if not writer.isOpened():
+                raise RuntimeError(f"video: OpenCV cannot write {video}")
+        writer.write(frame[..., ::-1])
+
+    t0 = time.perf_counter()
+    rec = evaluate_route(agent, None, s, jobs[0], on_tick=record if video is not None else None)
+    if writer is not None:
+        writer.release()
+        console.print(f"wrote {video}")
+    sc = rec["scores"]
+    console.print(
+        f"route {route} rep {repetition}: {rec['status']}  DS {sc['score_composed']:.2f}  RC {sc['score_route']:.2f}  "
+        f"IS {sc['score_penalty']:.3f}  ({rec['meta']['duration_game']:.0f} s simulated, {time.perf_counter() - t0:.1f} s wall)"
+    )
+    for k, v in rec["infractions"].items():
+        for msg in v:
+            console.print(f"  {k}: {msg}")
+
+
+@app.command()
 def merge(out: Path = typer.Argument(..., help="merged output folder"), inputs: list[Path] = typer.Argument(..., help="shard folders"), total: int | None = typer.Option(None, help="records in the full suite")) -> None:
     """Merge the record folders of sharded runs into one result."""
     from tt_envs.leaderboard.runner import merge_results

@@ -150,11 +150,16 @@ class World:
         self._stop_boxes = _quads_to_boxes(m.approach_trigger[self._stop_app])
         self._light_value = np.array([C.BEV_LIGHT_GREEN, C.BEV_LIGHT_YELLOW, C.BEV_LIGHT_RED, 0], np.uint8)
         self.route: DenseRoute | None = None
+        #: scenario hook: the active :class:`tt_envs.scenarios.ScenarioManager` (None: no scenarios)
+        self.scenario_manager = None
 
     # --- episode ------------------------------------------------------------------------------
-    def reset(self, seed: int | None = None, route_keypoints: np.ndarray | None = None) -> None:
+    def reset(self, seed: int | None = None, route_keypoints: np.ndarray | None = None, scenarios=None) -> None:
+        """New episode. ``scenarios``: LB 1.0 scenario entries of the route (dicts ``{"type",
+        "trigger": {"x", "y", "yaw"}, "route_index", "params"}``, see :mod:`tt_envs.scenarios`)."""
         rng = np.random.default_rng(seed)
-        route_rng, fleet_rng, ped_rng, self.noise_rng = rng.spawn(4)
+        # the 5th child only feeds scenarios: the first four are those of rng.spawn(4)
+        route_rng, fleet_rng, ped_rng, self.noise_rng, scenario_rng = rng.spawn(5)
         if route_keypoints is not None:
             self.route = plan_route(self.cmap, np.asarray(route_keypoints, dtype=float))
         else:
@@ -167,8 +172,14 @@ class World:
             self.crowd = PedestrianCrowd(self.cmap, self.n_pedestrians, ped_rng, jaywalk_share=self.config.jaywalk_share)
         else:
             self.crowd.reset(ped_rng, self.n_pedestrians)
+        self.scenario_manager = None
+        if scenarios:  # scenario hook: pre-placed actors and props exist from the first frame
+            from tt_envs.scenarios import ScenarioManager
+
+            self.scenario_manager = ScenarioManager(self, scenarios, scenario_rng)
         self.time = 0.0
         self.frame = 0
+        self.episode = getattr(self, "episode", -1) + 1  # counts resets: per-tick caches key on it
         self.control = np.zeros(3)
         idx, gxy, gopt = global_plan(r)
         self.plan_xy, self.plan_options = gxy, gopt
@@ -192,12 +203,17 @@ class World:
         """Advance one tick with a CARLA-style control (already validated and clipped)."""
         dt = self.dt
         rear_prev = self._rear
+        sm = self.scenario_manager
+        if sm is not None:  # scenario hook: control loss perturbs the agent's control
+            throttle, steer, brake = sm.before_ego(self, (throttle, steer, brake))
         self.ego.step(throttle, steer, brake, dt)
         self.control = np.array([throttle, steer, brake])
         self.time += dt
         self.frame += 1
         m = self.cmap
         self._approach_state = st = self.signals.approach_states(self.time)
+        if sm is not None:  # scenario hook: triggers, spawning and steering scenario actors
+            sm.before_traffic(self)
         ego_box = self.ego.box()[None, :]
         # one nearest-lane query per tick serves the fleet (the ego as an obstacle on its lane,
         # when it drives along it) and the lane events
@@ -207,7 +223,13 @@ class World:
         on_lane = along and proj.distance[0] < m.lane_width[lane] / 2.0 + 0.5
         # sidewalk pedestrians are out of every lane's reach: only those on the road matter
         peds = self.crowd.boxes()[self.crowd.on_road_mask()]
-        self.fleet.step(dt, self.time, st, ego_box, np.array([lane if on_lane else -1]), proj.s, np.array([self.ego.speed]), peds)
+        ob_box, ob_lane, ob_s, ob_v = ego_box, np.array([lane if on_lane else -1]), proj.s, np.array([self.ego.speed])
+        props = self.scenario_props() if sm is not None else None
+        if props is not None and len(props):  # scenario props are static obstacles for traffic
+            k = len(props)
+            ob_box = np.concatenate([ob_box, props])
+            ob_lane, ob_s, ob_v = np.concatenate([ob_lane, np.full(k, -1)]), np.concatenate([ob_s, np.zeros(k)]), np.concatenate([ob_v, np.zeros(k)])
+        self.fleet.step(dt, self.time, st, ob_box, ob_lane, ob_s, ob_v, peds)
         vb = np.concatenate([self.fleet.boxes(), ego_box])
         vs = np.concatenate([self.fleet.v, [self.ego.speed]])
         self.crowd.step(dt, self.time, self.signals.walk_allowed(self.time), vb, vs)
@@ -231,7 +253,12 @@ class World:
         ev = TickEvents(frame=self.frame, time=self.time, x=e.x, y=e.y, yaw=e.yaw, speed=e.speed)
         # collisions (exact oriented-box overlap, after a cheap distance cull)
         reach = 12.0
-        for kind, boxes in (("vehicle", self.fleet.boxes()), ("pedestrian", self.crowd.boxes()), ("layout", m.static_boxes)):
+        layout = m.static_boxes
+        if self.scenario_manager is not None:  # scenario props count as layout (ids after the town's)
+            props = self.scenario_props()
+            if len(props):
+                layout = np.concatenate([layout, props])
+        for kind, boxes in (("vehicle", self.fleet.boxes()), ("pedestrian", self.crowd.boxes()), ("layout", layout)):
             if len(boxes) == 0:
                 continue
             near = np.nonzero((np.abs(boxes[:, 0] - xy[0]) < reach + boxes[:, 3]) & (np.abs(boxes[:, 1] - xy[1]) < reach + boxes[:, 3]))[0]
@@ -291,6 +318,13 @@ class World:
         ev.route_distance_m = float(np.linalg.norm(nxt - xy, axis=1).min())
         ev.route_completed = bool(ev.route_progress_m / max(r.length, 1e-6) > 0.99 and np.linalg.norm(r.xy[-1] - xy) < 10.0)
         return ev
+
+    def scenario_props(self) -> np.ndarray:
+        """(K, 5) boxes ``[x, y, yaw, length, width]`` of the scenarios' static props (e.g. the van
+        hiding scenario 3's pedestrian): layout obstacles for collisions, obstacles for traffic, and
+        for sensors/BEV to draw. Collision ids of props follow the town's static boxes."""
+        sm = self.scenario_manager
+        return sm.props() if sm is not None else np.zeros((0, 5))
 
     def _lookahead_point(self) -> np.ndarray:
         """The ego's point 20 m ahead along its route (straight ahead once off the route's end)."""

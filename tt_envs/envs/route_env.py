@@ -1,8 +1,8 @@
 """The registered Gymnasium environments.
 
 ``ThinkTwice-Privileged-v0`` observes Roach's privileged BEV and the ego measurements (teacher
-training); ``ThinkTwice-Route-v0`` is the full-observation env (cameras and LiDAR keys arrive with
-the sensor suite; until then it carries the same keys). Both drive one scored route per episode.
+training); ``ThinkTwice-Route-v0`` adds the sensor suite (four cameras with RGB / depth / semantics
+and the LiDAR, see :class:`RouteEnv`). Both drive one scored route per episode.
 
 Observation (flat ``Dict``, so stable-baselines3's ``MultiInputPolicy`` takes it as it is):
 
@@ -42,7 +42,16 @@ import numpy as np
 from gymnasium import spaces
 
 from tt_envs import constants as C
+from tt_envs.envs.dashboard import dashboard
 from tt_envs.sensors.bev import colorize
+from tt_envs.sensors.camera import DEFAULT_FOV as CAMERA_DEFAULT_FOV
+from tt_envs.sensors.camera import DEFAULT_HEIGHT as CAMERA_DEFAULT_HEIGHT
+from tt_envs.sensors.camera import DEFAULT_WIDTH as CAMERA_DEFAULT_WIDTH
+from tt_envs.sensors.camera import SKY_DEPTH_M, default_rig, lidar2img
+from tt_envs.sensors.lidar import LidarSpec
+from tt_envs.sensors.scene import SEMANTIC_CLASSES
+from tt_envs.sensors.suite import SensorSuite, SuiteConfig
+from tt_envs.sensors.weather import WeatherSpec
 from tt_envs.world import World, WorldConfig
 
 #: Distance from the route that ends the episode (SPEC §3 route deviation).
@@ -146,5 +155,90 @@ class PrivilegedEnv(ThinkTwiceEnv):
     """``ThinkTwice-Privileged-v0``: BEV + measurements, for teacher training."""
 
 
+#: Sensor keywords of ``ThinkTwice-Route-v0`` (the rest go to :class:`~tt_envs.world.WorldConfig`).
+SENSOR_DEFAULTS: dict[str, Any] = {
+    "cameras": ("front", "left", "right", "back"),
+    "camera_outputs": ("rgb", "depth", "semantic"),
+    "camera_width": CAMERA_DEFAULT_WIDTH,
+    "camera_height": CAMERA_DEFAULT_HEIGHT,
+    "camera_fov": CAMERA_DEFAULT_FOV,
+    "lidar_channels": 32,
+    "lidar_horizontal_resolution": 1024,
+    "weather": "ClearNoon",
+}
+
+
 class RouteEnv(ThinkTwiceEnv):
-    """``ThinkTwice-Route-v0``: the full observation (sensor keys join with the sensor suite)."""
+    """``ThinkTwice-Route-v0``: the full observation, adding the sensor suite of SPEC §6.
+
+    Extra observation keys: ``cameras`` = ``{front, left, right, back: {rgb (H, W, 3) u8, depth
+    (H, W) f32 metres, semantic (H, W) u8}}`` (only the requested cameras and outputs) and ``lidar`` =
+    ``{points (N, 4) f32 [x, y, z, intensity] sensor frame, count (1,) i64 valid rows}``. Keywords:
+    ``cameras`` (ids of the default rig to keep; ``()`` for none), ``camera_outputs``, ``camera_width``,
+    ``camera_height``, ``camera_fov``, ``lidar_channels`` (0: no LiDAR), ``lidar_horizontal_resolution``,
+    ``weather`` (e.g. ``"WetCloudySunset"``). Sensors not requested cost nothing. Intrinsics and
+    extrinsics: :meth:`calibration`. ``render_mode="rgb_array"`` returns a dashboard.
+    """
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any) -> None:
+        sensor_kw = {k: kwargs.pop(k) for k in list(kwargs) if k in SENSOR_DEFAULTS}
+        super().__init__(render_mode=render_mode, **kwargs)
+        self.sensor_config = cfg = {**SENSOR_DEFAULTS, **sensor_kw}
+        rig = {c.id: c for c in default_rig(int(cfg["camera_width"]), int(cfg["camera_height"]), float(cfg["camera_fov"]))}
+        unknown = [c for c in cfg["cameras"] if c not in rig]
+        if unknown:
+            raise ValueError(f"cameras: unknown camera id(s) {unknown}; the rig has {sorted(rig)}")
+        outputs = tuple(cfg["camera_outputs"])
+        bad = [o for o in outputs if o not in ("rgb", "depth", "semantic")]
+        if bad or not outputs:
+            raise ValueError(f"camera_outputs: expected a non-empty subset of rgb, depth, semantic, got {outputs!r}")
+        ch = int(cfg["lidar_channels"])
+        lidar = LidarSpec(channels=ch, horizontal_resolution=int(cfg["lidar_horizontal_resolution"])) if ch > 0 else None
+        try:
+            weather = WeatherSpec.from_preset(cfg["weather"])
+        except ValueError as e:
+            raise ValueError(f"weather: {e}") from e
+        specs = tuple(rig[c] for c in cfg["cameras"])
+        self.sensors = SensorSuite(self.world, SuiteConfig(specs, outputs, lidar, weather))
+        cams = {}
+        for sp in specs:
+            sub = {}
+            if "rgb" in outputs:
+                sub["rgb"] = spaces.Box(0, 255, (sp.height, sp.width, 3), np.uint8)
+            if "depth" in outputs:
+                sub["depth"] = spaces.Box(0.0, SKY_DEPTH_M, (sp.height, sp.width), np.float32)
+            if "semantic" in outputs:
+                sub["semantic"] = spaces.Box(0, len(SEMANTIC_CLASSES) - 1, (sp.height, sp.width), np.uint8)
+            cams[sp.id] = spaces.Dict(sub)
+        extra = {}
+        if cams:
+            extra["cameras"] = spaces.Dict(cams)
+        if lidar is not None:
+            n = lidar.capacity
+            extra["lidar"] = spaces.Dict(
+                {"points": spaces.Box(-np.inf, np.inf, (n, 4), np.float32), "count": spaces.Box(0, n, (1,), np.int64)}
+            )
+        self.observation_space = spaces.Dict({**self.observation_space.spaces, **extra})
+
+    def calibration(self) -> dict[str, dict[str, np.ndarray]]:
+        """Per camera: ``K`` (3×3), ``cam2ego`` (4×4), ``ego2img`` (4×4) and ``lidar2img`` (4×4)."""
+        lid = self.sensors.config.lidar
+        xyz = (lid.x, lid.y, lid.z) if lid is not None else (0.0, 0.0, 2.5)
+        return {
+            sp.id: {"K": sp.K, "cam2ego": sp.cam2ego, "ego2img": sp.ego2img, "lidar2img": lidar2img(sp, xyz)}
+            for sp in self.sensors.config.cameras
+        }
+
+    def _obs(self) -> dict[str, Any]:
+        obs = super()._obs()
+        if "cameras" in self.observation_space.spaces:
+            obs["cameras"] = {cid: {k: v.copy() for k, v in d.items()} for cid, d in self.sensors.images().items()}
+        if "lidar" in self.observation_space.spaces:
+            pts, n = self.sensors.scan()
+            obs["lidar"] = {"points": pts.copy(), "count": np.array([n], np.int64)}
+        return obs
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        return dashboard(self.world, self.sensors)

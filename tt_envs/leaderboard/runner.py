@@ -74,8 +74,11 @@ def _world_for(suite: Suite, town: str):
     return _WORLDS[key]
 
 
-def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job) -> dict:
-    """Drive one record and return its LB 1.0 record (with our provenance under ``meta``)."""
+def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job, on_tick: Callable[[Any], None] | None = None) -> dict:
+    """Drive one record and return its LB 1.0 record (with our provenance under ``meta``).
+
+    ``on_tick(world)`` is called after every tick (e.g. to record a video); it must not change the world.
+    """
     from tt_agents.registry import load_agent
     from tt_agents.sensor_interface import SensorInterface, global_plans
 
@@ -106,6 +109,8 @@ def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job) -
                 break
             ev = world.step(ctrl.throttle, ctrl.steer, ctrl.brake)
             scorer.update(ev, traffic_speed=_traffic_speed(world))
+            if on_tick is not None:
+                on_tick(world)
     if agent is not None:
         try:
             agent.destroy()

@@ -309,6 +309,62 @@ class PedestrianCrowd:
             self.speed[idx] = np.where(cw, 0.0, self.speed[idx])
         self._update_pose()
 
+    # --- scenario hooks --------------------------------------------------------------------------
+    def add(self, edge: int, direction: int, edge_s: float, lateral: float = 0.0, speed: float = 0.0,
+            size: tuple[float, float] | None = None, base_speed: float | None = None) -> int:
+        """Append one pedestrian on sidewalk ``edge`` (like :meth:`place`) and return its index.
+
+        It stands still (``speed = 0``, never jaywalking on its own) until :meth:`cross` or a
+        positive ``speed`` sets it walking; ``size`` (length, width) defaults to the middle of
+        :data:`BODY_SIZE_M`, ``base_speed`` (its walking speed afterwards) to the middle of
+        ``speed_range``. Existing pedestrians keep their state; :meth:`reset` drops added ones.
+        """
+        i = self.n
+        self._grow(i + 1)
+        mid = sum(BODY_SIZE_M) / 2.0
+        length, width = size if size is not None else (mid, mid)
+        self.length[i], self.width[i] = float(length), float(width)
+        self.base_speed[i] = float(base_speed) if base_speed is not None else sum(self.speed_range) / 2.0
+        self.jaywalker[i] = False
+        self.seg_dir[i] = (1.0, 0.0)
+        self.place([i], edge, direction, edge_s, lateral)
+        self.speed[i] = max(float(speed), 0.0)
+        self._update_pose()
+        return i
+
+    def cross(self, idx, target_edge, speed, target_xy=None) -> None:
+        """Pedestrians ``idx`` start crossing the road now, straight to sidewalk ``target_edge`` (to
+        ``target_xy``, default the foot of their position on that edge), at ``speed`` m/s, without
+        gap acceptance; they then walk on along that edge like a jaywalker that has crossed."""
+        idx = np.atleast_1d(np.asarray(idx, np.int64))
+        f = np.broadcast_to(np.asarray(target_edge, np.int64), idx.shape).copy()
+        xy = self.xy[idx].copy()
+        if target_xy is None:
+            a_f = self.nodes[self.edges[f, 0]]
+            s_f = np.clip(((xy - a_f) * self.edge_dir[f]).sum(1), 0.0, self.edge_length[f])
+            target = a_f + self.edge_dir[f] * s_f[:, None]
+        else:
+            target = np.broadcast_to(np.asarray(target_xy, float), (len(idx), 2))
+        self.waiting[idx] = False
+        self.jaywalking[idx] = True
+        self.edge[idx] = f
+        self._set_segment(idx, xy, target)
+        self.s[idx] = 0.0
+        self.speed[idx] = np.broadcast_to(np.asarray(speed, float), idx.shape)
+        self._update_pose()
+
+    def _grow(self, n: int) -> None:
+        """Resize to ``n`` pedestrians keeping the first ``self.n`` (the buffers grow geometrically)."""
+        if n > self._cap:
+            cap = max(n, 2 * self._cap, 8)
+            buf = {name: np.zeros((cap,) + shape, dtype) for name, dtype, shape in self._FIELDS}
+            for name, _dtype, _shape in self._FIELDS:
+                buf[name][: self.n] = self._buf[name][: self.n]
+            self._buf, self._cap = buf, cap
+        self.n = n
+        for name, _dtype, _shape in self._FIELDS:
+            setattr(self, name, self._buf[name][:n])
+
     # --- geometry helpers ------------------------------------------------------------------------
     def _set_segment(self, idx: np.ndarray, start: np.ndarray, end: np.ndarray) -> None:
         vec = end - start

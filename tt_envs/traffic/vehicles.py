@@ -145,6 +145,10 @@ class VehicleFleet:
         self.stop_done = np.zeros(n, dtype=bool)
         self.stop_time = np.full(n, np.inf)
         self.stopped_for = np.zeros(n)  # seconds below STOPPED_SPEED_MS (gridlock metric)
+        # scenario hooks (see spawn / set_speed_override): inactive for background vehicles
+        self.ignore_signals = np.zeros(n, dtype=bool)
+        self.speed_override = np.full(n, np.nan)
+        self.override_decel = np.full(n, IDM_COMFORT_DECEL)
         self.rng = rng
         self._time = 0.0
         self.routes: list[list[int]] = [[] for _ in range(n)]
@@ -177,6 +181,79 @@ class VehicleFleet:
         while len(r) < PATH_SLOTS:
             r.extend(self._new_destination(r[-1]))
         self.path[i] = r[:PATH_SLOTS]
+
+    # --- scenario hooks ------------------------------------------------------------------------
+    def spawn(
+        self,
+        lane: int,
+        s: float,
+        v: float,
+        path_lanes=(),
+        kind: int = 0,
+        ignore_signals: bool = False,
+        speed_override: float | None = None,
+        override_decel: float = IDM_COMFORT_DECEL,
+    ) -> int:
+        """Append one vehicle at arc length ``s`` on ``lane`` with speed ``v``; returns its index.
+
+        ``path_lanes``: the lanes it drives after ``lane`` (each a successor of the one before; a
+        leading ``lane`` itself is dropped); the path is then continued to random destinations like
+        every background vehicle's. ``kind`` indexes :data:`VEHICLE_TYPES`; the vehicle drives at the
+        lane speed (speed factor 1). ``ignore_signals``: it enters junctions regardless of lights and
+        stop signs (still yielding to vehicles cleared inside and to bodies on its path) and wins
+        every priority contest. ``speed_override``: see :meth:`set_speed_override`. Uses no random
+        draw unless the given path is shorter than the path buffer, so spawning is deterministic.
+        Only scenarios spawn vehicles; :meth:`reset` drops them.
+        """
+        cm = self.cmap
+        lane = int(lane)
+        if not 0 <= lane < cm.num_lanes:
+            raise ValueError(f"spawn: lane {lane} out of range [0, {cm.num_lanes})")
+        if not 0 <= int(kind) < len(VEHICLE_TYPES):
+            raise ValueError(f"spawn: kind must be in [0, {len(VEHICLE_TYPES)}), got {kind!r}")
+        path = [int(p) for p in path_lanes]
+        if path and path[0] == lane:
+            path = path[1:]
+        prev = lane
+        for p in path:
+            if p not in cm.successors(prev):
+                raise ValueError(f"spawn: lane {p} does not follow lane {prev}")
+            prev = p
+        if not hasattr(self, "rng"):
+            raise RuntimeError("spawn: call reset() first")
+        i = self.n
+        _, length, width, _, _ = VEHICLE_TYPES[int(kind)]
+        grant = lane if cm.lane_junction[lane] >= 0 else -1  # already inside: cleared
+        append = {
+            "lane": lane, "s": float(s), "v": max(float(v), 0.0), "kind": int(kind), "length": length,
+            "width": width, "speed_factor": 1.0, "prev_lane": -1, "grant": grant, "stop_done": False,
+            "stop_time": np.inf, "stopped_for": 0.0, "accel": 0.0, "ignore_signals": bool(ignore_signals),
+            "speed_override": np.nan, "override_decel": IDM_COMFORT_DECEL,
+        }
+        for name, value in append.items():
+            arr = getattr(self, name)
+            setattr(self, name, np.append(arr, np.array([value], dtype=arr.dtype)))
+        self.path = np.vstack([self.path, np.zeros((1, PATH_SLOTS), np.int64)])
+        self.routes.append([lane] + path)
+        self.n += 1
+        self._refill(i)
+        if speed_override is not None:
+            self.set_speed_override(i, speed_override, override_decel)
+        self._update_pose()
+        return i
+
+    def set_speed_override(self, idx, speed, decel: float = IDM_COMFORT_DECEL) -> None:
+        """Cap the speed of vehicles ``idx`` at ``speed`` (m/s): they track ``min(IDM, speed)``,
+        braking towards it at no more than ``decel`` m/s² (every IDM safety term still applies, so
+        an overridden vehicle never drives into anyone). ``speed = 0`` is a forced stop."""
+        self.speed_override[idx] = np.maximum(np.asarray(speed, float), 0.0)
+        self.override_decel[idx] = float(decel)
+
+    def clear_overrides(self, idx) -> None:
+        """Vehicles ``idx`` become ordinary background traffic again."""
+        self.speed_override[idx] = np.nan
+        self.override_decel[idx] = IDM_COMFORT_DECEL
+        self.ignore_signals[idx] = False
 
     # --- geometry ----------------------------------------------------------------------------
     def _update_pose(self) -> None:
@@ -246,6 +323,9 @@ class VehicleFleet:
         a = np.minimum(a, _idm(v, v0, gap_geo, dv_geo))
         a = np.minimum(a, _idm(v, v0, gap_stop, v))
         a = np.clip(a, -MAX_DECEL, IDM_ACCEL)
+        ov = np.isfinite(self.speed_override)
+        if ov.any():  # scenario hook: track min(IDM, override), braking at most override_decel
+            a[ov] = np.minimum(a[ov], np.maximum((self.speed_override[ov] - v[ov]) / dt, -self.override_decel[ov]))
         v_new = np.maximum(v + a * dt, 0.0)
         ds = v_new * dt
         # hard clamp: never advance into the leader or past a stop line we may not cross
@@ -403,9 +483,13 @@ class VehicleFleet:
             (state == 0) | ((state == 1) & ~can_stop),
             np.where(c_ctrl == 2, self.stop_done[cand], True),
         )
+        ig = self.ignore_signals[cand] if self.ignore_signals.any() else None
+        if ig is not None:  # scenario hook: lights and stop signs do not apply to these vehicles
+            ready |= ig
         # must be first in the queue (no body between us and the line) and close to the line
         ready &= gap_path[cand] > c_dist
-        ready &= c_dist < np.maximum(self.v[cand] ** 2 / (2.0 * IDM_COMFORT_DECEL) + 6.0, 8.0)
+        near = c_dist < np.maximum(self.v[cand] ** 2 / (2.0 * IDM_COMFORT_DECEL) + 6.0, 8.0)
+        ready &= near if ig is None else (near | ig)
         # exit room
         exit_lane = np.where(k[cand] + 1 < PATH_SLOTS, path[cand, np.minimum(k[cand] + 1, PATH_SLOTS - 1)], -1)
         ready &= self._exit_room(exit_lane, self.length[cand])
@@ -427,6 +511,8 @@ class VehicleFleet:
             move_rank = (cm.lane_movement[rl] == int(RoadOption.LEFT)).astype(float)
             key = np.where(c_ctrl[r_idx] == 2, self.stop_time[cand[r_idx]] * 1e3, move_rank * 1e6 + c_dist[r_idx])
             key = key + cand[r_idx] * 1e-6
+            if ig is not None:  # vehicles ignoring signals take priority over every other request
+                key = np.where(ig[r_idx], -1e12 + key, key)
             cf = self.conf.conflict[rl[:, None], rl[None, :]] | self.conf.conflict[rl[None, :], rl[:, None]]
             same_exit = exit_lane[r_idx][:, None] == exit_lane[r_idx][None, :]
             cf |= same_exit & (rl[:, None] != rl[None, :])

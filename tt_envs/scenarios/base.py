@@ -1,0 +1,237 @@
+"""Scenario base class and the manager the :class:`~tt_envs.world.World` calls every tick.
+
+A scenario is one entry of a route's scenario list, in the format of
+:mod:`tt_envs.leaderboard.routes_io`::
+
+    {"type": 3, "trigger": {"x": 12.0, "y": -4.5, "yaw": 1.57}, "route_index": 412, "params": {...}}
+
+``route_index`` is the trigger's index on the dense route planned from the route's keypoints and
+``trigger`` repeats that point (yaw in rad). Life cycle: ``idle`` → ``running`` → ``done``. A scenario
+fires once (SPEC §4), when the ego comes within :data:`TRIGGER_RADIUS_M` of its trigger point or its
+route index (the leaderboard's route-completion index, :attr:`World.route_index`) reaches the
+trigger's, whichever comes first, so an ego passing the trigger a little off the route still fires it.
+
+The world calls the manager at two points of its tick (``World.step``)::
+
+    control = manager.before_ego(world, control)   # before the ego dynamics: control loss (type 1)
+    ...ego dynamics, signals...
+    manager.before_traffic(world)                  # triggers; spawn / steer scenario actors
+    ...vehicles, pedestrians, events, history...
+
+Scenario actors are ordinary members of the world's :class:`~tt_envs.traffic.vehicles.VehicleFleet`
+and :class:`~tt_envs.traffic.pedestrians.PedestrianCrowd` (appended with ``spawn`` / ``add``), so
+collisions, the BEV, sensors and background traffic see them with no special case; scenarios only
+steer them through the fleet's per-vehicle hooks (speed override, ``ignore_signals``) and the crowd's
+``cross``. Static props (:meth:`Scenario.props`) are layout obstacles (``World.scenario_props``).
+
+Determinism: every random draw of a scenario comes from its own generator, spawned from the world's
+seeded episode generator, so the same seed gives the same scenario episode bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+IDLE, RUNNING, DONE = "idle", "running", "done"
+#: A scenario fires when the ego comes this close to its trigger point (m), SPEC §4.
+TRIGGER_RADIUS_M = 1.5
+#: A trigger point farther than this from every route point is an error (m).
+MAX_TRIGGER_OFFSET_M = 5.0
+#: Scenario types implemented (LB 1.0 numbering).
+SCENARIO_TYPE_IDS = (1, 2, 3, 4, 7, 8, 9, 10)
+
+
+def param(params: Mapping[str, Any], keys: str | Sequence[str], default: float, lo: float | None = None,
+          hi: float | None = None) -> float:
+    """The first of ``keys`` present in ``params`` as a float (``default`` if none), checked in [lo, hi]."""
+    keys = (keys,) if isinstance(keys, str) else tuple(keys)
+    for k in keys:
+        if k in params and params[k] is not None:
+            try:
+                v = float(params[k])
+            except (TypeError, ValueError):
+                raise ValueError(f"scenario param {k!r}: expected a number, got {params[k]!r}") from None
+            break
+    else:
+        k, v = keys[0], float(default)
+    if not math.isfinite(v) or (lo is not None and v < lo) or (hi is not None and v > hi):
+        raise ValueError(f"scenario param {k!r}: must be in [{lo}, {hi}], got {v!r}")
+    return v
+
+
+def ego_route_s(world) -> float:
+    """The ego's distance along the dense route: its route index plus its offset along that point."""
+    r = world.route
+    i = int(min(world.route_index, len(r.xy) - 1))
+    e = world.ego
+    yaw = float(r.yaw[i])
+    return float(r.s_along[i] + (e.x - r.xy[i, 0]) * math.cos(yaw) + (e.y - r.xy[i, 1]) * math.sin(yaw))
+
+
+def index_at_s(route, s: float) -> int:
+    """First dense index at or after route distance ``s`` (clamped to the route)."""
+    return int(min(np.searchsorted(route.s_along, s - 1e-9, side="left"), len(route.s_along) - 1))
+
+
+class Scenario:
+    """One LB 1.0 scenario instance on the world's route. Subclasses set :attr:`type_id` and override
+    :meth:`setup` (at reset: pre-placed actors, props), :meth:`start` (once, at the trigger),
+    :meth:`update` (every tick while running) and, for control loss, :meth:`control`."""
+
+    type_id = 0
+    name = "scenario"
+
+    def __init__(self, entry: Mapping[str, Any]) -> None:
+        if not isinstance(entry, Mapping):
+            raise ValueError(f"scenario entry must be a dict, got {type(entry).__name__}")
+        unknown = set(entry) - {"type", "trigger", "route_index", "params"}
+        if unknown:
+            raise ValueError(f"scenario entry: unknown key(s) {sorted(unknown)}")
+        t = entry.get("trigger")
+        if not isinstance(t, Mapping) or "x" not in t or "y" not in t:
+            raise ValueError(f"scenario entry: 'trigger' must be a dict with x and y, got {t!r}")
+        self.trigger_xy = np.array([float(t["x"]), float(t["y"])])
+        self.trigger_yaw = float(t.get("yaw", 0.0))
+        ri = entry.get("route_index", 0)
+        if isinstance(ri, bool) or not isinstance(ri, (int, np.integer)) or ri < 0:
+            raise ValueError(f"scenario entry: 'route_index' must be an int >= 0, got {ri!r}")
+        self.route_index = int(ri)
+        params = entry.get("params") or {}
+        if not isinstance(params, Mapping):
+            raise ValueError(f"scenario entry: 'params' must be a dict, got {params!r}")
+        self.params: dict[str, Any] = dict(params)
+        self.configure(self.params)
+        self.state = IDLE
+        self.reason = ""
+        self.trigger_index = self.route_index
+        self.trigger_time: float | None = None
+        self.done_time: float | None = None
+        #: fleet indices of this scenario's vehicles, crowd indices of its pedestrians
+        self.vehicles: list[int] = []
+        self.pedestrians: list[int] = []
+        self._props = np.zeros((0, 5))
+        #: free-form record of what the scenario did (positions, times), for tests and logs
+        self.info: dict[str, Any] = {}
+        self.rng: np.random.Generator | None = None
+
+    # --- life cycle ----------------------------------------------------------------------------
+    def bind(self, world, rng: np.random.Generator) -> None:
+        """Attach to a freshly reset world: resolve the trigger on its route, then :meth:`setup`."""
+        self.rng = rng
+        self.trigger_index = self._resolve_trigger(world.route)
+        self.setup(world)
+
+    def _resolve_trigger(self, route) -> int:
+        n = len(route.xy)
+        i = self.route_index
+        if i < n and np.linalg.norm(route.xy[i] - self.trigger_xy) < MAX_TRIGGER_OFFSET_M:
+            return i
+        d = np.linalg.norm(route.xy - self.trigger_xy, axis=1)
+        j = int(np.argmin(d))
+        if d[j] < MAX_TRIGGER_OFFSET_M:
+            return j
+        raise ValueError(
+            f"scenario type {self.type_id}: trigger ({self.trigger_xy[0]:.1f}, {self.trigger_xy[1]:.1f}) "
+            f"is {d[j]:.1f} m from the route (route_index {i}, route has {n} points)"
+        )
+
+    def triggered(self, world) -> bool:
+        if world.route_index >= self.trigger_index:
+            return True
+        e = world.ego
+        return math.hypot(e.x - self.trigger_xy[0], e.y - self.trigger_xy[1]) < TRIGGER_RADIUS_M
+
+    def tick(self, world) -> None:
+        """Called by the manager once per tick, before the background traffic moves."""
+        if self.state == IDLE and self.triggered(world):
+            self.state = RUNNING
+            self.trigger_time = float(world.time)
+            self.info["trigger_ego_xy"] = (float(world.ego.x), float(world.ego.y))
+            self.start(world)
+        if self.state == RUNNING:
+            self.update(world)
+
+    def finish(self, world, reason: str = "done") -> None:
+        """End the scenario: its vehicles become ordinary background traffic."""
+        if self.state == DONE:
+            return
+        self.state = DONE
+        self.reason = reason
+        self.done_time = float(world.time)
+        if self.vehicles:
+            world.fleet.clear_overrides(np.array(self.vehicles, np.int64))
+
+    # --- hooks for subclasses ------------------------------------------------------------------
+    def configure(self, params: dict[str, Any]) -> None:
+        """Read and check ``params`` (at construction: bad values raise ``ValueError`` early)."""
+
+    def setup(self, world) -> None:
+        """At reset, after the traffic is spawned (pre-placed pedestrians and props)."""
+
+    def start(self, world) -> None:
+        """Once, at the tick the scenario fires."""
+
+    def update(self, world) -> None:
+        """Every tick while running, before the background traffic moves."""
+
+    def control(self, world, control: tuple[float, float, float]) -> tuple[float, float, float]:
+        """The ego's (throttle, steer, brake) for this tick, given the agent's (while running)."""
+        return control
+
+    def props(self) -> np.ndarray:
+        """(K, 5) static prop boxes of this scenario (present for the whole episode)."""
+        return self._props
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "type": self.type_id, "name": self.name, "state": self.state, "reason": self.reason,
+            "trigger_index": self.trigger_index, "trigger_time": self.trigger_time, "done_time": self.done_time,
+            "vehicles": list(self.vehicles), "pedestrians": list(self.pedestrians),
+        }
+
+
+class ScenarioManager:
+    """All scenarios of one episode. Built by ``World.reset(..., scenarios=entries)``."""
+
+    def __init__(self, world, entries: Sequence[Mapping[str, Any]], rng: np.random.Generator) -> None:
+        from tt_envs.scenarios import make_scenario
+
+        self.scenarios: list[Scenario] = [make_scenario(e) for e in entries]
+        for sc, r in zip(self.scenarios, rng.spawn(len(self.scenarios))):
+            sc.bind(world, r)
+        self.agent_control: tuple[float, float, float] | None = None
+        self.applied_control: tuple[float, float, float] | None = None
+        props = [sc.props() for sc in self.scenarios if len(sc.props())]
+        self._props = np.concatenate(props) if props else np.zeros((0, 5))
+
+    def before_ego(self, world, control: tuple[float, float, float]) -> tuple[float, float, float]:
+        """The control the ego dynamics get this tick (the agent's, perturbed by running scenarios)."""
+        c = (float(control[0]), float(control[1]), float(control[2]))
+        self.agent_control = c
+        for sc in self.scenarios:
+            if sc.state == RUNNING:
+                c = sc.control(world, c)
+        c = (min(max(c[0], 0.0), 1.0), min(max(c[1], -1.0), 1.0), min(max(c[2], 0.0), 1.0))
+        self.applied_control = c
+        return c
+
+    def before_traffic(self, world) -> None:
+        """Triggers and scenario actors, after the ego moved and the signals updated."""
+        for sc in self.scenarios:
+            if sc.state != DONE:
+                sc.tick(world)
+
+    def props(self) -> np.ndarray:
+        """(K, 5) boxes of every scenario prop of the episode."""
+        return self._props
+
+    @property
+    def states(self) -> list[str]:
+        return [sc.state for sc in self.scenarios]
+
+    def summary(self) -> list[dict[str, Any]]:
+        return [sc.summary() for sc in self.scenarios]
