@@ -107,3 +107,23 @@ def test_bad_sensor_keys_are_named():
         gym.make("ThinkTwice-Route-v0", cameras=("roof",), **KW)
     with pytest.raises(ValueError, match="weather"):
         gym.make("ThinkTwice-Route-v0", weather="Sunny", **KW)
+
+
+def test_scenario_props_are_seen_by_the_sensors():
+    """Scenario 3's occluding prop is a solid for the LiDAR and the cameras (a parked van)."""
+    from tt_envs.leaderboard.benchmarks import load_benchmarks
+    from tt_envs.sensors.lidar import boxes_3d
+    from tt_envs.sensors.scene import DynamicScene
+
+    suite = load_benchmarks().suite("town05_long")
+    rid, entries = next((r, e) for r, e in suite.scenario_defs.items() if any(s.type == 3 for s in e))
+    route = suite.route(rid)
+    env = gym.make("ThinkTwice-Route-v0", town="town05", vehicles=10, pedestrians=5, cameras=("front",), lidar_channels=8)
+    env.reset(seed=0, options={"route": route.keypoints, "scenarios": [s.as_json() for s in entries if s.type == 3]})
+    w = env.unwrapped.world
+    props = w.scenario_props()
+    assert len(props) >= 1
+    b = boxes_3d(w)
+    assert any(np.allclose(row[:5], p) for p in props for row in b)
+    dyn = DynamicScene.from_world(w)
+    assert len(dyn.vehicles) == w.fleet.n + len(props)

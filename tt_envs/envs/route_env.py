@@ -28,8 +28,8 @@ teacher's wrapper. ``terminated`` when the route is completed; ``truncated`` at 
 timeout (``int(0.8·length + 5)`` s) or when the ego deviates ≥ 30 m from the route. ``info["events"]``
 holds the tick's :class:`~tt_envs.events.TickEvents`.
 
-``reset(options={"route": keypoints})`` drives a given route ((K, 2) world keypoints) instead of
-a random one.
+``reset(options={"route": keypoints, "scenarios": entries})`` drives a given route ((K, 2) world
+keypoints) instead of a random one, with LB 1.0 scenario entries (:mod:`tt_envs.scenarios`).
 """
 
 from __future__ import annotations
@@ -98,11 +98,12 @@ class ThinkTwiceEnv(gym.Env):
         super().reset(seed=seed)
         options = dict(options or {})
         route = options.pop("route", None)
+        scenarios = options.pop("scenarios", None)
         if options:
-            raise ValueError(f"reset options: unknown key(s) {sorted(options)}; known: ['route']")
+            raise ValueError(f"reset options: unknown key(s) {sorted(options)}; known: ['route', 'scenarios']")
         # draw the episode seed from the env's RNG so reset() without a seed still varies
         episode_seed = int(self.np_random.integers(2**63 - 1))
-        self.world.reset(episode_seed, route_keypoints=route)
+        self.world.reset(episode_seed, route_keypoints=route, scenarios=scenarios)
         self._progress = 0.0
         self._steps = 0
         ev = self.world.last_events

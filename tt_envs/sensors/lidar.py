@@ -269,6 +269,10 @@ def boxes_3d_from_arrays(
     return boxes
 
 
+#: Vehicle kind (index of VEHICLE_HEIGHTS_M: car, van, truck, bicycle) the sensors give scenario props.
+PROP_KIND = 1
+
+
 def boxes_3d(world, include_ego: bool = False, with_labels: bool = False):
     """The ``(M, 7)`` LiDAR scene of a :class:`~tt_envs.world.World` at its current tick.
 
@@ -278,9 +282,14 @@ def boxes_3d(world, include_ego: bool = False, with_labels: bool = False):
     ``include_ego=True`` adds it (the SPEC §6 pose at 2.5 m then hits the roof with the lowest channels).
     """
     fleet, crowd, m = world.fleet, world.crowd, world.cmap
+    vehicles, kinds = fleet.boxes(), getattr(fleet, "kind", None)
+    props = world.scenario_props() if hasattr(world, "scenario_props") else np.zeros((0, 5))
+    if len(props):  # scenario props (e.g. scenario 3's occluder) are parked vans to the sensors
+        vehicles = np.concatenate([vehicles, props])
+        kinds = np.concatenate([np.zeros(fleet.n, np.int64) if kinds is None else kinds, np.full(len(props), PROP_KIND)])
     return boxes_3d_from_arrays(
-        fleet.boxes(),
-        getattr(fleet, "kind", None),
+        vehicles,
+        kinds,
         crowd.boxes() if crowd is not None else None,
         m.buildings,
         m.poles,

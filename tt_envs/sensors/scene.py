@@ -614,9 +614,16 @@ class DynamicScene:
         states = getattr(world, "_approach_state", None)
         if states is None:
             states = world.signals.approach_states(world.time)
+        vehicles, kinds = fleet.boxes(), getattr(fleet, "kind", None)
+        props = world.scenario_props() if hasattr(world, "scenario_props") else np.zeros((0, 5))
+        if len(props):  # scenario props (e.g. scenario 3's occluder) render as parked vans
+            from tt_envs.sensors.lidar import PROP_KIND
+
+            vehicles = np.concatenate([vehicles, props])
+            kinds = np.concatenate([np.zeros(fleet.n, np.int64) if kinds is None else kinds, np.full(len(props), PROP_KIND)])
         return cls(
-            vehicles=fleet.boxes(),
-            vehicle_kind=getattr(fleet, "kind", None),
+            vehicles=vehicles,
+            vehicle_kind=kinds,
             pedestrians=crowd.boxes() if crowd is not None else np.zeros((0, 5)),
             approach_states=np.asarray(states),
             ego=world.ego.box() if include_ego else None,
