@@ -283,3 +283,20 @@ def point_segment_distance(points: ArrayLike, a: ArrayLike, b: ArrayLike) -> Flo
     ex = apx - t * ab[None, :, 0]
     ey = apy - t * ab[None, :, 1]
     return np.hypot(ex, ey)
+
+
+def quads_to_boxes(quads: np.ndarray) -> np.ndarray:
+    """(K, 4, 2) rectangles given by consecutive corners → (K, 5) oriented boxes [x, y, yaw, length, width].
+
+    The box's length runs along the edge corner 0 → corner 3, its width along corner 0 → corner 1
+    (the layout of a stop-sign trigger area: across the lanes first, then back along the road).
+    """
+    quads = np.asarray(quads, dtype=np.float64).reshape(-1, 4, 2)
+    if len(quads) == 0:
+        return np.zeros((0, 5))
+    c = quads.mean(axis=1)
+    e1 = quads[:, 1] - quads[:, 0]
+    e2 = quads[:, 3] - quads[:, 0]
+    yaw = np.arctan2(e2[:, 1], e2[:, 0])
+    return np.column_stack([c, yaw, np.hypot(e2[:, 0], e2[:, 1]), np.hypot(e1[:, 0], e1[:, 1])])
+

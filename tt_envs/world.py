@@ -147,7 +147,7 @@ class World:
         self._stop_app = np.nonzero(m.approach_control == 2)[0]
         self._light_segments = m.approach_stop_line[self._sig_app]
         self._light_mid = self._light_segments.mean(axis=1)
-        self._stop_boxes = _quads_to_boxes(m.approach_trigger[self._stop_app])
+        self._stop_boxes = m.approach_trigger_box[self._stop_app]
         self._light_value = np.array([C.BEV_LIGHT_GREEN, C.BEV_LIGHT_YELLOW, C.BEV_LIGHT_RED, 0], np.uint8)
         self.route: DenseRoute | None = None
         #: scenario hook: the active :class:`tt_envs.scenarios.ScenarioManager` (None: no scenarios)
@@ -395,17 +395,6 @@ def _town_names() -> set[str]:
     from tt_envs.towns import town_names
 
     return set(town_names())
-
-
-def _quads_to_boxes(quads: np.ndarray) -> np.ndarray:
-    """(K, 4, 2) rectangles (consecutive corners) → (K, 5) oriented boxes."""
-    if len(quads) == 0:
-        return np.zeros((0, 5))
-    c = quads.mean(axis=1)
-    e1 = quads[:, 1] - quads[:, 0]
-    e2 = quads[:, 3] - quads[:, 0]
-    yaw = np.arctan2(e2[:, 1], e2[:, 0])
-    return np.column_stack([c, yaw, np.linalg.norm(e2, axis=1), np.linalg.norm(e1, axis=1)])
 
 
 __all__ = ["World", "WorldConfig", "static_layers", "GREEN", "YELLOW", "RED"]

@@ -19,6 +19,7 @@ from highway_env.road.road import RoadNetwork
 from scipy.spatial import cKDTree
 
 from tt_envs.constants import RoadOption
+from tt_envs.geometry import quads_to_boxes
 from tt_envs.towns.build import LaneIndex, TownLayout
 
 #: Centre-line sampling step (m).
@@ -134,6 +135,7 @@ class CompiledMap:
         self.approach_stop_line = np.array([a.stop_line for a in A]).reshape(-1, 2, 2)
         self.approach_direction = np.array([a.direction for a in A]).reshape(-1, 2)
         self.approach_trigger = np.array([a.trigger_area for a in A]).reshape(-1, 4, 2)
+        self.approach_trigger_box = quads_to_boxes(self.approach_trigger)  # (A, 5) oriented boxes
         self.approach_control = self.junction_control[self.approach_junction] if len(A) else np.zeros(0, np.int64)
         self.buildings = layout.buildings
         self.poles = layout.poles
