@@ -56,14 +56,16 @@ def bench_highway_env(ticks: int) -> dict:
     env = gym.make("intersection-v0", config={"simulation_frequency": 10, "policy_frequency": 10})
     env.reset(seed=0)
     steps = 0
+    counts = []
     t = time.perf_counter()
     while steps < ticks:
         _o, _r, term, trunc, _i = env.step(env.action_space.sample())
         steps += 1
+        counts.append(len(env.unwrapped.road.vehicles))
         if term or trunc:
             env.reset()
     wall = time.perf_counter() - t
-    return {"ticks_per_s": steps / wall, "actors": len(env.unwrapped.road.vehicles)}
+    return {"ticks_per_s": steps / wall, "actors": float(np.mean(counts)), "actors_max": max(counts)}
 
 
 def main() -> None:
@@ -76,7 +78,8 @@ def main() -> None:
     print(f"ThinkTwice-Privileged-v0 ({a.town}): {ours['ticks_per_s']:.0f} ticks/s with {ours['actors']} actors "
           f"({ours['vehicles']} vehicles, {ours['pedestrians']} pedestrians, ego)")
     print(f"  first reset {ours['first_reset_ms']:.1f} ms (town compiled and cached), later resets {ours['reset_ms']:.1f} ms")
-    print(f"highway-env intersection-v0 (10 Hz sim / 10 Hz policy): {hw['ticks_per_s']:.0f} ticks/s with {hw['actors']} actors at the end")
+    print(f"highway-env intersection-v0 (10 Hz sim / 10 Hz policy): {hw['ticks_per_s']:.0f} ticks/s with "
+          f"{hw['actors']:.1f} actors on average (max {hw['actors_max']})")
     print(f"ratio: {ours['ticks_per_s'] / hw['ticks_per_s']:.1f}x ticks/s, {ours['actors'] / max(hw['actors'], 1):.1f}x actors")
 
 
