@@ -1,4 +1,26 @@
-"""Drop-in driving agents behind one CARLA-leaderboard-style agent API (autopilot, roach, tcp, thinktwice).
+"""Drop-in driving agents behind one CARLA-leaderboard-style agent API.
 
-The agent API and the agents arrive with the leaderboard, teacher and student issues.
+* :mod:`tt_agents.base`: :class:`Agent` (CARLA's ``AutonomousAgent``), :class:`Control`,
+  :func:`validate_sensors` / :class:`SensorConfigError` (the leaderboard's sensor rules).
+* :mod:`tt_agents.registry`: :func:`load_agent` by short name (``autopilot``; ``roach``, ``tcp``,
+  ``thinktwice`` register themselves with :func:`register_agent`) or ``"package.module:Class"``.
+* :mod:`tt_agents.sensor_interface`: ``input_data`` in CARLA's layouts from a world.
+* :mod:`tt_agents.gym_adapter`: :class:`~tt_agents.gym_adapter.AgentPolicy` and
+  :func:`~tt_agents.gym_adapter.run_episode` for plain Gymnasium loops.
+* :mod:`tt_agents.autopilot`: the privileged rule-based expert.
+* :mod:`tt_agents.evaluate`: ``python -m tt_agents.evaluate --suite town05_long`` (development loop).
 """
+
+from tt_agents.base import Agent, Control, SensorConfigError, validate_sensors
+from tt_agents.registry import AgentLoadError, known_agents, load_agent, register_agent
+
+__all__ = [
+    "Agent",
+    "AgentLoadError",
+    "Control",
+    "SensorConfigError",
+    "known_agents",
+    "load_agent",
+    "register_agent",
+    "validate_sensors",
+]

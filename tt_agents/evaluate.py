@@ -1,0 +1,206 @@
+"""Drive an agent over a benchmark suite (or random routes) on the bare World and score it (LB 1.0).
+
+    python -m tt_agents.evaluate --suite town05_long --seeds 0            # the acceptance suite
+    python -m tt_agents.evaluate --random 10 --town town05 --seeds 0      # random 1-2 km routes
+
+This is the development loop of the agents (no BEV rendering unless the agent asks for it); the
+leaderboard runner (``tt_envs.leaderboard.runner``) is the official, resumable, parallel one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+import numpy as np
+
+from tt_agents.base import Agent
+from tt_agents.registry import load_agent
+from tt_agents.sensor_interface import SensorInterface, global_plans
+from tt_envs.geometry import points_in_boxes
+
+__all__ = ["drive_route", "main"]
+
+
+def drive_route(world, agent: Agent, seed: int, keypoints=None, *, rules=None, route_id: str = "0", index: int = 0,
+                log=None) -> dict:
+    """Reset ``world`` on a route, drive it with ``agent`` until the scorer ends it; the LB 1.0 record."""
+    from tt_envs.leaderboard.rules import Rules
+    from tt_envs.leaderboard.scoring import RouteScorer
+
+    rules = rules if rules is not None else Rules()
+    t0 = time.perf_counter()
+    world.reset(seed, route_keypoints=keypoints)
+    sensors = SensorInterface(agent.sensors(), privileged=agent.privileged)
+    if agent.privileged:
+        agent.set_world(world)
+    agent.set_global_plan(*global_plans(world))
+    scorer = RouteScorer(rules, world.route, route_id, index)
+    # stop-sign passes reported although the ego's centre never entered the sign's trigger area
+    # (tt_envs/world.py checks one look-ahead point 20 m ahead, CARLA every point of the 20 m)
+    m = world.cmap
+    stop_app = np.nonzero(m.approach_control == 2)[0]
+    stop_boxes = _quad_boxes(m.approach_trigger[stop_app])
+    visited: set[int] = set()
+    spurious: list[int] = []
+    limit = int(math.ceil(scorer.timeout_s / world.dt)) + 10
+    crashed = None
+    for _ in range(limit):
+        try:
+            ctrl = agent(sensors.read(world), float(world.time))
+        except Exception as e:  # noqa: BLE001
+            crashed = e
+            break
+        ev = world.step(ctrl.throttle, ctrl.steer, ctrl.brake)
+        if len(stop_app):
+            ins = points_in_boxes(np.array([[world.ego.x, world.ego.y]]), stop_boxes)[0]
+            visited.update(int(a) for a in stop_app[ins])
+        for sp in ev.stop_signs:
+            if not sp.stopped and sp.approach not in visited:
+                spurious.append(int(sp.approach))
+            visited.discard(sp.approach)
+        if log is not None and (ev.collisions or ev.red_lights or any(not s.stopped for s in ev.stop_signs)):
+            log(world, agent, ev)
+        scorer.update(ev)
+        if scorer.done:
+            break
+    rec = scorer.finish(status_override="Failed - Agent crashed" if crashed else None, duration_system=time.perf_counter() - t0)
+    if crashed is not None:
+        rec["meta"]["error"] = f"{type(crashed).__name__}: {crashed}"
+    rec["extras"]["spurious_stop_infractions"] = spurious
+    pen = rec["scores"]["score_penalty"] / (rules.penalties.stop_sign ** len(spurious)) if spurious else rec["scores"]["score_penalty"]
+    rec["extras"]["score_penalty_core_fixed"] = min(pen, 1.0)
+    rec["extras"]["score_composed_core_fixed"] = rec["scores"]["score_route"] * min(pen, 1.0)
+    return rec
+
+
+def _quad_boxes(quads: np.ndarray) -> np.ndarray:
+    from tt_agents.autopilot import _quads_to_boxes
+
+    return _quads_to_boxes(quads)
+
+
+def _log_event(world, agent, ev) -> None:
+    e = world.ego
+    dbg = getattr(agent, "debug", {})
+    for c in ev.collisions:
+        extra = ""
+        if c.kind == "vehicle":
+            f = world.fleet
+            i = c.actor_id
+            extra = f" other: v={f.v[i]:.2f} yaw={math.degrees(f.yaw[i]):.0f} lane={f.lane[i]} grant={f.grant[i]} len={f.length[i]:.1f}"
+        print(f"    t={ev.time:6.1f} COLLISION {c.kind} #{c.actor_id} at ({c.x:.1f},{c.y:.1f}) ego=({e.x:.1f},{e.y:.1f}) "
+              f"yaw={math.degrees(e.yaw):.0f} v={e.speed:.2f} ctrl={np.round(world.control, 2).tolist()} dbg={_fmt(dbg)}{extra}")
+    for r in ev.red_lights:
+        print(f"    t={ev.time:6.1f} RED LIGHT approach {r.approach} ego=({e.x:.1f},{e.y:.1f}) v={e.speed:.2f} dbg={_fmt(dbg)}")
+    for s in ev.stop_signs:
+        if not s.stopped:
+            print(f"    t={ev.time:6.1f} STOP SIGN approach {s.approach} ego=({e.x:.1f},{e.y:.1f}) v={e.speed:.2f} dbg={_fmt(dbg)}")
+
+
+def _fmt(d: dict) -> str:
+    return "{" + ", ".join(f"{k}={v:.2f}" if isinstance(v, float) else f"{k}={v}" for k, v in d.items()) + "}"
+
+
+def _counts(rec: dict) -> str:
+    short = {
+        "collisions_pedestrian": "ped", "collisions_vehicle": "veh", "collisions_layout": "lay", "red_light": "red",
+        "stop_infraction": "stop", "outside_route_lanes": "out", "route_dev": "dev", "vehicle_blocked": "blk",
+        "route_timeout": "tmo",
+    }
+    return " ".join(f"{short[k]}={len(v)}" for k, v in rec["infractions"].items() if v)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--agent", default="autopilot")
+    ap.add_argument("--config", default=None, help="JSON dict or a path, passed to the agent's setup")
+    ap.add_argument("--suite", default=None, help="benchmark suite name (benchmarks.yaml)")
+    ap.add_argument("--routes", default=None, help="comma-separated route ids of the suite")
+    ap.add_argument("--random", type=int, default=0, help="number of random routes instead of a suite")
+    ap.add_argument("--town", default="town05")
+    ap.add_argument("--length", default="1000,2000", help="random route length range (m)")
+    ap.add_argument("--seeds", default="0", help="comma-separated episode seeds (repetitions)")
+    ap.add_argument("--vehicles", type=int, default=None)
+    ap.add_argument("--pedestrians", type=int, default=None)
+    ap.add_argument("--verbose", "-v", action="store_true", help="print every infraction as it happens")
+    ap.add_argument("--json", default=None, help="write the records here")
+    a = ap.parse_args(argv)
+
+    from tt_envs.leaderboard.rules import Rules
+    from tt_envs.route.planning import random_route
+    from tt_envs.towns import get_town
+    from tt_envs.world import World, WorldConfig
+
+    config = a.config
+    if config is not None and config.strip().startswith("{"):
+        config = json.loads(config)
+    agent = load_agent(a.agent, config)
+    seeds = [int(s) for s in a.seeds.split(",")]
+    jobs = []  # (town, route id, keypoints or None, route seed, vehicles, pedestrians, rules)
+    rules = Rules()
+    if a.suite:
+        from tt_envs.leaderboard.benchmarks import load_benchmarks
+
+        suite = load_benchmarks().suite(a.suite)
+        rules = suite.rules_for()
+        want = set(a.routes.split(",")) if a.routes else None
+        for rd in (suite.route_defs() if callable(suite.route_defs) else suite.route_defs):
+            if want and rd.id not in want:
+                continue
+            nv, npd = suite.traffic_for(rd.town)
+            jobs.append((rd.town, rd.id, rd.keypoints, nv if a.vehicles is None else a.vehicles, npd if a.pedestrians is None else a.pedestrians))
+    else:
+        lo, hi = (float(x) for x in a.length.split(","))
+        cmap = get_town(a.town)
+        from tt_envs.route.planning import route_keypoints
+
+        for k in range(a.random):
+            r = random_route(cmap, np.random.default_rng(10_000 + k), lo, hi)
+            jobs.append((a.town, f"r{k}", route_keypoints(r), a.vehicles, a.pedestrians))
+    worlds: dict[tuple, World] = {}
+    records = []
+    for town, rid, kp, nv, npd in jobs:
+        key = (town, nv, npd)
+        if key not in worlds:
+            worlds[key] = World(WorldConfig(town=town, vehicles=nv, pedestrians=npd))
+        w = worlds[key]
+        for rep, seed in enumerate(seeds):
+            rec = drive_route(w, agent, seed, kp, rules=rules, route_id=rid, index=rep, log=_log_event if a.verbose else None)
+            records.append(rec)
+            sc = rec["scores"]
+            print(f"route {rid:>4} seed {seed}: {rec['meta']['route_length']:7.1f} m  RC {sc['score_route']:6.2f}  "
+                  f"IS {sc['score_penalty']:.3f}  DS {sc['score_composed']:6.2f}  {rec['status']:<32} "
+                  f"t={rec['meta']['duration_game']:6.1f}s ({rec['meta']['duration_system']:.1f}s wall)  {_counts(rec)}"
+                  + (f"  [spurious stop: {len(rec['extras']['spurious_stop_infractions'])}, DS w/o them "
+                     f"{rec['extras']['score_composed_core_fixed']:.2f}]" if rec["extras"]["spurious_stop_infractions"] else ""),
+                  flush=True)
+    if records:
+        ds = np.array([r["scores"]["score_composed"] for r in records])
+        rc = np.array([r["scores"]["score_route"] for r in records])
+        is_ = np.array([r["scores"]["score_penalty"] for r in records])
+        km = sum(r["scores"]["score_route"] / 100.0 * r["meta"]["route_length"] / 1000.0 for r in records)
+        tot = {}
+        for r in records:
+            for k, v in r["infractions"].items():
+                tot[k] = tot.get(k, 0) + len(v)
+        sd = ds.std(ddof=1) if len(ds) > 1 else 0.0
+        print(f"MEAN over {len(records)} records: DS {ds.mean():.2f} ± {sd:.2f}  RC {rc.mean():.2f}  IS {is_.mean():.3f}  "
+              f"driven {km:.2f} km  infractions: " + ", ".join(f"{k}={v}" for k, v in tot.items() if v))
+        dsf = np.array([r["extras"]["score_composed_core_fixed"] for r in records])
+        isf = np.array([r["extras"]["score_penalty_core_fixed"] for r in records])
+        nsp = sum(len(r["extras"]["spurious_stop_infractions"]) for r in records)
+        if nsp:
+            print(f"  without the {nsp} spurious stop-sign infractions (core look-ahead bug): DS {dsf.mean():.2f} ± "
+                  f"{dsf.std(ddof=1) if len(dsf) > 1 else 0.0:.2f}  IS {isf.mean():.3f}")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(records, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

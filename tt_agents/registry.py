@@ -1,0 +1,78 @@
+"""Agents by short name (``autopilot``, later ``roach``, ``tcp``, ``thinktwice``) or ``module:Class``.
+
+Registering an agent stores only its import path, so importing the registry never imports torch or a
+model::
+
+    from tt_agents.registry import register_agent, load_agent
+    register_agent("roach", "teacher.agent:RoachAgent")
+    agent = load_agent("roach", config="ckpt/roach.pt")
+    agent = load_agent("my_pkg.my_agent:MyAgent", config={"foo": 1})   # a user's own agent
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from tt_agents.base import Agent
+
+__all__ = ["AgentLoadError", "register_agent", "known_agents", "load_agent", "agent_class"]
+
+_REGISTRY: dict[str, str] = {
+    "autopilot": "tt_agents.autopilot:Autopilot",
+    "roach": "tt_agents.roach:RoachAgent",
+}
+
+
+class AgentLoadError(ValueError):
+    """An agent name or ``module:Class`` path that cannot be loaded."""
+
+
+def register_agent(name: str, target: str, *, overwrite: bool = False) -> None:
+    """Register ``name`` for the agent class at ``target`` (``"package.module:Class"``)."""
+    if not isinstance(name, str) or not name or ":" in name:
+        raise ValueError(f"register_agent: name must be a non-empty string without ':', got {name!r}")
+    if not isinstance(target, str) or target.count(":") != 1:
+        raise ValueError(f"register_agent: target must be 'module:Class', got {target!r}")
+    if name in _REGISTRY and _REGISTRY[name] != target and not overwrite:
+        raise ValueError(f"register_agent: {name!r} is already registered as {_REGISTRY[name]!r}")
+    _REGISTRY[name] = target
+
+
+def known_agents() -> dict[str, str]:
+    """Short name -> ``module:Class`` of every registered agent."""
+    return dict(_REGISTRY)
+
+
+def agent_class(name_or_path: str) -> type[Agent]:
+    """The agent class for a short name or a ``module:Class`` path (not instantiated)."""
+    if not isinstance(name_or_path, str) or not name_or_path:
+        raise AgentLoadError(f"agent: expected a name or 'module:Class', got {name_or_path!r}")
+    if ":" in name_or_path:
+        target = name_or_path
+    elif name_or_path in _REGISTRY:
+        target = _REGISTRY[name_or_path]
+    else:
+        raise AgentLoadError(
+            f"agent: unknown agent {name_or_path!r}; known agents: {', '.join(sorted(_REGISTRY))} "
+            f"(or give your own as 'package.module:Class')"
+        )
+    mod_name, _, cls_name = target.partition(":")
+    if not mod_name or not cls_name:
+        raise AgentLoadError(f"agent: {target!r} is not of the form 'package.module:Class'")
+    try:
+        mod = importlib.import_module(mod_name)
+    except ImportError as e:
+        raise AgentLoadError(f"agent: cannot import module {mod_name!r} for {name_or_path!r}: {e}") from e
+    obj = mod
+    for part in cls_name.split("."):
+        if not hasattr(obj, part):
+            raise AgentLoadError(f"agent: module {mod_name!r} has no attribute {cls_name!r}")
+        obj = getattr(obj, part)
+    if not (isinstance(obj, type) and issubclass(obj, Agent)):
+        raise AgentLoadError(f"agent: {target!r} is not a subclass of tt_agents.base.Agent")
+    return obj
+
+
+def load_agent(name_or_path: str, config: dict | str | None = None) -> Agent:
+    """Instantiate an agent (its ``setup(config)`` runs in the constructor)."""
+    return agent_class(name_or_path)(config)
