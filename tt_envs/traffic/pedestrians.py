@@ -258,6 +258,7 @@ class PedestrianCrowd:
         self.n = n
         self._alloc(n)
         if n == 0:
+            self._boxes = np.zeros((0, 5))
             return
         e = self.spawn_edges[rng.choice(len(self.spawn_edges), size=n, p=self._spawn_p)]
         pos = rng.random(n) * self.edge_length[e]
@@ -383,10 +384,12 @@ class PedestrianCrowd:
         self.xy += self.seg_start
         np.multiply(self.seg_dir, self.speed[:, None], out=self.velocity)
         self.yaw[:] = self.seg_yaw
+        # built once per tick (a new array, so earlier ticks' boxes held in histories stay valid)
+        self._boxes = np.column_stack([self.xy, self.yaw, self.length, self.width])
 
     def boxes(self) -> np.ndarray:
-        """(n, 5) world boxes ``[x, y, yaw, length, width]``."""
-        return np.column_stack([self.xy, self.yaw, self.length, self.width])
+        """(n, 5) world boxes ``[x, y, yaw, length, width]`` of this tick (do not modify)."""
+        return self._boxes
 
     @property
     def edge_s(self) -> np.ndarray:

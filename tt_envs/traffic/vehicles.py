@@ -258,10 +258,12 @@ class VehicleFleet:
     # --- geometry ----------------------------------------------------------------------------
     def _update_pose(self) -> None:
         self.xy, self.yaw = self.cmap.position(self.lane, self.s)
+        # built once per tick (a new array, so earlier ticks' boxes held in histories stay valid)
+        self._boxes = np.column_stack([self.xy, self.yaw, self.length, self.width])
 
     def boxes(self) -> np.ndarray:
-        """(n, 5) [x, y, yaw, length, width] world boxes."""
-        return np.column_stack([self.xy, self.yaw, self.length, self.width])
+        """(n, 5) [x, y, yaw, length, width] world boxes of this tick (do not modify)."""
+        return self._boxes
 
     def velocity(self) -> np.ndarray:
         return self.v[:, None] * np.column_stack([np.cos(self.yaw), np.sin(self.yaw)])
