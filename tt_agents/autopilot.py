@@ -79,7 +79,11 @@ class AutopilotConfig:
     stop_sign_centre_m: float = 3.0  # centre this far before the stop line at a stop sign
     stop_sign_dwell_s: float = 0.5
     # obstacles / forecasts
-    horizon_s: float = 5.0
+    horizon_s: float = 5.0  # vehicle forecasts
+    # pedestrians are slow and walk straight segments: follow them to the segment's end (≤ ~35 m)
+    pedestrian_horizon_s: float = 30.0
+    pedestrian_step_s: float = 0.5
+    pedestrian_obstacle_s: float = 6.0  # a pedestrian in the corridor also blocks where it walks this soon
     horizon_step_s: float = 0.25
     path_ahead_m: float = 80.0
     vehicle_radius_m: float = 80.0
@@ -420,20 +424,25 @@ class Autopilot(Agent):
             d = np.hypot(fl.xy[:, 0] - ex, fl.xy[:, 1] - ey)
             sel = np.nonzero(d < c.vehicle_radius_m)[0]
             if len(sel):
-                groups.append(("vehicle", sel) + self._vehicle_forecast(sel, taus))
+                groups.append(("vehicle", sel, taus) + self._vehicle_forecast(sel, taus))
         cr = w.crowd
         if cr is not None and cr.n:
-            # only pedestrians on the carriageway (crossing, jaywalking) can meet the ego; those on the
-            # sidewalks or waiting at a kerb cannot (they start crossing only when the ego leaves a gap)
-            # (the geometric test also catches sidewalk edges that cut across a road, e.g. at bends)
+            # only pedestrians on the carriageway (crossing, jaywalking) or walking onto it within the
+            # horizon can meet the ego; those on the sidewalks or waiting at a kerb cannot (they start
+            # crossing only when the ego leaves them a gap). The geometric test (5 forecast points
+            # against the lanes) also catches sidewalk edges that cut across a road, e.g. at bends.
             d = np.hypot(cr.xy[:, 0] - ex, cr.xy[:, 1] - ey)
             sel = np.nonzero(d < c.pedestrian_radius_m)[0]
             if len(sel):
-                pr = w.cmap.project(cr.xy[sel])
-                road = cr.on_road_mask()[sel] | (pr.distance < w.cmap.lane_width[pr.lane] / 2.0 + 0.3)
-                sel = sel[road]
-            if len(sel):
-                groups.append(("pedestrian", sel) + self._pedestrian_forecast(sel, taus))
+                taus_p = np.arange(0.0, c.pedestrian_horizon_s + 1e-9, c.pedestrian_step_s)
+                pf = self._pedestrian_forecast(sel, taus_p)
+                pick = np.linspace(0, len(taus_p) - 1, 5).round().astype(int)
+                pts = pf[0][:, pick].reshape(-1, 2)
+                pr = w.cmap.project(pts)
+                on = (pr.distance < w.cmap.lane_width[pr.lane] / 2.0 + 0.3).reshape(len(sel), len(pick)).any(axis=1)
+                road = cr.on_road_mask()[sel] | on
+                if road.any():
+                    groups.append(("pedestrian", sel[road], taus_p) + tuple(x[road] for x in pf))
         # the junction ahead whose entry line the front has not passed: conflicts inside it are
         # waited out at its line, not inside it ("don't block the box")
         hold = None
@@ -455,7 +464,7 @@ class Autopilot(Agent):
         dpsi_e = np.abs(np.sin(e.yaw - yawP))
         W2v = np.where(np.abs(S) < half + 3.0, np.maximum(W2, half * dpsi_e + W2 * np.sqrt(1 - dpsi_e**2)), W2)
         self.debug_conflicts = []
-        for kind, ids, xy, yaw, length, width, speed in groups:
+        for kind, ids, taus_k, xy, yaw, length, width, speed in groups:
             K, Tn = xy.shape[:2]
             q = xy.reshape(-1, 2)
             dd = ((q[:, None, :] - P[None, :, :]) ** 2).sum(-1)
@@ -487,12 +496,18 @@ class Autopilot(Agent):
             ob = now & (s_lo[:, 0] + mlon > -1.0) & (sc.reshape(K, Tn)[:, 0] > 0.0)
             if ob.any():
                 gap_extra = max(c.gap_min_m - mlon, 0.0) if kind == "vehicle" else 0.5
-                dist = s_lo[ob, 0] - gap_extra - (c.headway_s * v if kind == "vehicle" else 0.0)
+                lo0 = s_lo[ob, 0]
+                if kind == "pedestrian":
+                    # a pedestrian in our path: keep clear of where it walks next too (one walking
+                    # towards us along the corridor must not be met half-way)
+                    soon = inside[ob] & (taus_k[None, :] <= c.pedestrian_obstacle_s) & (s_lo[ob] + mlon > -1.0)
+                    lo0 = np.minimum(lo0, np.where(soon, s_lo[ob], np.inf).min(axis=1))
+                dist = lo0 - gap_extra - (c.headway_s * v if kind == "vehicle" else 0.0)
                 vt = np.maximum(speed[ob] * cosd[ob, 0], 0.0) if kind == "vehicle" else np.zeros(int(ob.sum()))
                 vd = np.sqrt(vt**2 + 2.0 * c.comfort_decel * np.maximum(dist, 0.0))
                 kk = int(np.argmin(vd))
                 # the hazard check uses the true remaining distance (without the headway)
-                out.append((float(max(s_lo[ob, 0][kk] - gap_extra, 0.0)), float(vt[kk]), float(vd[kk]), f"obstacle_{kind}",
+                out.append((float(max(lo0[kk] - gap_extra, 0.0)), float(vt[kk]), float(vd[kk]), f"obstacle_{kind}",
                             int(ids[ob][kk])))
             # forecast conflicts (not for bodies we already follow or that are beside / behind us)
             cand = ~follow & ~(now & ~ob)
@@ -508,7 +523,7 @@ class Autopilot(Agent):
             if not fut.any():
                 continue
             tbk = (tb + c.yield_hold_s * held)[:, None]
-            tt = taus[1:][None, :]
+            tt = taus_k[1:][None, :]
             e_lo = ego_arc(tt + tbk)  # ego centre arc at tau +- buffer
             e_hi = ego_arc(np.maximum(tt - tbk, 0.0))
             hit = fut & (e_lo >= s_lo[:, 1:]) & (e_hi <= s_hi[:, 1:])
@@ -517,12 +532,14 @@ class Autopilot(Agent):
             if len(rows) == 0:
                 continue
             # the first predicted collision point of each conflicting actor, and where to stop for it:
-            # before the first point its forecast touches that is still ahead of our front bumper
             hs = np.where(hit[rows], s_lo[rows, 1:], np.inf)
             first = hs.min(axis=1)
             ins = np.concatenate([inside[rows, :1], fut[rows]], axis=1)
+            lo_all = np.where(ins, s_lo[rows], np.inf).min(axis=1)
             ahead_lo = np.where(ins & (s_lo[rows] + mlon >= 0.0), s_lo[rows], np.inf).min(axis=1)
-            stop_at = np.minimum(first, ahead_lo) - 0.5
+            # stop before all of its swept corridor when we still can (an actor walking towards us),
+            # else before the part still ahead of our front bumper
+            stop_at = np.where(lo_all >= 0.5, lo_all, np.minimum(first, ahead_lo)) - 0.5
             # committed: the front bumper is already past the near edge of the predicted collision zone
             committed = first + mlon < (0.0 if kind == "vehicle" else -1.0)
             if hold is not None:
@@ -581,8 +598,11 @@ class Autopilot(Agent):
         can_stop = line > v**2 / (2.0 * 3.0) + 1.0
         must_stop = has & (((ctrl == 1) & ((st == RED) | ((st == YELLOW) & can_stop))) | ((ctrl == 2) & ~fl.stop_done[sel]))
         # stop-sign vehicles that have stopped wait for their clearance: they may start at any time
-        may_start = (grant >= 0) | (has & (ctrl == 2) & fl.stop_done[sel]) | (has & (ctrl == 1) & (st == GREEN))
+        may_start = (grant >= 0) | (has & (ctrl == 2) & fl.stop_done[sel])
         acc = np.where((v < 0.5) & may_start & ~must_stop, c.start_accel, acc)
+        # approaching a green light (cleared or not yet): it may speed up through the junction at any time
+        near_green = has & (ctrl == 1) & (st == GREEN) & (line < 40.0)
+        acc = np.where(near_green & ~must_stop, np.maximum(acc, c.start_accel), acc)
         if self._stopped_time > c.deadlock_s:
             acc = np.where(v < 0.3, 0.0, acc)
         t = taus[None, :]

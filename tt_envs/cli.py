@@ -24,6 +24,9 @@ def _add_subapps() -> None:
     from tt_envs.leaderboard.cli_routes import routes_app
 
     app.add_typer(routes_app, name="routes", help="Generate and draw the benchmark route files.")
+    from teacher.cli import teacher_app
+
+    app.add_typer(teacher_app, name="teacher", help="Train, evaluate and export the Roach-like PPO teacher.")
 
 
 _add_subapps()

@@ -1,0 +1,285 @@
+"""Behaviour-cloning warm start of the teacher from the ``autopilot`` expert (DAgger).
+
+Roach learns from scratch with ~10M PPO steps (≈ 3.4 GPU-days); on a 2-core CPU that is out of reach,
+so the teacher's policy is first cloned from the rule-based expert, DAgger style:
+
+* iteration k drives ``steps_per_iter`` ticks of the training env (:class:`teacher.env.MultiTownEnv`);
+  each episode is driven by the expert with probability ``beta0 · beta_decay**k``, else by the current
+  policy (Beta mode); **every** frame is labelled with the expert's (acc, steer), so the aggregate
+  data covers the states the policy itself reaches;
+* frames: the teacher BEV (zlib-compressed, ~2 KB), the state, the label, and the discounted return of
+  the Roach reward along the episode (value-head target); long stationary stretches are thinned;
+* after each collection, ``updates_per_iter`` Adam steps on minibatches of the aggregate: Beta
+  negative log-likelihood of the label (clipped ``label_clip`` inside the unit interval) plus
+  ``vf_coef`` · MSE of the value head trained on *detached* features (so the return scale cannot
+  disturb the cloned features).
+
+The aggregate is saved per iteration (``OUT/bc/data_k.npz``) and the policy after each iteration
+(``OUT/bc/iter_k.zip``), so an interrupted warm start resumes at the next iteration.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+import zlib
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import torch as th
+
+from teacher.env import control_to_acc
+
+__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update"]
+
+
+@dataclass
+class BCConfig:
+    enabled: bool = True
+    iterations: int = 6
+    steps_per_iter: int = 12000
+    beta0: float = 1.0
+    beta_decay: float = 0.5
+    updates_per_iter: int = 600
+    first_updates: int | None = None  # updates after iteration 0 (default updates_per_iter)
+    batch_size: int = 256
+    lr: float = 3e-4
+    max_grad_norm: float = 1.0
+    vf_coef: float = 0.05
+    label_clip: float = 0.02
+    gamma: float = 0.99
+    max_frames: int = 300000
+    stationary_keep: float = 0.2  # share of stationary (< 0.1 m/s) expert-braking frames kept
+    blocked_s: float = 60.0  # blocked terminal during collection
+    expert: str = "autopilot"
+    expert_config: dict = field(default_factory=lambda: {"max_speed": 6.0})
+    policy_deterministic: bool = True
+    seed: int = 0
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> "BCConfig":
+        d = dict(d or {})
+        known = {f.name for f in fields(cls)}
+        bad = sorted(set(d) - known)
+        if bad:
+            raise ValueError(f"bc: unknown key(s) {bad}; known: {sorted(known)}")
+        return cls(**d)
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+class FrameStore:
+    """Compressed BEV frames + states + labels + returns, sampled in minibatches."""
+
+    def __init__(self, bev_shape: tuple[int, ...]) -> None:
+        self.bev_shape = tuple(int(v) for v in bev_shape)
+        self.bevs: list[bytes] = []
+        self.states: list[np.ndarray] = []
+        self.labels: list[np.ndarray] = []
+        self.returns: list[float] = []
+        self.by_expert: list[bool] = []
+
+    def __len__(self) -> int:
+        return len(self.bevs)
+
+    def add(self, bevs, states, labels, returns, by_expert: bool) -> None:
+        for b in bevs:
+            self.bevs.append(zlib.compress(np.ascontiguousarray(b, np.uint8).tobytes(), 3))
+        self.states.extend(np.asarray(states, np.float32))
+        self.labels.extend(np.asarray(labels, np.float32))
+        self.returns.extend(float(r) for r in returns)
+        self.by_expert.extend([bool(by_expert)] * len(bevs))
+
+    def trim(self, max_frames: int) -> None:
+        extra = len(self) - int(max_frames)
+        if extra > 0:
+            for name in ("bevs", "states", "labels", "returns", "by_expert"):
+                setattr(self, name, getattr(self, name)[extra:])
+
+    def batch(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        bev = np.stack([np.frombuffer(zlib.decompress(self.bevs[i]), np.uint8).reshape(self.bev_shape) for i in idx])
+        st = np.stack([self.states[i] for i in idx])
+        lab = np.stack([self.labels[i] for i in idx])
+        ret = np.array([self.returns[i] for i in idx], np.float32)
+        return bev, st, lab, ret
+
+    def save(self, path: str | Path) -> None:
+        lens = np.array([len(b) for b in self.bevs], np.int64)
+        blob = np.frombuffer(b"".join(self.bevs), np.uint8) if self.bevs else np.zeros(0, np.uint8)
+        tmp = Path(str(path) + ".tmp.npz")
+        np.savez(tmp, blob=blob, lens=lens, states=np.asarray(self.states, np.float32).reshape(-1, 6),
+                 labels=np.asarray(self.labels, np.float32).reshape(-1, 2), returns=np.asarray(self.returns, np.float32),
+                 by_expert=np.asarray(self.by_expert, bool), bev_shape=np.asarray(self.bev_shape))
+        tmp.replace(path)
+
+    @classmethod
+    def load(cls, path: str | Path) -> "FrameStore":
+        z = np.load(path)
+        fs = cls(tuple(int(v) for v in z["bev_shape"]))
+        blob, lens = z["blob"].tobytes(), z["lens"]
+        off = np.concatenate([[0], np.cumsum(lens)])
+        fs.bevs = [blob[off[i] : off[i + 1]] for i in range(len(lens))]
+        fs.states = list(z["states"])
+        fs.labels = list(z["labels"])
+        fs.returns = [float(r) for r in z["returns"]]
+        fs.by_expert = [bool(b) for b in z["by_expert"]]
+        return fs
+
+
+def _discounted(rewards: list[float], gamma: float) -> np.ndarray:
+    out = np.zeros(len(rewards), np.float32)
+    g = 0.0
+    for i in range(len(rewards) - 1, -1, -1):
+        g = rewards[i] + gamma * g
+        out[i] = g
+    return out
+
+
+def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: float, cfg: BCConfig,
+            rng: np.random.Generator, store: FrameStore, log: Callable[[str], None] = print) -> dict:
+    """Drive ``n_steps`` ticks (episodes by the expert with probability ``beta``), label with the expert."""
+    from tt_agents.sensor_interface import global_plans
+
+    expert = expert_factory()
+    stats = {"episodes": 0, "expert_episodes": 0, "reasons": {}, "completion": [], "frames": 0, "ticks": 0}
+    steps = 0
+    while steps < n_steps:
+        obs, info = env.reset()
+        world = env.world
+        expert.set_world(world)
+        expert.set_global_plan(*global_plans(world))
+        by_expert = bool(rng.random() < beta)
+        ep = {"bev": [], "state": [], "label": [], "keep": []}
+        rewards: list[float] = []
+        while True:
+            c = expert.run_step({}, float(world.time))
+            label = control_to_acc(c.throttle, c.steer, c.brake)
+            if by_expert:
+                action = np.array(label, np.float32)
+            else:
+                action, _ = policy.predict(obs, deterministic=cfg.policy_deterministic)
+            stationary = float(world.ego.speed) < 0.1 and label[0] < 0
+            keep = (not stationary) or rng.random() < cfg.stationary_keep
+            ep["bev"].append(obs["bev"])
+            ep["state"].append(obs["state"])
+            ep["label"].append(label)
+            ep["keep"].append(keep)
+            obs, r, te, tr, info = env.step(action)
+            rewards.append(float(r))
+            steps += 1
+            if te or tr or steps >= n_steps + 2000:
+                break
+        ret = _discounted(rewards, cfg.gamma)
+        k = np.nonzero(ep["keep"])[0]
+        store.add([ep["bev"][i] for i in k], [ep["state"][i] for i in k], [ep["label"][i] for i in k], ret[k], by_expert)
+        stats["episodes"] += 1
+        stats["expert_episodes"] += int(by_expert)
+        reason = info.get("reason") or "cut"
+        stats["reasons"][reason] = stats["reasons"].get(reason, 0) + 1
+        stats["completion"].append(float(info.get("route_completion", 0.0)))
+        stats["frames"] += len(k)
+    stats["ticks"] = steps
+    stats["completion"] = float(np.mean(stats["completion"])) if stats["completion"] else 0.0
+    return stats
+
+
+def bc_update(policy, optimizer, bev: np.ndarray, state: np.ndarray, label: np.ndarray, ret: np.ndarray,
+              cfg: BCConfig) -> dict[str, float]:
+    """One Adam step of Beta NLL (+ value MSE on detached features)."""
+    policy.set_training_mode(True)
+    obs = {"bev": th.as_tensor(bev), "state": th.as_tensor(state)}
+    features = policy.extract_features(obs)
+    latent_pi = policy.mlp_extractor.forward_actor(features)
+    latent_vf = policy.mlp_extractor.forward_critic(features.detach())
+    dist = policy._get_action_dist_from_latent(latent_pi)
+    c = float(cfg.label_clip)
+    target = th.as_tensor(np.clip(label, -1.0 + 2 * c, 1.0 - 2 * c), dtype=th.float32)
+    nll = -dist.log_prob(target).mean()
+    value = policy.value_net(latent_vf).squeeze(-1)
+    vf = th.nn.functional.mse_loss(value, th.as_tensor(ret))
+    loss = nll + cfg.vf_coef * vf
+    optimizer.zero_grad()
+    loss.backward()
+    th.nn.utils.clip_grad_norm_(policy.parameters(), cfg.max_grad_norm)
+    optimizer.step()
+    with th.no_grad():
+        mode = dist.mode()
+        l1 = (mode - th.as_tensor(label)).abs().mean(0)
+    return {"nll": float(nll.detach()), "vf_mse": float(vf.detach()), "l1_acc": float(l1[0]), "l1_steer": float(l1[1])}
+
+
+def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[[str], None] = print,
+               after_iteration: Callable[[int, Any], None] | None = None) -> dict:
+    """DAgger warm start of ``model.policy`` (see the module docstring); resumable from ``OUT/bc``."""
+    from tt_agents.registry import load_agent
+
+    out = Path(out_dir) / "bc"
+    out.mkdir(parents=True, exist_ok=True)
+    state_path = out / "state.json"
+    state = json.loads(state_path.read_text()) if state_path.exists() else {"done_iterations": 0, "history": []}
+    policy = model.policy
+    start = int(state["done_iterations"])
+    if start > 0:
+        ck = out / f"iter_{start - 1}.zip"
+        from stable_baselines3.common.save_util import load_from_zip_file
+
+        _d, params, _ = load_from_zip_file(str(ck), device="cpu", print_system_info=False)
+        policy.load_state_dict(params["policy"])
+        store = FrameStore.load(out / f"data_{start - 1}.npz")
+        log(f"[bc] resumed after iteration {start - 1} ({len(store)} frames)")
+    else:
+        store = FrameStore(env.observation_space["bev"].shape)
+    if start >= cfg.iterations:
+        return state
+    optimizer = th.optim.Adam(policy.parameters(), lr=cfg.lr)
+    rng = np.random.default_rng([cfg.seed, start])
+    expert_factory = lambda: load_agent(cfg.expert, dict(cfg.expert_config))  # noqa: E731
+    for k in range(start, cfg.iterations):
+        beta = cfg.beta0 * cfg.beta_decay**k
+        t0 = time.perf_counter()
+        policy.set_training_mode(False)
+        stats = collect(env, model, expert_factory, cfg.steps_per_iter, beta, cfg, rng, store, log)
+        store.trim(cfg.max_frames)
+        t1 = time.perf_counter()
+        n_up = cfg.first_updates if (k == 0 and cfg.first_updates) else cfg.updates_per_iter
+        agg: dict[str, list[float]] = {}
+        for u in range(n_up):
+            idx = rng.integers(len(store), size=cfg.batch_size)
+            m = bc_update(policy, optimizer, *store.batch(idx), cfg)
+            for key, v in m.items():
+                agg.setdefault(key, []).append(v)
+            if (u + 1) % 100 == 0:
+                log(f"[bc] iter {k} update {u + 1}/{n_up} " + " ".join(f"{a}={np.mean(b[-100:]):.3f}" for a, b in agg.items()))
+        policy.set_training_mode(False)
+        t2 = time.perf_counter()
+        rec = {
+            "iteration": k,
+            "beta": beta,
+            "frames": len(store),
+            "collect_s": round(t1 - t0, 1),
+            "train_s": round(t2 - t1, 1),
+            "ticks_per_s": round(stats["ticks"] / max(t1 - t0, 1e-9), 1),
+            "updates": n_up,
+            "episodes": stats["episodes"],
+            "expert_episodes": stats["expert_episodes"],
+            "reasons": stats["reasons"],
+            "completion": round(stats["completion"], 3),
+            **{key: round(float(np.mean(v[-100:])), 4) for key, v in agg.items()},
+        }
+        model.save(out / f"iter_{k}.zip")
+        store.save(out / f"data_{k}.npz")
+        prev = out / f"data_{k - 1}.npz"
+        if prev.exists():
+            prev.unlink()
+        if after_iteration is not None:
+            rec.update(after_iteration(k, model) or {})
+        state["done_iterations"] = k + 1
+        state["history"].append(rec)
+        tmp = state_path.with_suffix(".tmp")
+        tmp.write_text(json.dumps(state, indent=1))
+        tmp.replace(state_path)
+        log(f"[bc] iteration {k}: " + json.dumps(rec))
+    return state

@@ -1,0 +1,122 @@
+"""``thinktwice teacher ...``: train / resume the Roach-like teacher, evaluate or export a checkpoint.
+
+``teacher_app`` is a ``typer.Typer()``; the main CLI mounts it with
+``app.add_typer(teacher_app, name="teacher")``. Standalone: ``python -m teacher.cli train ...``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+teacher_app = typer.Typer(help="The Roach-like PPO teacher (privileged BEV expert).", no_args_is_help=True)
+
+
+def _parse_set(values: list[str] | None) -> dict:
+    """``--set a.b=1 --set c=[1,2]`` → nested dict (values parsed as YAML)."""
+    import yaml
+
+    out: dict = {}
+    for item in values or []:
+        if "=" not in item:
+            raise typer.BadParameter(f"--set: expected key=value, got {item!r}")
+        key, val = item.split("=", 1)
+        cur = out
+        parts = key.split(".")
+        for p in parts[:-1]:
+            cur = cur.setdefault(p, {})
+        cur[parts[-1]] = yaml.safe_load(val)
+    return out
+
+
+@teacher_app.command("train")
+def train_cmd(
+    out: Path = typer.Option(Path("runs/roach"), "--out", "-o", help="run folder (checkpoints, logs, evals, best.zip)"),
+    config: Optional[Path] = typer.Option(None, "--config", "-c", help="RL-Zoo-style YAML (default teacher/configs/roach.yaml; on --resume the run's config.yaml)"),
+    resume: bool = typer.Option(False, "--resume", help="continue the run in --out from its newest checkpoint"),
+    total_timesteps: Optional[int] = typer.Option(None, "--total-timesteps", "-n", help="PPO steps (default: n_timesteps of the config)"),
+    n_envs: Optional[int] = typer.Option(None, "--n-envs", help="SubprocVecEnv workers"),
+    no_bc: bool = typer.Option(False, "--no-bc", help="skip the behaviour-cloning warm start (PPO from scratch, as Roach)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="override a config value, e.g. --set bc.iterations=3"),
+) -> None:
+    """Train the teacher: BC warm start (DAgger from the autopilot), then PPO; resumable."""
+    from teacher.train import train
+
+    over = _parse_set(set_)
+    if n_envs is not None:
+        over["n_envs"] = int(n_envs)
+    if no_bc:
+        over.setdefault("bc", {})["enabled"] = False
+    best = train(config, out, resume=resume, total_timesteps=total_timesteps, overrides=over or None, log=typer.echo)
+    typer.echo(json.dumps({"best": {k: best.get(k) for k in ("tag", "ds", "rc", "is", "checkpoint")}}, indent=1))
+
+
+@teacher_app.command("eval")
+def eval_cmd(
+    checkpoint: Path = typer.Argument(..., help="a teacher checkpoint zip"),
+    suite: str = typer.Option("teacher_val", "--suite", "-s"),
+    benchmarks: Optional[Path] = typer.Option(None, "--benchmarks", help="benchmarks YAML (default: teacher/configs/benchmarks_teacher.yaml for teacher_val, else the package's)"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o"),
+    workers: int = typer.Option(1, "--workers", "-j"),
+    repetitions: Optional[int] = typer.Option(None, "--repetitions", "-r", help="default: the suite's"),
+) -> None:
+    """Score a checkpoint with the leaderboard runner (agent ``roach``)."""
+    from tt_envs.leaderboard.runner import run_suite
+
+    bench = benchmarks
+    if bench is None and suite == "teacher_val":
+        bench = Path(__file__).resolve().parent / "configs" / "benchmarks_teacher.yaml"
+    res = run_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, workers=workers, repetitions=repetitions,
+                    out=str(out) if out else None, benchmarks_path=str(bench) if bench else None)
+    sc = res["global_record"]["scores"]
+    typer.echo(json.dumps({"suite": suite, "ds": sc["score_composed"], "rc": sc["score_route"], "is": sc["score_penalty"],
+                           "infractions": res["global_record"]["meta"].get("infraction_counts")}, indent=1))
+
+
+@teacher_app.command("export")
+def export_cmd(
+    checkpoint: Path = typer.Argument(..., help="a teacher checkpoint zip"),
+    frames: Path = typer.Argument(..., help=".npz with 'bev' (N, 15, H, W) uint8 and 'state' (N, 6)"),
+    out: Path = typer.Option(..., "--out", "-o", help="output .npz (action, value, alpha, beta, feature, map0..map5)"),
+) -> None:
+    """Teacher outputs for a batch of frames (the distillation targets)."""
+    import numpy as np
+
+    from teacher.checkpoint import load_teacher
+    from teacher.policy import export_features
+
+    t = load_teacher(checkpoint)
+    z = np.load(frames)
+    res = export_features(t.policy, z["bev"], z["state"])
+    maps = res.pop("maps")
+    np.savez(out, **res, **{f"map{i}": m for i, m in enumerate(maps)})
+    typer.echo(f"wrote {out}: " + ", ".join(f"{k} {tuple(v.shape)}" for k, v in res.items()) + ", maps " + ", ".join(str(tuple(m.shape[1:])) for m in maps))
+
+
+@teacher_app.command("curves")
+def curves_cmd(
+    out: Path = typer.Argument(Path("runs/roach"), help="a run folder"),
+    every: int = typer.Option(5, "--every", help="print every n-th PPO log row"),
+) -> None:
+    """The run's evaluations (evals.csv) and PPO training curve (logs/progress.csv), as text."""
+    import csv
+
+    ev = out / "evals.csv"
+    if ev.exists():
+        typer.echo("evaluations (DS / RC / IS on the eval suite):")
+        for r in csv.DictReader(ev.open()):
+            typer.echo(f"  {r['tag']:>14}  DS {float(r['ds']):5.1f}  RC {float(r['rc']):5.1f}  IS {float(r['is']):.3f}  {r['time']}")
+    pr = out / "logs" / "progress.csv"
+    if pr.exists():
+        keys = ["time/total_timesteps", "rollout/ep_rew_mean", "rollout/ep_len_mean", "roach/completion", "train/approx_kl", "time/fps"]
+        rows = list(csv.DictReader(pr.open()))
+        typer.echo("PPO: " + "  ".join(k.split("/")[-1] for k in keys))
+        for r in rows[::max(every, 1)] + ([rows[-1]] if rows else []):
+            typer.echo("     " + "  ".join(f"{(r.get(k) or '-')[:8]:>10}" for k in keys))
+
+
+if __name__ == "__main__":
+    teacher_app()

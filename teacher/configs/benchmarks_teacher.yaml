@@ -1,0 +1,26 @@
+# Model-selection suites of the teacher (never town05): the last 2 routes of each training suite
+# (train_town01/03/04/06 routes 48, 49, with their scenarios), held out from the training env's
+# suite-route sampling (teacher.env.EnvConfig.suite_holdout). Rules = benchmarks.yaml's top-level rules.
+version: 1
+description: Teacher validation suites (training towns only).
+
+rules:
+  tick_hz: 10.0
+  penalties:
+    collision_pedestrian: 0.50
+    collision_vehicle: 0.60
+    collision_layout: 0.65
+    red_light: 0.70
+    stop_sign: 0.80
+  blocked_time_s: 180.0
+
+suites:
+  teacher_val:
+    description: 8 held-out training-town routes (200-600 m), 2 per town01/03/04/06, with their scenarios, default traffic.
+    towns: [town01, town03, town04, town06]
+    routes: data/routes_teacher_val.xml
+    scenarios: data/scenarios_teacher_val.json
+    traffic: {vehicles: default, pedestrians: default}
+    repetitions: 1
+    seeds: 0
+    training: true

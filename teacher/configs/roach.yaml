@@ -1,0 +1,85 @@
+# Hyper-parameters of the Roach-like teacher, RL-Zoo style: one key (the training env id) holding
+# SB3 PPO's arguments under RL Zoo's names, plus the teacher's sections (bev, env, reward, bc, train).
+# `thinktwice teacher train --config teacher/configs/roach.yaml --out runs/roach`
+#
+# Departures from Roach (SPEC 7) for a 2-core CPU and a ~2 h budget, and why:
+#   * raster 96x96 at 2.5 px/m (Roach: 192x192 at 5 px/m): the same 38.4 m field of view and ego
+#     offset (8 m), route 8 px / stop lines 3 px (Roach's metric widths); 4x fewer pixels.
+#   * first conv k5 s2 -> 46^2 then a k2 s1 conv (16 ch) -> 45^2, then Roach's convs 3-6, so maps
+#     3-6 (the ThinkTwice distillation targets 32x21^2, 64x10^2, 128x4^2, 256x2^2) keep Roach's
+#     shapes; forward+backward ~4x cheaper than Roach's stack at 192 px.
+#   * behaviour-cloning warm start (DAgger from the autopilot at 6 m/s, Roach's v_max) before PPO:
+#     Roach's ~10M PPO steps from scratch are ~100x our budget.
+#   * the previous throttle and brake of the 6-d state are masked (state_mask): a cloned policy
+#     that sees its own last brake keeps braking once stopped (copycat); the state stays 6-d.
+#   * PPO: 2 envs x 1024 steps per update (Roach 6 x 2048), 4 epochs (20), lr 2e-5 (1e-5: a
+#     warm-started policy fine-tunes; higher rates undo the cloning), same gamma / lambda / clip /
+#     entropy / value / grad-norm / target-KL and un-normalised advantages.
+ThinkTwice-Roach-v0:
+  n_envs: 2
+  n_timesteps: 150000
+  policy: teacher.policy:RoachPolicy
+  learning_rate: 2.0e-5
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 4
+  gamma: 0.99
+  gae_lambda: 0.9
+  clip_range: 0.2
+  ent_coef: 0.01
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  target_kl: 0.01
+  normalize_advantage: false
+  policy_kwargs:
+    convs: null                  # null: teacher.policy.default_convs(bev.size_px)
+    state_hidden: [256, 256]
+    fc_hidden: [512, 256]        # (flat + 256) -> 512 -> 256 = the 256-d feature
+    net_arch: {pi: [256, 256], vf: [256, 256]}
+    dist_init: [[1.0, 2.5], [1.0, 1.0]]
+    min_concentration: 0.001
+    state_mask: [0, 1, 0, 1, 1, 1]   # hide previous throttle / brake from the state MLP (copycat, see above)
+
+  bev:
+    size_px: 96
+    pixels_per_meter: 2.5        # ego_from_bottom / route / light thickness follow Roach's metres
+
+  env:
+    towns: [town01, town03, town04, town06]   # never town05 (held out)
+    density_range: [0.5, 1.5]    # x the town's default vehicles / pedestrians, drawn per episode
+    route_length: [200.0, 1000.0]
+    suite_share: 0.5             # episodes on train_<town> suite routes with their scenarios
+    suite_holdout: 2             # last 2 routes of each are the validation suite
+
+  reward:                        # SPEC 7 numbers (teacher.env.RewardConfig)
+    max_speed: 6.0
+    blocked_s: 90.0
+
+  bc:
+    enabled: true
+    iterations: 8
+    steps_per_iter: 10000
+    beta0: 1.0                   # expert-driven share of episodes: 1, .5, .25, ...
+    beta_decay: 0.5
+    updates_per_iter: 400
+    first_updates: 500
+    batch_size: 256
+    lr: 3.0e-4
+    vf_coef: 0.05
+    label_clip: 0.02
+    stationary_keep: 0.2
+    blocked_s: 20.0              # cut stuck policy episodes early (less redundant data)
+    expert: autopilot
+    expert_config: {max_speed: 6.0}
+
+  train:
+    seed: 0
+    vec_env: subproc
+    torch_threads: 1
+    checkpoint_freq: 10000
+    keep_checkpoints: 5
+    eval_freq: 30000
+    eval_suite: teacher_val
+    eval_benchmarks: teacher/configs/benchmarks_teacher.yaml
+    eval_workers: 1
+    eval_after_bc_iterations: true

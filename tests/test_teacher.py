@@ -1,0 +1,362 @@
+"""The Roach-like teacher: Beta distribution, policy under SB3 PPO, reward terms, save/load, export."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch as th
+from torch.distributions import Beta
+
+from teacher.distributions import BetaDistribution, beta_mode
+from teacher.env import (
+    LateralDeviation,
+    MultiTownEnv,
+    RewardConfig,
+    acc_to_control,
+    control_to_acc,
+    desired_speed,
+    hazard_speed,
+    pedestrian_hazard_distance,
+    step_reward_terms,
+    terminal_reward,
+    vehicle_hazard_distance,
+)
+from teacher.policy import conv_output_shapes, default_convs, export_features
+
+th.set_num_threads(1)
+
+TINY_BEV = {"size_px": 48, "pixels_per_meter": 1.25}  # Roach's 38.4 m view at 48 px
+TINY_ENV = {"towns": ["town01"], "suite_share": 0.0, "route_length": [100.0, 200.0], "density_range": None}
+
+
+# --------------------------------------------------------------------------------------------------
+# Beta distribution
+# --------------------------------------------------------------------------------------------------
+def test_beta_log_prob_and_entropy_match_torch():
+    g = th.Generator().manual_seed(0)
+    alpha = th.rand(64, 2, generator=g) * 5 + 0.2
+    beta = th.rand(64, 2, generator=g) * 5 + 0.2
+    d = BetaDistribution(2, -1.0, 1.0).proba_distribution(alpha, beta)
+    a = th.rand(64, 2, generator=g) * 1.8 - 0.9
+    ref = Beta(alpha, beta)
+    u = (a + 1) / 2
+    expect = (ref.log_prob(u) - math.log(2.0)).sum(-1)  # density of the rescaled variable
+    assert th.allclose(d.log_prob(a), expect, atol=1e-5)
+    assert th.allclose(d.entropy(), (ref.entropy() + math.log(2.0)).sum(-1), atol=1e-5)
+    # unit interval: no Jacobian term
+    d01 = BetaDistribution(2, 0.0, 1.0).proba_distribution(alpha, beta)
+    assert th.allclose(d01.log_prob(u), ref.log_prob(u).sum(-1), atol=1e-5)
+    # the exploration KL is torch's
+    assert th.allclose(d.kl_to(th.ones(64, 2), th.ones(64, 2)),
+                       th.distributions.kl_divergence(ref, Beta(th.ones(64, 2), th.ones(64, 2))).sum(-1), atol=1e-5)
+
+
+def test_beta_mode_rules():
+    a = th.tensor([3.0, 0.8, 4.0, 0.5, 1.0, 2.0])
+    b = th.tensor([2.0, 5.5, 0.9, 0.7, 1.0, 1.0])
+    m = beta_mode(a, b)
+    assert m[0].item() == pytest.approx((3 - 1) / (3 + 2 - 2))  # both > 1: interior mode
+    assert m[1].item() == 0.0  # alpha <= 1 < beta: lower edge (e.g. the emergency-brake label 0.8/5.5)
+    assert m[2].item() == 1.0  # alpha > 1 >= beta: upper edge
+    assert m[3].item() == pytest.approx(0.5 / 1.2)  # both <= 1: the mean
+    assert m[4].item() == pytest.approx(0.5)  # uniform: the mean
+    assert m[5].item() == 1.0  # beta == 1 < alpha: upper edge
+    d = BetaDistribution(6, -1.0, 1.0).proba_distribution(a[None], b[None])
+    assert th.allclose(d.mode()[0], 2 * m - 1)
+    assert th.allclose(d.get_actions(deterministic=True), d.mode())
+
+
+def test_beta_sampling_range_and_sb3_api():
+    th.manual_seed(0)
+    alpha = th.tensor([[0.05, 50.0], [300.0, 0.05]]).repeat(500, 1)
+    beta = th.tensor([[50.0, 0.05], [0.05, 300.0]]).repeat(500, 1)
+    dist = BetaDistribution(2, -1.0, 1.0)
+    a = dist.actions_from_params(alpha, beta)
+    assert a.shape == (1000, 2)
+    assert th.all(a >= -1.0) and th.all(a <= 1.0)
+    # extreme samples stay strictly inside so that stored actions have finite log-probs
+    a2, lp = dist.log_prob_from_params(alpha, beta)
+    assert th.isfinite(lp).all() and th.isfinite(dist.log_prob(th.tensor([[-1.0, 1.0]]).repeat(1000, 1))).all()
+    # sample mean of a moderate Beta matches the rescaled mean
+    d = BetaDistribution(1, -1.0, 1.0).proba_distribution(th.full((20000, 1), 2.0), th.full((20000, 1), 5.0))
+    assert d.sample().mean().item() == pytest.approx(2 * 2 / 7 - 1, abs=0.02)
+
+
+def test_beta_head_init_and_floor():
+    dist = BetaDistribution(2, -1.0, 1.0, min_concentration=1e-3, dist_init=[[1.0, 2.5], [1.0, 1.0]])
+    head = dist.proba_distribution_net(16)
+    with th.no_grad():
+        head.linear.weight.zero_()
+    al, be = head(th.randn(3, 16))
+    assert th.allclose(al, th.tensor([1.0, 1.0]).expand(3, 2), atol=1e-4)
+    assert th.allclose(be, th.tensor([2.5, 1.0]).expand(3, 2), atol=1e-4)
+    with th.no_grad():
+        head.linear.bias.fill_(-50.0)
+    al, be = head(th.randn(3, 16))
+    assert th.all(al >= 1e-3) and th.all(be >= 1e-3)
+
+
+# --------------------------------------------------------------------------------------------------
+# reward terms on hand-made states
+# --------------------------------------------------------------------------------------------------
+def test_desired_speed_with_hazards():
+    c = RewardConfig()
+    assert desired_speed(c) == 6.0
+    assert desired_speed(c, vehicle=20.0) == 6.0
+    assert desired_speed(c, vehicle=13.0) == pytest.approx(6.0)
+    assert desired_speed(c, vehicle=10.5) == pytest.approx(6.0 * 2.5 / 5)  # 8 m stop + 5 m ramp
+    assert desired_speed(c, vehicle=7.0) == 0.0
+    assert desired_speed(c, pedestrian=8.0) == pytest.approx(6.0 * 2 / 5)  # 6 m stop
+    assert desired_speed(c, light=7.5) == pytest.approx(3.0)  # 5 m stop
+    assert desired_speed(c, stop_sign=4.0) == 0.0
+    # the minimum over hazards
+    assert desired_speed(c, vehicle=12.0, light=6.0) == pytest.approx(min(6 * 4 / 5, 6 * 1 / 5))
+    assert hazard_speed(None, 5, 5, 6) == 6.0
+
+
+def test_step_terms_speed_position_rotation_action():
+    c = RewardConfig()
+    t = step_reward_terms(c, speed=6.0, v_des=6.0, lateral_m=0.0, heading_error=0.0, steer=0.1, last_steer=0.1)
+    assert t == {"r_speed": 1.0, "r_position": 0.0, "r_rotation": 0.0, "r_action": 0.0}
+    # speed term with a hazard: v_des 0 and driving 3 m/s
+    v_des = desired_speed(c, vehicle=8.0)
+    t = step_reward_terms(c, speed=3.0, v_des=v_des, lateral_m=1.0, heading_error=-0.3, steer=0.0, last_steer=0.05)
+    assert t["r_speed"] == pytest.approx(1 - 3 / 6)
+    assert t["r_position"] == pytest.approx(-0.5)
+    assert t["r_rotation"] == pytest.approx(-0.3)
+    assert t["r_action"] == pytest.approx(-0.1)
+    # heading error wraps; a steer change below 0.01 is not penalised
+    t = step_reward_terms(c, speed=0.0, v_des=6.0, lateral_m=-2.0, heading_error=2 * math.pi - 0.2, steer=0.505, last_steer=0.5)
+    assert t["r_speed"] == pytest.approx(0.0)
+    assert t["r_position"] == pytest.approx(-1.0)
+    assert t["r_rotation"] == pytest.approx(-0.2)
+    assert t["r_action"] == 0.0
+
+
+def test_terminal_penalties():
+    assert terminal_reward("collision", 4.0) == pytest.approx(-5.0)
+    assert terminal_reward("red_light", 2.0) == pytest.approx(-3.0)
+    assert terminal_reward("stop_sign", 1.5) == pytest.approx(-2.5)
+    assert terminal_reward("blocked", 0.0) == -1.0
+    assert terminal_reward("lateral_deviation", 5.0) == -1.0
+    assert terminal_reward("route_completed", 5.0) == 0.0
+    assert terminal_reward(None, 5.0) == 0.0
+
+
+def test_lateral_deviation_threshold():
+    lat = LateralDeviation(3.5, 0.8, 0.5)
+    assert not any(lat.update(x) for x in (0.0, 1.0, 1.7, 2.4, 3.1, 3.5))
+    assert lat.update(3.6)  # creeping past 3.5 m
+    lat.reset(0.2)
+    assert not lat.update(4.0)  # a jump of > 0.8 m in a tick (the route switched lanes) is allowed
+    assert not lat.update(3.9)  # getting back: the threshold is the last distance (4.0)
+    assert not lat.update(3.9)
+    assert lat.update(4.0)  # drifting away again past max(3.5, last)
+    lat.reset(0.0)
+    assert not lat.update(0.7) and not lat.update(1.4)  # < 0.8 m per tick below 3.5 m: fine
+
+
+def test_hazard_geometry():
+    ego, yaw = (0.0, 0.0), 0.0  # facing +x; +y is the ego's right
+    boxes = np.array([[10.0, 0.5, 0.0, 4.5, 2.0], [5.0, 3.5, 0.0, 4.5, 2.0], [-5.0, 0.0, 0.0, 4.5, 2.0]])
+    assert vehicle_hazard_distance(ego, yaw, boxes, 13.0, 2.0) == pytest.approx(math.hypot(10, 0.5))
+    assert vehicle_hazard_distance(ego, yaw, boxes[1:], 13.0, 2.0) is None  # next lane / behind
+    assert vehicle_hazard_distance(ego, yaw, boxes[:1], 9.0, 2.0) is None  # beyond reach
+    # rotated ego facing +y: a car 6 m ahead in its frame
+    assert vehicle_hazard_distance(ego, math.pi / 2, np.array([[0.0, 6.0, 0.0, 4.5, 2.0]]), 13.0, 2.0) == pytest.approx(6.0)
+    # pedestrian 8 m ahead, 4 m to the side, walking across at 1.5 m/s -> hazard via look-ahead
+    ped = np.array([[8.0, 4.0, 0.0, 0.8, 0.8]])
+    assert pedestrian_hazard_distance(ego, yaw, ped, np.array([[0.0, -1.5]]), 11.0, 2.5) == pytest.approx(math.hypot(8, 4))
+    assert pedestrian_hazard_distance(ego, yaw, ped, np.array([[0.0, 1.5]]), 11.0, 2.5) is None  # walking away
+
+
+def test_action_mapping():
+    assert acc_to_control(0.7, -0.2) == (0.7, -0.2, 0.0)
+    assert acc_to_control(-0.4, 0.3) == (0.0, 0.3, 0.4)
+    assert acc_to_control(2.0, -3.0) == (1.0, -1.0, 0.0)
+    assert control_to_acc(0.0, 0.1, 1.0) == (-1.0, 0.1)
+    assert control_to_acc(0.5, 0.1, 0.0) == (0.5, 0.1)
+
+
+def test_wrapper_reward_is_the_sum_of_its_terms():
+    env = MultiTownEnv(TINY_ENV, None, TINY_BEV, vehicles=5, pedestrians=2)
+    obs, info = env.reset(seed=3)
+    assert obs["bev"].shape == (15, 48, 48) and obs["bev"].dtype == np.uint8 and obs["state"].shape == (6,)
+    assert env.observation_space.contains(obs)
+    steer = 0.0
+    for k in range(30):
+        steer = 0.2 if k % 2 else 0.0
+        obs, r, te, tr, info = env.step(np.array([0.6, steer], np.float32))
+        terms = info["r_speed"] + info["r_position"] + info["r_rotation"] + info["r_action"] + info["r_terminal"]
+        assert r == pytest.approx(terms)
+        assert info["r_action"] == pytest.approx(-0.1 if k else 0.0)  # steer alternates from the 2nd tick
+        assert info["r_speed"] == pytest.approx(1 - abs(env.world.ego.forward_speed - info["v_des"]) / 6.0)
+        if te or tr:
+            break
+    assert env.world.control[0] == pytest.approx(0.6) and env.world.control[2] == 0.0
+    env.step(np.array([-0.5, 0.0], np.float32))
+    assert env.world.control[0] == 0.0 and env.world.control[2] == pytest.approx(0.5)
+    env.close()
+
+
+def test_town05_is_never_a_training_town():
+    with pytest.raises(ValueError, match="held-out"):
+        MultiTownEnv({"towns": ["town01", "town05"]})
+    env = MultiTownEnv(TINY_ENV, None, TINY_BEV, vehicles=0, pedestrians=0)
+    with pytest.raises(ValueError, match="held-out"):
+        env.reset(seed=0, options={"town": "town05"})
+
+
+# --------------------------------------------------------------------------------------------------
+# the policy under PPO, save/load, export
+# --------------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def tiny_model(tmp_path_factory):
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from teacher.policy import RoachPolicy
+
+    venv = DummyVecEnv([lambda: MultiTownEnv(TINY_ENV, None, TINY_BEV, vehicles=5, pedestrians=2)])
+    model = PPO(RoachPolicy, venv, n_steps=128, batch_size=64, n_epochs=2, learning_rate=1e-4, gamma=0.99,
+                gae_lambda=0.9, target_kl=None, normalize_advantage=False, seed=0, device="cpu", verbose=0)
+    model.teacher_meta = {"bev": TINY_BEV}
+    before = [p.detach().clone() for p in model.policy.parameters()]
+    model.learn(total_timesteps=256)
+    path = tmp_path_factory.mktemp("teacher") / "tiny.zip"
+    model.save(path)
+    yield model, venv, path, before
+    venv.close()
+
+
+def test_policy_learns_under_sb3_ppo(tiny_model):
+    model, venv, _path, before = tiny_model
+    assert model.num_timesteps >= 256
+    after = list(model.policy.parameters())
+    assert all(th.isfinite(p).all() for p in after)
+    assert any(not th.equal(a, b) for a, b in zip(after, before))  # PPO updated the network
+    shapes = model.policy.features_extractor.map_shapes
+    assert shapes[2:] == [(32, 21, 21), (64, 10, 10), (128, 4, 4), (256, 2, 2)]  # Roach's maps 3-6
+    assert model.policy.features_extractor.features_dim == 256
+
+
+def test_save_load_gives_identical_actions(tiny_model):
+    from stable_baselines3 import PPO
+
+    from teacher.checkpoint import load_teacher
+
+    model, venv, path, _ = tiny_model
+    obs = venv.reset()
+    a0, _ = model.predict(obs, deterministic=True)
+    loaded = PPO.load(path, device="cpu")
+    a1, _ = loaded.predict(obs, deterministic=True)
+    np.testing.assert_array_equal(a0, a1)
+    assert loaded.teacher_meta == {"bev": TINY_BEV}
+    t = load_teacher(path)
+    out = export_features(t.policy, obs["bev"], obs["state"])
+    np.testing.assert_allclose(out["action"], a0, atol=1e-6)
+    assert t.bev_spec.size_px == 48 and t.bev_spec.pixels_per_meter == 1.25
+
+
+def test_feature_export_matches_forward(tiny_model):
+    model, venv, _path, _ = tiny_model
+    pol = model.policy
+    rng = np.random.default_rng(0)
+    frames = [venv.reset()]
+    for _ in range(4):
+        frames.append(venv.step(rng.uniform(-1, 1, (1, 2)).astype(np.float32))[0])
+    bev = np.concatenate([f["bev"] for f in frames])
+    state = np.concatenate([f["state"] for f in frames])
+    out = export_features(model, bev, state, batch_size=2)  # chunked on purpose
+    n = len(bev)
+    assert out["action"].shape == (n, 2) and out["value"].shape == (n,)
+    assert out["alpha"].shape == (n, 2) and out["beta"].shape == (n, 2) and (out["alpha"] > 0).all()
+    assert out["feature"].shape == (n, 256)
+    assert [m.shape[1:] for m in out["maps"]] == conv_output_shapes(15, 48, default_convs(48)) and len(out["maps"]) == 6
+    obs_t, _ = pol.obs_to_tensor({"bev": bev, "state": state})
+    with th.no_grad():
+        act, val, logp = pol.forward(obs_t, deterministic=True)
+        dist = pol.get_distribution(obs_t)
+        feat = pol.extract_features(obs_t)
+        m = pol.features_extractor.conv_maps(obs_t["bev"].float() / 255.0)
+    np.testing.assert_allclose(out["action"], act.numpy(), atol=1e-5)
+    np.testing.assert_allclose(out["value"], val.numpy()[:, 0], atol=1e-5)
+    np.testing.assert_allclose(out["log_prob"], logp.numpy(), atol=1e-4)
+    np.testing.assert_allclose(out["alpha"], dist.alpha.numpy(), atol=1e-5)
+    np.testing.assert_allclose(out["beta"], dist.beta.numpy(), atol=1e-5)
+    np.testing.assert_allclose(out["feature"], feat.numpy(), atol=1e-5)
+    for a, b in zip(out["maps"], m):
+        np.testing.assert_allclose(a, b.numpy(), atol=1e-5)
+    one = export_features(model, bev[0], state[0])  # a single frame
+    np.testing.assert_allclose(one["action"], out["action"][0], atol=1e-5)
+    assert one["maps"][5].shape == (256, 2, 2)
+
+
+def test_roach_agent_drives_a_world(tiny_model, tmp_path):
+    from tt_agents.base import Control
+    from tt_agents.registry import load_agent
+    from tt_agents.sensor_interface import SensorInterface, global_plans
+    from tt_envs.world import World, WorldConfig
+
+    _model, _venv, path, _ = tiny_model
+    agent = load_agent("roach", {"checkpoint": str(path)})
+    assert agent.privileged
+    world = World(WorldConfig(town="town01", vehicles=3, pedestrians=0))
+    world.reset(0)
+    sensors = SensorInterface(agent.sensors(), privileged=True)
+    agent.set_world(world)
+    agent.set_global_plan(*global_plans(world))
+    for _ in range(5):
+        c = agent(sensors.read(world), world.time)
+        assert isinstance(c, Control)
+        world.step(c.throttle, c.steer, c.brake)
+    assert agent.last_output["feature"].shape == (256,)
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        load_agent("roach", str(tmp_path / "missing.zip"))
+
+
+def test_roach_agent_without_shipped_checkpoint_is_a_clear_error(monkeypatch, tmp_path):
+    import tt_agents.roach as roach
+
+    monkeypatch.setattr(roach, "DEFAULT_CHECKPOINT", tmp_path / "roach.zip")
+    with pytest.raises(FileNotFoundError, match="no teacher checkpoint is shipped"):
+        roach.RoachAgent(None)
+
+
+def test_config_and_cli():
+    from typer.testing import CliRunner
+
+    from teacher.cli import teacher_app
+    from teacher.train import load_config, policy_kwargs_of
+
+    cfg = load_config()
+    assert cfg["bev"]["size_px"] == 96 and "town05" not in cfg["env"]["towns"]
+    pk = policy_kwargs_of(cfg)
+    assert pk["net_arch"] == {"pi": [256, 256], "vf": [256, 256]}
+    with pytest.raises(ValueError, match="unknown key"):
+        load_config(overrides={"bogus": 1})
+    with pytest.raises(ValueError, match="held-out"):
+        load_config(overrides={"env": {"towns": ["town05"]}})
+    res = CliRunner().invoke(teacher_app, ["--help"])
+    assert res.exit_code == 0 and "train" in res.output and "export" in res.output
+
+
+def test_state_mask_hides_previous_throttle_and_brake():
+    from gymnasium import spaces
+
+    from teacher.policy import RoachFeatures
+
+    space = spaces.Dict({"bev": spaces.Box(0, 255, (15, 48, 48), np.uint8), "state": spaces.Box(-np.inf, np.inf, (6,), np.float32)})
+    fe = RoachFeatures(space, state_mask=[0, 1, 0, 1, 1, 1])
+    bev = th.rand(2, 15, 48, 48)
+    s = th.tensor([[0.0, 0.1, 1.0, 0.2, 3.0, 0.0], [0.9, 0.1, 0.0, 0.2, 3.0, 0.0]])
+    f = fe({"bev": bev[:1].expand(2, -1, -1, -1), "state": s})
+    assert th.allclose(f[0], f[1])  # throttle / brake differ, nothing else
+    s2 = s.clone()
+    s2[1, 4] = 5.0
+    assert not th.allclose(*fe({"bev": bev[:1].expand(2, -1, -1, -1), "state": s2}))
+    assert "_state_mask" not in fe.state_dict()  # checkpoints stay loadable without it
+    with pytest.raises(ValueError, match="state_mask"):
+        RoachFeatures(space, state_mask=[1, 0])

@@ -1,0 +1,86 @@
+"""``roach``: the trained Roach-like PPO teacher as a (privileged) leaderboard agent.
+
+Config (``load_agent("roach", config)``):
+
+* ``None``: the packaged checkpoint ``teacher/checkpoints/roach.zip``;
+* a path (``str``) to a checkpoint zip saved by ``thinktwice teacher train``;
+* a dict ``{"checkpoint": path, "deterministic": True, "torch_threads": 1}``.
+
+Each tick the agent renders the teacher's BEV raster from the world (the raster the checkpoint was
+trained on, stored in the checkpoint's observation space and ``teacher_meta``; see :mod:`teacher.bev`)
+and the 6-d Roach state, takes the Beta mode of (acc, steer) (or a sample when ``deterministic`` is
+false) and maps it to (throttle, steer, brake). ``self.last_output`` holds the teacher outputs of the
+last tick (action, value, α, β, feature; :func:`teacher.policy.export_features`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from tt_agents.base import Agent, Control
+
+__all__ = ["RoachAgent", "DEFAULT_CHECKPOINT"]
+
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parent.parent / "teacher" / "checkpoints" / "roach.zip"
+
+
+class RoachAgent(Agent):
+    """Privileged PPO teacher (see the module docstring)."""
+
+    name = "roach"
+    privileged = True
+
+    def setup(self, config: dict | str | None) -> None:
+        cfg: dict[str, Any]
+        if config is None:
+            cfg = {}
+        elif isinstance(config, (str, Path)):
+            cfg = {"checkpoint": str(config)}
+        elif isinstance(config, dict):
+            cfg = dict(config)
+        else:
+            raise TypeError(f"roach: config must be None, a checkpoint path or a dict, got {type(config).__name__}")
+        known = {"checkpoint", "deterministic", "torch_threads"}
+        bad = sorted(set(cfg) - known)
+        if bad:
+            raise ValueError(f"roach config: unknown key(s) {bad}; known: {sorted(known)}")
+        path = Path(cfg.get("checkpoint") or DEFAULT_CHECKPOINT)
+        if not path.is_file():
+            if cfg.get("checkpoint"):
+                raise FileNotFoundError(f"roach: checkpoint {path} does not exist")
+            raise FileNotFoundError(
+                f"roach: no teacher checkpoint is shipped yet ({DEFAULT_CHECKPOINT} is missing). Train one with "
+                "`thinktwice teacher train --out runs/roach` and pass it as the agent config "
+                "(e.g. `thinktwice eval --agent roach --agent-config runs/roach/best.zip`), or copy it there."
+            )
+        from teacher.checkpoint import load_teacher
+
+        self.deterministic = bool(cfg.get("deterministic", True))
+        self.teacher = load_teacher(path, torch_threads=cfg.get("torch_threads", 1))
+        self.checkpoint = path
+        self._renderers: dict[str, Any] = {}
+        self.last_output: dict | None = None
+
+    def sensors(self) -> list[dict]:
+        # the BEV is the teacher's own raster, rendered from the world (set_world)
+        return [{"type": "sensor.speedometer", "id": "SPEED"}]
+
+    def run_step(self, input_data, timestamp) -> Control:
+        if self.world is None:
+            raise RuntimeError("roach: privileged agent without a world; call set_world(world) first")
+        from teacher.bev import make_renderer, render_bev, roach_state
+        from teacher.env import acc_to_control
+        from teacher.policy import export_features
+
+        w = self.world
+        key = w.cmap.name
+        if key not in self._renderers:
+            self._renderers[key] = make_renderer(w, self.teacher.bev_spec)
+        bev = render_bev(w, self._renderers[key])
+        state = roach_state(w)
+        out = export_features(self.teacher.policy, bev, state, deterministic=self.deterministic)
+        out.pop("maps")
+        self.last_output = out
+        acc, steer = (float(v) for v in out["action"])
+        return Control(*acc_to_control(acc, steer))
