@@ -127,3 +127,27 @@ def test_scenario_props_are_seen_by_the_sensors():
     assert any(np.allclose(row[:5], p) for p in props for row in b)
     dyn = DynamicScene.from_world(w)
     assert len(dyn.vehicles) == w.fleet.n + len(props)
+
+
+def test_agent_input_data_serves_cameras_and_lidar_in_carla_layouts():
+    from tt_agents.sensor_interface import SensorInterface
+    from tt_envs.world import World, WorldConfig
+
+    w = World(WorldConfig(town="town01", vehicles=10, pedestrians=5))
+    w.reset(0)
+    pose = {"x": 1.5, "y": 0.0, "z": 2.5, "roll": 0.0, "pitch": 0.0, "yaw": 0.0, "width": 320, "height": 160, "fov": 100.0}
+    specs = [
+        {"type": "sensor.camera.rgb", "id": "rgb", **pose},
+        {"type": "sensor.camera.depth", "id": "depth", **pose},
+        {"type": "sensor.camera.semantic_segmentation", "id": "sem", **pose},
+        {"type": "sensor.lidar.ray_cast", "id": "lidar", "x": 0.0, "y": 0.0, "z": 2.5, "roll": 0.0, "pitch": 0.0, "yaw": 0.0,
+         "channels": 32, "range": 85.0, "points_per_second": 320000, "rotation_frequency": 10.0, "upper_fov": 10.0, "lower_fov": -30.0},
+    ]
+    data = SensorInterface(specs).read(w)
+    rgb, depth, sem, lidar = (data[k][1] for k in ("rgb", "depth", "sem", "lidar"))
+    assert rgb.shape == (160, 320, 4) and rgb.dtype == np.uint8 and np.all(rgb[..., 3] == 255)
+    d = decode_carla_depth(depth)
+    assert 0.5 < d[-1].min() < 20.0 and d[0].max() == pytest.approx(1000.0, rel=1e-4)  # ground near, sky far
+    assert set(np.unique(sem[..., 2])) <= {0, 1, 3, 4, 5, 6, 7, 8, 10, 12, 18}  # CARLA CityScapes tags
+    assert lidar.ndim == 2 and lidar.shape[1] == 4 and lidar.dtype == np.float32 and len(lidar) > 1000
+    assert np.all(np.hypot(lidar[:, 0], lidar[:, 1]) <= 85.0 + 1e-3)

@@ -9,13 +9,14 @@ sensor.other.gnss      ``np.ndarray (3,)`` float64 ``[lat, lon, alt]`` (deg, deg
 sensor.other.imu       ``np.ndarray (7,)`` float64 ``[ax, ay, az, gx, gy, gz, compass]``
 sensor.speedometer     ``{'speed': m/s}`` (forward speed)
 sensor.privileged.bev  ``np.ndarray (15, H, W)`` uint8, Roach's BEV (SPEC §7), a copy
-cameras / LiDAR        from a provider registered by the sensor suite (see below)
+cameras / LiDAR        CARLA raw layouts from :mod:`tt_envs.sensors.carla_providers`
 =====================  ===============================================================
 
 Cameras and the LiDAR are rendered by the sensor suite, which plugs in with
-:func:`register_sensor_provider` (``fn(world, spec) -> data``). Until a provider exists for a type,
-building a :class:`SensorInterface` that asks for it raises ``NotImplementedError`` naming the
-sensor id, so an agent fails at setup time, never mid-route.
+:func:`register_sensor_provider` (``fn(world, spec) -> data``); this module registers
+:mod:`tt_envs.sensors.carla_providers` on import. A type with no provider makes building a
+:class:`SensorInterface` raise ``NotImplementedError`` naming the sensor id, so an agent fails at
+setup time, never mid-route.
 
 GNSS / IMU noise (the leaderboard's levels, :mod:`tt_envs.sensors.measurements`) is off by default;
 with ``noise=True`` it is drawn from ``world.noise_rng`` so an episode stays reproducible.
@@ -126,3 +127,13 @@ def global_plans(world) -> tuple[list, list]:
     lat, lon, alt = location_to_gnss(xy[:, 0], xy[:, 1], 0.0)
     gps = carla_gps_plan(np.stack([lat, lon, alt], axis=1), opt)
     return gps, [(p.copy(), o) for p, (_g, o) in zip(xy, gps)]
+
+
+def _register_sensor_suite() -> None:
+    """Cameras and the LiDAR come from the sensor suite (:mod:`tt_envs.sensors.carla_providers`)."""
+    from tt_envs.sensors.carla_providers import register_all
+
+    register_all(lambda t, fn: register_sensor_provider(t, fn, overwrite=True))
+
+
+_register_sensor_suite()
