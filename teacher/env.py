@@ -226,16 +226,6 @@ def route_stops(world) -> list[tuple[float, int, int]]:
     return out
 
 
-def _quads_to_boxes(quads: np.ndarray) -> np.ndarray:
-    if len(quads) == 0:
-        return np.zeros((0, 5))
-    c = quads.mean(axis=1)
-    e1 = quads[:, 1] - quads[:, 0]
-    e2 = quads[:, 3] - quads[:, 0]
-    yaw = np.arctan2(e2[:, 1], e2[:, 0])
-    return np.column_stack([c, yaw, np.linalg.norm(e2, axis=1), np.linalg.norm(e1, axis=1)])
-
-
 def acc_to_control(acc: float, steer: float) -> tuple[float, float, float]:
     """(acc, steer) → (throttle, steer, brake), Roach's mapping, clipped."""
     acc = float(np.clip(acc, -1.0, 1.0))
@@ -305,7 +295,7 @@ class RoachEnvWrapper(gym.Wrapper):
             info = {**info, "events": w.last_events, "route_length": w.route.length}
         self._stops = route_stops(w)
         m = w.cmap
-        self._stop_boxes = {a: _quads_to_boxes(m.approach_trigger[a][None])[0] for _s, a, c in self._stops if c == 2}
+        self._stop_boxes = {a: m.approach_trigger_box[a] for _s, a, c in self._stops if c == 2}
         self._stops_done = set()
         self._blocked_t = 0.0
         lat, _ = self._route_errors()

@@ -114,16 +114,6 @@ class AutopilotConfig:
         return cls(**config)
 
 
-def _quads_to_boxes(quads: np.ndarray) -> np.ndarray:
-    if len(quads) == 0:
-        return np.zeros((0, 5))
-    c = quads.mean(axis=1)
-    e1 = quads[:, 1] - quads[:, 0]
-    e2 = quads[:, 3] - quads[:, 0]
-    yaw = np.arctan2(e2[:, 1], e2[:, 0])
-    return np.column_stack([c, yaw, np.linalg.norm(e2, axis=1), np.linalg.norm(e1, axis=1)])
-
-
 def _wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
 
@@ -206,7 +196,7 @@ class Autopilot(Agent):
         st_i, en_i = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0] - 1
         self._lane_changes = np.column_stack([r.s_along[st_i], r.s_along[en_i]]) if len(st_i) else np.zeros((0, 2))
         self._stops = stops
-        self._stop_boxes = {a: _quads_to_boxes(m.approach_trigger[a][None])[0] for _s, a, ctrl in stops if ctrl == 2}
+        self._stop_boxes = {a: m.approach_trigger_box[a] for _s, a, ctrl in stops if ctrl == 2}
         self._stop_done: set[int] = set()  # indices into self._stops (a route may pass a sign twice)
         self._stop_since: dict[int, float] = {}
         self._idx = 0
