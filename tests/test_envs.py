@@ -137,3 +137,31 @@ def test_parallel_equals_serial():
             obs, *_ = env.step(act[i])
         assert np.array_equal(obs["bev"], obs_p["bev"][i])
         assert np.array_equal(obs["state"], obs_p["state"][i])
+
+
+def test_stop_sign_completed_when_the_ego_stops_in_the_trigger_area():
+    """A stop made inside the trigger area counts even though the 20 m look-ahead left the area
+    long before (CARLA checks every 1 m look-ahead point, not only the farthest)."""
+    from tt_envs.geometry import points_in_boxes
+    from tt_envs.world import World, WorldConfig
+
+    w = World(WorldConfig(town="town01", vehicles=0, pedestrians=0))
+    m = w.cmap
+    a = int(np.nonzero(m.approach_control == 2)[0][0])
+    line = m.approach_stop_line[a]
+    d = m.approach_direction[a]
+    lane_mid = line[0] + (line[1] - line[0]) / (2 * max(1, len(m.layout.approaches[a].lanes)))
+    w.reset(0, route_keypoints=np.stack([lane_mid - d * 60.0, lane_mid + d * 30.0]))
+    r = w.route
+    box = m.approach_trigger_box[a][None]
+    inside = points_in_boxes(r.xy, box)[:, 0]
+    stop_i = int(np.nonzero(inside)[0][len(np.nonzero(inside)[0]) // 2])
+    passes = []
+    for i in range(0, min(len(r.xy) - 1, stop_i + 40)):
+        hold = i == stop_i
+        for _ in range(5 if hold else 1):
+            w.ego.reset(float(r.xy[i, 0]), float(r.xy[i, 1]), float(r.yaw[i]), 0.0 if hold else 5.0)
+            ev = w.step(0.0, 0.0, 1.0 if hold else 0.0)
+            passes += ev.stop_signs
+    assert [p.approach for p in passes] == [a]
+    assert passes[0].stopped is True

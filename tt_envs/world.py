@@ -280,12 +280,13 @@ class World:
                 if segments_intersect(p0[None], p1[None], seg[0][None], seg[1][None])[0]:
                     self._ran_lights.add(a)
                     ev.red_lights.append(RedLight(a, float(xy[0]), float(xy[1])))
-        # stop signs: affected while the ego or its look-ahead is in a trigger area
+        # stop signs: affected while the ego or any point of its 20 m look-ahead is in a trigger
+        # area (CARLA's is_actor_affected_by_stop walks the lane in 1 m steps: one far point alone
+        # would leave the area before the ego enters it and report a stop that never was missed)
         if len(self._stop_app):
-            look = self._lookahead_point()
-            inside = points_in_boxes(np.stack([xy, look]), self._stop_boxes)  # (2, S)
+            inside = points_in_boxes(np.concatenate([xy[None], self._lookahead_points()]), self._stop_boxes)  # (1+K, S)
             ego_in = inside[0]
-            affected = ego_in | inside[1]
+            affected = inside.any(axis=0)
             if self._stop_active >= 0:
                 k = self._stop_active
                 if ego_in[k] and e.speed < C.STOPPED_SPEED_MS:
@@ -326,11 +327,11 @@ class World:
         sm = self.scenario_manager
         return sm.props() if sm is not None else np.zeros((0, 5))
 
-    def _lookahead_point(self) -> np.ndarray:
-        """The ego's point 20 m ahead along its route (straight ahead once off the route's end)."""
+    def _lookahead_points(self) -> np.ndarray:
+        """The ego's route points over the next 20 m (1 m apart), CARLA's stop-sign look-ahead."""
         r = self.route
-        j = min(self.route_index + int(C.STOP_SIGN_LOOKAHEAD_M / C.DENSE_ROUTE_SPACING_M), len(r.xy) - 1)
-        return r.xy[j]
+        j = self.route_index + int(C.STOP_SIGN_LOOKAHEAD_M / C.DENSE_ROUTE_SPACING_M) + 1
+        return r.xy[self.route_index : j]
 
     # --- observation parts --------------------------------------------------------------------
     def _push_history(self) -> None:
