@@ -9,6 +9,11 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   data covers the states the policy itself reaches;
 * frames: the teacher BEV (zlib-compressed, ~2 KB), the state, the label, and the discounted return of
   the Roach reward along the episode (value-head target); long stationary stretches are thinned;
+* minibatches are drawn with per-frame weights: ``brake_weight`` for frames where the expert
+  brakes while moving, times ``failure_weight`` for the last ``failure_window_s`` of a policy-driven
+  episode that ended in a failure (collision, red light, ...). Most ticks are cruising; the frames
+  that decide the driving score are the few where the expert reacts to a hazard and the states the
+  policy reached just before it failed, and uniform sampling visits them rarely;
 * after each collection, ``updates_per_iter`` Adam steps on minibatches of the aggregate: Beta
   negative log-likelihood of the label (clipped ``label_clip`` inside the unit interval) plus
   ``vf_coef`` · MSE of the value head trained on *detached* features (so the return scale cannot
@@ -30,7 +35,7 @@ from typing import Any, Callable
 import numpy as np
 import torch as th
 
-from teacher.env import control_to_acc
+from teacher.env import FAILURE_REASONS, control_to_acc
 
 __all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update"]
 
@@ -57,6 +62,14 @@ class BCConfig:
     expert_config: dict = field(default_factory=lambda: {"max_speed": 6.0})
     policy_deterministic: bool = True
     seed: int = 0
+    # minibatch sampling weights (DAgger's informative frames are rare: most ticks are cruising)
+    brake_weight: float = 1.0  # frames where the expert brakes (acc < -0.2) while moving (> 1 m/s)
+    failure_weight: float = 1.0  # frames of a policy-driven episode within failure_window_s of its failure
+    failure_window_s: float = 3.0
+    # compute: threads for the updates (0: leave torch's setting) and bf16 autocast of the network
+    # (CPU AMX / AVX-512 BF16 make it ~1.5x faster; the loss and the Beta head stay float32)
+    torch_threads: int = 0
+    autocast_bf16: bool = False
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "BCConfig":
@@ -81,22 +94,35 @@ class FrameStore:
         self.labels: list[np.ndarray] = []
         self.returns: list[float] = []
         self.by_expert: list[bool] = []
+        self.weights: list[float] = []
 
     def __len__(self) -> int:
         return len(self.bevs)
 
-    def add(self, bevs, states, labels, returns, by_expert: bool) -> None:
+    def add(self, bevs, states, labels, returns, by_expert: bool, weights=None) -> None:
+        n0 = len(self.bevs)
         for b in bevs:
             self.bevs.append(zlib.compress(np.ascontiguousarray(b, np.uint8).tobytes(), 3))
         self.states.extend(np.asarray(states, np.float32))
         self.labels.extend(np.asarray(labels, np.float32))
         self.returns.extend(float(r) for r in returns)
         self.by_expert.extend([bool(by_expert)] * len(bevs))
+        n = len(self.bevs) - n0
+        w = np.ones(n) if weights is None else np.asarray(weights, np.float64).reshape(-1)
+        if len(w) != n:
+            raise ValueError(f"FrameStore.add: {n} frames but {len(w)} weights")
+        self.weights.extend(float(v) for v in w)
+
+    def sampler(self, rng: np.random.Generator) -> Callable[[int], np.ndarray]:
+        """Indices drawn with probability ∝ weight (uniform when all weights are equal)."""
+        cw = np.cumsum(np.asarray(self.weights, np.float64))
+        total = float(cw[-1])
+        return lambda k: np.minimum(np.searchsorted(cw, rng.random(k) * total, side="right"), len(cw) - 1)
 
     def trim(self, max_frames: int) -> None:
         extra = len(self) - int(max_frames)
         if extra > 0:
-            for name in ("bevs", "states", "labels", "returns", "by_expert"):
+            for name in ("bevs", "states", "labels", "returns", "by_expert", "weights"):
                 setattr(self, name, getattr(self, name)[extra:])
 
     def batch(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -112,7 +138,8 @@ class FrameStore:
         tmp = Path(str(path) + ".tmp.npz")
         np.savez(tmp, blob=blob, lens=lens, states=np.asarray(self.states, np.float32).reshape(-1, 6),
                  labels=np.asarray(self.labels, np.float32).reshape(-1, 2), returns=np.asarray(self.returns, np.float32),
-                 by_expert=np.asarray(self.by_expert, bool), bev_shape=np.asarray(self.bev_shape))
+                 by_expert=np.asarray(self.by_expert, bool), weights=np.asarray(self.weights, np.float32),
+                 bev_shape=np.asarray(self.bev_shape))
         tmp.replace(path)
 
     @classmethod
@@ -126,6 +153,7 @@ class FrameStore:
         fs.labels = list(z["labels"])
         fs.returns = [float(r) for r in z["returns"]]
         fs.by_expert = [bool(b) for b in z["by_expert"]]
+        fs.weights = [float(w) for w in z["weights"]] if "weights" in z else [1.0] * len(fs.bevs)
         return fs
 
 
@@ -152,7 +180,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         expert.set_world(world)
         expert.set_global_plan(*global_plans(world))
         by_expert = bool(rng.random() < beta)
-        ep = {"bev": [], "state": [], "label": [], "keep": []}
+        ep = {"bev": [], "state": [], "label": [], "keep": [], "brake": []}
         rewards: list[float] = []
         while True:
             c = expert.run_step({}, float(world.time))
@@ -167,6 +195,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
             ep["state"].append(obs["state"])
             ep["label"].append(label)
             ep["keep"].append(keep)
+            ep["brake"].append(label[0] < -0.2 and float(world.ego.speed) > 1.0)
             obs, r, te, tr, info = env.step(action)
             rewards.append(float(r))
             steps += 1
@@ -174,10 +203,15 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
                 break
         ret = _discounted(rewards, cfg.gamma)
         k = np.nonzero(ep["keep"])[0]
-        store.add([ep["bev"][i] for i in k], [ep["state"][i] for i in k], [ep["label"][i] for i in k], ret[k], by_expert)
+        weights = np.where(np.asarray(ep["brake"], bool), float(cfg.brake_weight), 1.0)
+        reason = info.get("reason") or "cut"
+        if not by_expert and te and reason in FAILURE_REASONS:
+            n_win = int(round(cfg.failure_window_s / float(world.dt)))
+            weights[-n_win:] *= float(cfg.failure_weight)
+        store.add([ep["bev"][i] for i in k], [ep["state"][i] for i in k], [ep["label"][i] for i in k], ret[k], by_expert,
+                  weights[k])
         stats["episodes"] += 1
         stats["expert_episodes"] += int(by_expert)
-        reason = info.get("reason") or "cut"
         stats["reasons"][reason] = stats["reasons"].get(reason, 0) + 1
         stats["completion"].append(float(info.get("route_completion", 0.0)))
         stats["frames"] += len(k)
@@ -191,9 +225,11 @@ def bc_update(policy, optimizer, bev: np.ndarray, state: np.ndarray, label: np.n
     """One Adam step of Beta NLL (+ value MSE on detached features)."""
     policy.set_training_mode(True)
     obs = {"bev": th.as_tensor(bev), "state": th.as_tensor(state)}
-    features = policy.extract_features(obs)
-    latent_pi = policy.mlp_extractor.forward_actor(features)
-    latent_vf = policy.mlp_extractor.forward_critic(features.detach())
+    with th.autocast("cpu", dtype=th.bfloat16, enabled=bool(cfg.autocast_bf16)):
+        features = policy.extract_features(obs)
+        latent_pi = policy.mlp_extractor.forward_actor(features)
+        latent_vf = policy.mlp_extractor.forward_critic(features.detach())
+    latent_pi, latent_vf = latent_pi.float(), latent_vf.float()
     dist = policy._get_action_dist_from_latent(latent_pi)
     c = float(cfg.label_clip)
     target = th.as_tensor(np.clip(label, -1.0 + 2 * c, 1.0 - 2 * c), dtype=th.float32)
@@ -246,13 +282,18 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         t1 = time.perf_counter()
         n_up = cfg.first_updates if (k == 0 and cfg.first_updates) else cfg.updates_per_iter
         agg: dict[str, list[float]] = {}
+        draw = store.sampler(rng)
+        threads = th.get_num_threads()
+        if cfg.torch_threads:
+            th.set_num_threads(int(cfg.torch_threads))
         for u in range(n_up):
-            idx = rng.integers(len(store), size=cfg.batch_size)
+            idx = draw(cfg.batch_size)
             m = bc_update(policy, optimizer, *store.batch(idx), cfg)
             for key, v in m.items():
                 agg.setdefault(key, []).append(v)
             if (u + 1) % 100 == 0:
                 log(f"[bc] iter {k} update {u + 1}/{n_up} " + " ".join(f"{a}={np.mean(b[-100:]):.3f}" for a, b in agg.items()))
+        th.set_num_threads(threads)
         policy.set_training_mode(False)
         t2 = time.perf_counter()
         rec = {

@@ -61,6 +61,7 @@ TRAIN_DEFAULTS: dict[str, Any] = {
     "eval_workers": 1,
     "eval_after_bc_iterations": True,
     "verbose": 1,
+    "time_budget_s": 0,  # wall-clock budget of the whole run, BC + PPO + evaluations (0: none)
 }
 POLICY_FE_KEYS = ("convs", "state_hidden", "fc_hidden", "state_mask")
 
@@ -207,6 +208,26 @@ def evaluate_checkpoint(path: str | Path, cfg: dict, out_dir: str | Path) -> dic
     }
 
 
+class _Clock:
+    """Wall time spent on a run folder over all its sessions (``OUT/wall.json``), so a resumed run
+    keeps counting against ``train.time_budget_s``."""
+
+    def __init__(self, out: Path) -> None:
+        self.path = out / "wall.json"
+        self.before = float(json.loads(self.path.read_text())["elapsed_s"]) if self.path.exists() else 0.0
+        self.t0 = time.perf_counter()
+
+    def elapsed(self) -> float:
+        return self.before + time.perf_counter() - self.t0
+
+    def save(self) -> float:
+        e = self.elapsed()
+        tmp = self.path.with_suffix(".tmp")
+        tmp.write_text(json.dumps({"elapsed_s": round(e, 1)}))
+        tmp.replace(self.path)
+        return e
+
+
 class _Book:
     """Best-by-DS bookkeeping and the evals.csv log of a run folder."""
 
@@ -236,10 +257,11 @@ class _Book:
         return False
 
 
-def _callbacks(cfg: dict, out: Path, book: _Book, log: Callable[[str], None]):
+def _callbacks(cfg: dict, out: Path, book: _Book, log: Callable[[str], None], clock: _Clock):
     from stable_baselines3.common.callbacks import BaseCallback
 
     t = cfg["train"]
+    budget = float(t.get("time_budget_s") or 0.0)
 
     class Checkpoints(BaseCallback):
         def __init__(self) -> None:
@@ -257,6 +279,10 @@ def _callbacks(cfg: dict, out: Path, book: _Book, log: Callable[[str], None]):
                 cks = sorted((int(m.group(1)), f) for f in d.iterdir() if (m := _CK_RE.search(f.name)))
                 for _, f in cks[: -int(t["keep_checkpoints"])]:
                     f.unlink()
+                clock.save()
+            if budget > 0 and clock.elapsed() >= budget:
+                log(f"[ppo] time budget of {budget:.0f} s reached at {self.num_timesteps} steps")
+                return False
             return True
 
     class Evals(BaseCallback):
@@ -347,6 +373,7 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
     t = cfg["train"]
     th.set_num_threads(int(t["torch_threads"]))
     book = _Book(out)
+    clock = _Clock(out)
     n_total = int(total_timesteps if total_timesteps is not None else cfg["n_timesteps"])
     ck = latest_checkpoint(out) if resume else None
     bc_cfg = BCConfig.from_dict(cfg.get("bc"))
@@ -370,7 +397,8 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
             ckp = out / "bc" / f"iter_{k}.zip"
             res = evaluate_checkpoint(ckp, cfg, out / "evals" / f"bc_{k}")
             best = book.record(f"bc_{k}", ckp, res, timesteps=0)
-            say(f"[eval] bc iteration {k}: DS {res['ds']:.1f} RC {res['rc']:.1f} IS {res['is']:.3f}{' (best)' if best else ''}")
+            say(f"[eval] bc iteration {k}: DS {res['ds']:.1f} RC {res['rc']:.1f} IS {res['is']:.3f}{' (best)' if best else ''}"
+                f" (run wall {clock.save():.0f} s)")
             return {"ds": res["ds"], "rc": res["rc"], "is": res["is"]}
 
         run_dagger(model, env, bc_cfg, out, log=say, after_iteration=after)
@@ -396,7 +424,7 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
     t0 = time.perf_counter()
     start_steps = model.num_timesteps
     if remaining > 0:
-        model.learn(total_timesteps=remaining, callback=_callbacks(cfg, out, book, say), reset_num_timesteps=reset,
+        model.learn(total_timesteps=remaining, callback=_callbacks(cfg, out, book, say, clock), reset_num_timesteps=reset,
                     progress_bar=False)
     dt = time.perf_counter() - t0
     d = out / "checkpoints"
@@ -404,7 +432,7 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
     model.save(d / f"roach_{model.num_timesteps}_steps.zip")
     model.save(out / "final.zip")
     say(f"[ppo] done: {model.num_timesteps - start_steps} steps in {dt:.0f} s "
-        f"({(model.num_timesteps - start_steps) / max(dt, 1e-9):.1f} steps/s)")
+        f"({(model.num_timesteps - start_steps) / max(dt, 1e-9):.1f} steps/s); run wall {clock.save():.0f} s")
     venv.close()
     return book.best or {}
 

@@ -17,7 +17,7 @@
 #     entropy / value / grad-norm / target-KL and un-normalised advantages.
 ThinkTwice-Roach-v0:
   n_envs: 2
-  n_timesteps: 150000
+  n_timesteps: 400000           # an upper bound: train.time_budget_s ends the run first
   policy: teacher.policy:RoachPolicy
   learning_rate: 2.0e-5
   n_steps: 1024
@@ -57,12 +57,12 @@ ThinkTwice-Roach-v0:
 
   bc:
     enabled: true
-    iterations: 8
-    steps_per_iter: 10000
+    iterations: 9
+    steps_per_iter: 12000
     beta0: 1.0                   # expert-driven share of episodes: 1, .5, .25, ...
     beta_decay: 0.5
-    updates_per_iter: 400
-    first_updates: 500
+    updates_per_iter: 800
+    first_updates: 1200
     batch_size: 256
     lr: 3.0e-4
     vf_coef: 0.05
@@ -71,6 +71,11 @@ ThinkTwice-Roach-v0:
     blocked_s: 20.0              # cut stuck policy episodes early (less redundant data)
     expert: autopilot
     expert_config: {max_speed: 6.0}
+    brake_weight: 3.0            # sample expert-braking-while-moving frames 3x as often
+    failure_weight: 4.0          # and the last 3 s before a policy episode's failure 4x
+    failure_window_s: 3.0
+    torch_threads: 2             # the env is idle during the updates: both cores
+    autocast_bf16: true          # ~1.5x faster updates on CPUs with AMX / AVX-512 BF16
 
   train:
     seed: 0
@@ -81,5 +86,6 @@ ThinkTwice-Roach-v0:
     eval_freq: 30000
     eval_suite: teacher_val
     eval_benchmarks: teacher/configs/benchmarks_teacher.yaml
-    eval_workers: 1
+    eval_workers: 2              # training waits during an evaluation: both cores
     eval_after_bc_iterations: true
+    time_budget_s: 7200          # the issue's budget: 2 h of wall time for BC + PPO + evaluations
