@@ -100,17 +100,16 @@ class FrameStore:
         return len(self.bevs)
 
     def add(self, bevs, states, labels, returns, by_expert: bool, weights=None) -> None:
-        n0 = len(self.bevs)
+        n = len(bevs)
+        w = np.ones(n) if weights is None else np.asarray(weights, np.float64).reshape(-1)
+        if len(w) != n:
+            raise ValueError(f"FrameStore.add: {n} frames but {len(w)} weights")
         for b in bevs:
             self.bevs.append(zlib.compress(np.ascontiguousarray(b, np.uint8).tobytes(), 3))
         self.states.extend(np.asarray(states, np.float32))
         self.labels.extend(np.asarray(labels, np.float32))
         self.returns.extend(float(r) for r in returns)
-        self.by_expert.extend([bool(by_expert)] * len(bevs))
-        n = len(self.bevs) - n0
-        w = np.ones(n) if weights is None else np.asarray(weights, np.float64).reshape(-1)
-        if len(w) != n:
-            raise ValueError(f"FrameStore.add: {n} frames but {len(w)} weights")
+        self.by_expert.extend([bool(by_expert)] * n)
         self.weights.extend(float(v) for v in w)
 
     def sampler(self, rng: np.random.Generator) -> Callable[[int], np.ndarray]:

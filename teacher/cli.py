@@ -1,4 +1,4 @@
-"""``thinktwice teacher ...``: train / resume the Roach-like teacher, evaluate or export a checkpoint.
+"""``thinktwice teacher ...``: train / resume the Roach-like teacher, evaluate, export or ship a checkpoint.
 
 ``teacher_app`` is a ``typer.Typer()``; the main CLI mounts it with
 ``app.add_typer(teacher_app, name="teacher")``. Standalone: ``python -m teacher.cli train ...``.
@@ -94,6 +94,23 @@ def export_cmd(
     maps = res.pop("maps")
     np.savez(out, **res, **{f"map{i}": m for i, m in enumerate(maps)})
     typer.echo(f"wrote {out}: " + ", ".join(f"{k} {tuple(v.shape)}" for k, v in res.items()) + ", maps " + ", ".join(str(tuple(m.shape[1:])) for m in maps))
+
+
+@teacher_app.command("ship")
+def ship_cmd(
+    run: Path = typer.Argument(..., help="the run folder the checkpoint comes from"),
+    eval_: list[Path] = typer.Option(..., "--eval", "-e", help="leaderboard folder(s) that scored this checkpoint (thinktwice teacher eval ... --out DIR)"),
+    checkpoint: Optional[Path] = typer.Option(None, "--checkpoint", help="default: RUN/best.zip"),
+    dest: Optional[Path] = typer.Option(None, "--dest", help="default: the package's teacher/checkpoints/roach.zip"),
+    note: str = typer.Option("", "--note", help="free text for the provenance file"),
+) -> None:
+    """Copy a checkpoint into the package with its provenance file (command, seed, commit, wall time, results)."""
+    from teacher.ship import PACKAGED_CHECKPOINT, ship
+
+    prov = ship(run, list(eval_), checkpoint=checkpoint, dest=dest or PACKAGED_CHECKPOINT, note=note)
+    typer.echo(f"shipped {prov['source']['checkpoint']} -> {dest or PACKAGED_CHECKPOINT} ({prov['bytes'] / 2**20:.1f} MiB)")
+    for r in prov["evaluation"]:
+        typer.echo(f"  {r['suite']}: DS {r['ds']:.2f} RC {r['rc']:.2f} IS {r['is']:.3f} ({r['records']} records)")
 
 
 @teacher_app.command("curves")

@@ -208,6 +208,35 @@ def evaluate_checkpoint(path: str | Path, cfg: dict, out_dir: str | Path) -> dic
     }
 
 
+def _git_commit() -> str | None:
+    import subprocess
+
+    try:
+        root = Path(__file__).resolve().parent.parent
+        r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10)
+        if r.returncode != 0:
+            return None
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root, capture_output=True,
+                               text=True, timeout=10).stdout.strip()
+        return r.stdout.strip() + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def _note_session(out: Path, cfg: dict) -> None:
+    """Append this session (command line, commit, start time, seed) to ``OUT/run.json`` (provenance)."""
+    import sys
+
+    f = out / "run.json"
+    doc = json.loads(f.read_text()) if f.exists() else {"sessions": []}
+    doc["sessions"].append({"command": " ".join([Path(sys.argv[0]).name, *sys.argv[1:]]),
+                            "commit": _git_commit(), "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+                            "seed": int(cfg["train"]["seed"])})
+    tmp = f.with_suffix(".tmp")
+    tmp.write_text(json.dumps(doc, indent=1))
+    tmp.replace(f)
+
+
 class _Clock:
     """Wall time spent on a run folder over all its sessions (``OUT/wall.json``), so a resumed run
     keeps counting against ``train.time_budget_s``."""
@@ -374,6 +403,7 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
     th.set_num_threads(int(t["torch_threads"]))
     book = _Book(out)
     clock = _Clock(out)
+    _note_session(out, cfg)
     n_total = int(total_timesteps if total_timesteps is not None else cfg["n_timesteps"])
     ck = latest_checkpoint(out) if resume else None
     bc_cfg = BCConfig.from_dict(cfg.get("bc"))

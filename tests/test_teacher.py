@@ -360,3 +360,112 @@ def test_state_mask_hides_previous_throttle_and_brake():
     assert "_state_mask" not in fe.state_dict()  # checkpoints stay loadable without it
     with pytest.raises(ValueError, match="state_mask"):
         RoachFeatures(space, state_mask=[1, 0])
+
+
+# --------------------------------------------------------------------------------------------------
+# BC warm start, run bookkeeping, shipping
+# --------------------------------------------------------------------------------------------------
+def test_frame_store_weights_sampling_and_round_trip(tmp_path):
+    from teacher.bc import FrameStore
+
+    fs = FrameStore((15, 4, 4))
+    bev = np.zeros((10, 15, 4, 4), np.uint8)
+    bev[:, 0, 0, 0] = np.arange(10)
+    st, lab = np.zeros((10, 6), np.float32), np.zeros((10, 2), np.float32)
+    fs.add(bev, st, lab, np.arange(10.0), by_expert=True, weights=[1.0] * 9 + [9.0])
+    draws = fs.sampler(np.random.default_rng(0))(20000)
+    share = np.mean(draws == 9)
+    assert share == pytest.approx(9 / 18, abs=0.02)  # weight 9 among nine of weight 1
+    assert draws.min() >= 0 and draws.max() <= 9
+    with pytest.raises(ValueError, match="weights"):
+        fs.add(bev[:2], st[:2], lab[:2], [0.0, 0.0], by_expert=False, weights=[1.0])
+    fs.save(tmp_path / "d.npz")
+    back = FrameStore.load(tmp_path / "d.npz")
+    assert back.weights == fs.weights and len(back) == 10
+    b, *_ = back.batch(np.array([9, 3]))
+    assert b[:, 0, 0, 0].tolist() == [9, 3]
+    # files written before the weights existed load with weight 1
+    z = dict(np.load(tmp_path / "d.npz"))
+    z.pop("weights")
+    np.savez(tmp_path / "old.npz", **z)
+    assert FrameStore.load(tmp_path / "old.npz").weights == [1.0] * 10
+
+
+def test_dagger_iteration_with_weights_and_bf16(tmp_path):
+    from teacher.bc import BCConfig, FrameStore, run_dagger
+    from teacher.train import _spaces_env, build_model, load_config
+
+    cfg = load_config(overrides={"bev": TINY_BEV, "env": TINY_ENV, "n_steps": 64, "batch_size": 32})
+    env = MultiTownEnv(TINY_ENV, {"blocked_s": 5.0}, TINY_BEV, vehicles=4, pedestrians=0)
+    model = build_model(cfg, _spaces_env(env), verbose=0)
+    before = [p.detach().clone() for p in model.policy.parameters()]
+    bc = BCConfig(iterations=1, steps_per_iter=80, updates_per_iter=2, batch_size=16, brake_weight=3.0,
+                  failure_weight=2.0, autocast_bf16=True, torch_threads=1)
+    state = run_dagger(model, env, bc, tmp_path, log=lambda _m: None)
+    env.close()
+    assert state["done_iterations"] == 1 and (tmp_path / "bc" / "iter_0.zip").is_file()
+    assert any(not th.equal(a, b) for a, b in zip(model.policy.parameters(), before))
+    assert all(th.isfinite(p).all() for p in model.policy.parameters())
+    fs = FrameStore.load(tmp_path / "bc" / "data_0.npz")
+    w, lab = np.asarray(fs.weights), np.asarray(fs.labels)
+    assert set(np.unique(w)) <= {1.0, 2.0, 3.0, 6.0}
+    assert (w[lab[:, 0] >= -0.2] != 3.0).all()  # weight 3 only where the expert brakes
+
+
+def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
+    import json
+
+    from teacher.train import load_config, train
+
+    over = {"bev": TINY_BEV, "env": TINY_ENV, "n_envs": 1, "n_steps": 32, "batch_size": 32, "n_epochs": 1,
+            "n_timesteps": 5000, "bc": {"enabled": False},
+            "train": {"vec_env": "dummy", "eval_freq": 0, "checkpoint_freq": 16, "time_budget_s": 0.5, "verbose": 0}}
+    train(load_config(overrides=over), tmp_path / "run", log=lambda _m: None)
+    from stable_baselines3 import PPO
+
+    m = PPO.load(tmp_path / "run" / "final.zip", device="cpu")
+    assert 0 < m.num_timesteps < 5000  # stopped by the budget, not by n_timesteps
+    wall = json.loads((tmp_path / "run" / "wall.json").read_text())["elapsed_s"]
+    assert wall >= 0.5
+    run = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert len(run["sessions"]) == 1 and run["sessions"][0]["seed"] == 0
+
+
+def _fake_eval(folder, checkpoint, suite="town05_long", ds=80.0):
+    import json
+
+    folder.mkdir(parents=True)
+    res = {"global_record": {"scores": {"score_composed": ds, "score_route": 100.0, "score_penalty": ds / 100},
+                             "scores_std_dev": {"score_composed": 1.0}, "meta": {"infraction_counts": {}, "driven_km": 1.0}},
+           "entry_status": "Finished", "extras": {"records": 30},
+           "meta": {"agent": "roach", "agent_config": {"checkpoint": str(checkpoint)}, "suite": suite}}
+    (folder / "results.json").write_text(json.dumps(res))
+    return folder
+
+
+def test_ship_writes_the_checkpoint_and_its_provenance(tiny_model, tmp_path):
+    import json
+    import shutil
+
+    from teacher.ship import sha256_of, ship
+
+    _model, _venv, path, _ = tiny_model
+    run = tmp_path / "run"
+    run.mkdir()
+    shutil.copyfile(path, run / "best.zip")
+    (run / "wall.json").write_text(json.dumps({"elapsed_s": 123.4}))
+    (run / "run.json").write_text(json.dumps({"sessions": [{"command": "thinktwice teacher train", "commit": "abc", "seed": 0}]}))
+    ev = _fake_eval(tmp_path / "ev", run / "best.zip")
+    dest = tmp_path / "pkg" / "roach.zip"
+    prov = ship(run, [ev], dest=dest)
+    assert dest.is_file() and sha256_of(dest) == prov["sha256"] == sha256_of(path)
+    saved = json.loads((tmp_path / "pkg" / "roach.provenance.json").read_text())
+    assert saved["training"]["wall_time_s"] == 123.4 and saved["training"]["commits"] == ["abc"]
+    assert saved["evaluation"][0]["suite"] == "town05_long" and saved["evaluation"][0]["ds"] == 80.0
+    # results of another checkpoint are refused
+    other = tmp_path / "other.zip"
+    other.write_bytes(b"not the same")
+    with pytest.raises(ValueError, match="sha256"):
+        ship(run, [_fake_eval(tmp_path / "ev2", other)], dest=tmp_path / "pkg2" / "roach.zip")
+    with pytest.raises(FileNotFoundError, match="results.json"):
+        ship(run, [tmp_path / "nothing"], dest=tmp_path / "pkg3" / "roach.zip")

@@ -26,14 +26,14 @@ __all__ = ["drive_route", "main"]
 
 
 def drive_route(world, agent: Agent, seed: int, keypoints=None, *, rules=None, route_id: str = "0", index: int = 0,
-                log=None) -> dict:
+                log=None, scenarios=None) -> dict:
     """Reset ``world`` on a route, drive it with ``agent`` until the scorer ends it; the LB 1.0 record."""
     from tt_envs.leaderboard.rules import Rules
     from tt_envs.leaderboard.scoring import RouteScorer
 
     rules = rules if rules is not None else Rules()
     t0 = time.perf_counter()
-    world.reset(seed, route_keypoints=keypoints)
+    world.reset(seed, route_keypoints=keypoints, scenarios=scenarios or None)
     sensors = SensorInterface(agent.sensors(), privileged=agent.privileged)
     if agent.privileged:
         agent.set_world(world)
@@ -43,7 +43,7 @@ def drive_route(world, agent: Agent, seed: int, keypoints=None, *, rules=None, r
     # (tt_envs/world.py checks one look-ahead point 20 m ahead, CARLA every point of the 20 m)
     m = world.cmap
     stop_app = np.nonzero(m.approach_control == 2)[0]
-    stop_boxes = _quad_boxes(m.approach_trigger[stop_app])
+    stop_boxes = m.approach_trigger_box[stop_app]
     visited: set[int] = set()
     spurious: list[int] = []
     limit = int(math.ceil(scorer.timeout_s / world.dt)) + 10
@@ -75,12 +75,6 @@ def drive_route(world, agent: Agent, seed: int, keypoints=None, *, rules=None, r
     rec["extras"]["score_penalty_core_fixed"] = min(pen, 1.0)
     rec["extras"]["score_composed_core_fixed"] = rec["scores"]["score_route"] * min(pen, 1.0)
     return rec
-
-
-def _quad_boxes(quads: np.ndarray) -> np.ndarray:
-    from tt_agents.autopilot import _quads_to_boxes
-
-    return _quads_to_boxes(quads)
 
 
 def _log_event(world, agent, ev) -> None:
@@ -126,6 +120,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", default="0", help="comma-separated episode seeds (repetitions)")
     ap.add_argument("--vehicles", type=int, default=None)
     ap.add_argument("--pedestrians", type=int, default=None)
+    ap.add_argument("--no-scenarios", action="store_true", help="drive the suite's routes without their scenarios")
     ap.add_argument("--verbose", "-v", action="store_true", help="print every infraction as it happens")
     ap.add_argument("--json", default=None, help="write the records here")
     a = ap.parse_args(argv)
@@ -140,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
         config = json.loads(config)
     agent = load_agent(a.agent, config)
     seeds = [int(s) for s in a.seeds.split(",")]
-    jobs = []  # (town, route id, keypoints or None, route seed, vehicles, pedestrians, rules)
+    jobs = []  # (town, route id, keypoints, vehicles, pedestrians, scenario entries)
     rules = Rules()
     if a.suite:
         from tt_envs.leaderboard.benchmarks import load_benchmarks
@@ -152,7 +147,9 @@ def main(argv: list[str] | None = None) -> int:
             if want and rd.id not in want:
                 continue
             nv, npd = suite.traffic_for(rd.town)
-            jobs.append((rd.town, rd.id, rd.keypoints, nv if a.vehicles is None else a.vehicles, npd if a.pedestrians is None else a.pedestrians))
+            scen = [] if a.no_scenarios else [s.as_json() for s in suite.scenario_defs.get(rd.id, [])]
+            jobs.append((rd.town, rd.id, rd.keypoints, nv if a.vehicles is None else a.vehicles,
+                         npd if a.pedestrians is None else a.pedestrians, scen))
     else:
         lo, hi = (float(x) for x in a.length.split(","))
         cmap = get_town(a.town)
@@ -160,16 +157,17 @@ def main(argv: list[str] | None = None) -> int:
 
         for k in range(a.random):
             r = random_route(cmap, np.random.default_rng(10_000 + k), lo, hi)
-            jobs.append((a.town, f"r{k}", route_keypoints(r), a.vehicles, a.pedestrians))
+            jobs.append((a.town, f"r{k}", route_keypoints(r), a.vehicles, a.pedestrians, []))
     worlds: dict[tuple, World] = {}
     records = []
-    for town, rid, kp, nv, npd in jobs:
+    for town, rid, kp, nv, npd, scen in jobs:
         key = (town, nv, npd)
         if key not in worlds:
             worlds[key] = World(WorldConfig(town=town, vehicles=nv, pedestrians=npd))
         w = worlds[key]
         for rep, seed in enumerate(seeds):
-            rec = drive_route(w, agent, seed, kp, rules=rules, route_id=rid, index=rep, log=_log_event if a.verbose else None)
+            rec = drive_route(w, agent, seed, kp, rules=rules, route_id=rid, index=rep, log=_log_event if a.verbose else None,
+                              scenarios=scen)
             records.append(rec)
             sc = rec["scores"]
             print(f"route {rid:>4} seed {seed}: {rec['meta']['route_length']:7.1f} m  RC {sc['score_route']:6.2f}  "

@@ -51,8 +51,9 @@ class RoachAgent(Agent):
                 raise FileNotFoundError(f"roach: checkpoint {path} does not exist")
             raise FileNotFoundError(
                 f"roach: no teacher checkpoint is shipped yet ({DEFAULT_CHECKPOINT} is missing). Train one with "
-                "`thinktwice teacher train --out runs/roach` and pass it as the agent config "
-                "(e.g. `thinktwice eval --agent roach --agent-config runs/roach/best.zip`), or copy it there."
+                "`thinktwice teacher train --out runs/roach`, then score it with `thinktwice teacher eval "
+                "runs/roach/best.zip --suite town05_long`, pass it as the agent config "
+                "(load_agent('roach', 'runs/roach/best.zip')), or copy it to that path."
             )
         from teacher.checkpoint import load_teacher
 

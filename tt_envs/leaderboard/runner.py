@@ -215,10 +215,19 @@ def run_suite(
                 finished(job, rec)
     records = [done[j.index] for j in sorted(jobs, key=lambda j: j.index)]
     results = aggregate(records, total if shard is None else len(jobs))
-    results["meta"] = {"agent": agent_name, "suite": suite_name, **suite.provenance(), "shard": list(shard) if shard else None}
+    results["meta"] = {"agent": agent_name, "agent_config": _plain(agent_config), "suite": suite_name,
+                       **suite.provenance(), "shard": list(shard) if shard else None}
     if out_dir is not None:
         write_results(out_dir, results)
     return results
+
+
+def _plain(value: Any) -> Any:
+    """``value`` if it survives JSON unchanged (the agent config as given), else its ``repr``."""
+    try:
+        return json.loads(json.dumps(value))
+    except (TypeError, ValueError):
+        return repr(value)
 
 
 def write_results(out_dir: Path, results: dict) -> None:
