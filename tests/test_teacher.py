@@ -469,3 +469,33 @@ def test_ship_writes_the_checkpoint_and_its_provenance(tiny_model, tmp_path):
         ship(run, [_fake_eval(tmp_path / "ev2", other)], dest=tmp_path / "pkg2" / "roach.zip")
     with pytest.raises(FileNotFoundError, match="results.json"):
         ship(run, [tmp_path / "nothing"], dest=tmp_path / "pkg3" / "roach.zip")
+
+
+def test_packaged_checkpoint_matches_its_provenance_and_drives():
+    """The shipped teacher: ≤ 20 MB, sha256 as in its provenance file, evaluated on town05_long, loads
+    as the default ``roach`` agent (what ``thinktwice eval --agent roach`` uses) and drives."""
+    import json
+
+    from teacher.ship import MAX_SHIPPED_BYTES, PACKAGED_CHECKPOINT, PACKAGED_PROVENANCE, sha256_of
+    from tt_agents.registry import load_agent
+    from tt_agents.sensor_interface import SensorInterface, global_plans
+    from tt_envs.world import World, WorldConfig
+
+    assert PACKAGED_CHECKPOINT.is_file() and PACKAGED_PROVENANCE.is_file()
+    assert PACKAGED_CHECKPOINT.stat().st_size <= MAX_SHIPPED_BYTES
+    prov = json.loads(PACKAGED_PROVENANCE.read_text())
+    assert prov["sha256"] == sha256_of(PACKAGED_CHECKPOINT)
+    assert prov["training"]["commands"] and prov["training"]["commits"] and prov["training"]["wall_time_s"] > 0
+    assert prov["training"]["seed"] is not None
+    suites = {r["suite"] for r in prov["evaluation"]}
+    assert "town05_long" in suites
+    agent = load_agent("roach", None)
+    world = World(WorldConfig(town="town01", vehicles=5, pedestrians=0))
+    world.reset(0)
+    sensors = SensorInterface(agent.sensors(), privileged=True)
+    agent.set_world(world)
+    agent.set_global_plan(*global_plans(world))
+    for _ in range(60):
+        c = agent(sensors.read(world), world.time)
+        world.step(c.throttle, c.steer, c.brake)
+    assert world.ego.speed > 0.5  # the trained teacher drives off on an empty-ish road

@@ -10,6 +10,9 @@
 #     shapes; forward+backward ~4x cheaper than Roach's stack at 192 px.
 #   * behaviour-cloning warm start (DAgger from the autopilot at 6 m/s, Roach's v_max) before PPO:
 #     Roach's ~10M PPO steps from scratch are ~100x our budget.
+#   * DAgger minibatches are weighted (bc.brake_weight / failure_weight): uniform draws rarely visit
+#     the hazard frames that decide the driving score; updates use bf16 autocast on both cores.
+#   * one wall-clock budget (train.time_budget_s = 2 h) covers BC, PPO and the evaluations.
 #   * the previous throttle and brake of the 6-d state are masked (state_mask): a cloned policy
 #     that sees its own last brake keeps braking once stopped (copycat); the state stays 6-d.
 #   * PPO: 2 envs x 1024 steps per update (Roach 6 x 2048), 4 epochs (20), lr 2e-5 (1e-5: a
