@@ -28,13 +28,14 @@ from __future__ import annotations
 import json
 import time
 import zlib
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
 import torch as th
 
+from teacher.config_keys import checked_fields
 from teacher.env import FAILURE_REASONS, control_to_acc
 
 __all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update"]
@@ -73,12 +74,7 @@ class BCConfig:
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "BCConfig":
-        d = dict(d or {})
-        known = {f.name for f in fields(cls)}
-        bad = sorted(set(d) - known)
-        if bad:
-            raise ValueError(f"bc: unknown key(s) {bad}; known: {sorted(known)}")
-        return cls(**d)
+        return cls(**checked_fields("bc", d, cls))
 
     def as_dict(self) -> dict:
         return asdict(self)

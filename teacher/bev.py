@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from teacher.config_keys import checked_fields
 from tt_envs import constants as C
 from tt_envs.envs.route_env import GEAR_STEP_MS
 from tt_envs.sensors.bev import BevConfig, BevRenderer
@@ -41,12 +42,7 @@ class TeacherBevSpec:
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "TeacherBevSpec":
-        d = dict(d or {})
-        known = set(cls.__dataclass_fields__)
-        bad = sorted(set(d) - known)
-        if bad:
-            raise ValueError(f"bev: unknown key(s) {bad}; known: {sorted(known)}")
-        return cls(**d)
+        return cls(**checked_fields("bev", d, cls))
 
     def as_dict(self) -> dict:
         return asdict(self)

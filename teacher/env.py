@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -40,7 +40,9 @@ import numpy as np
 from gymnasium import spaces
 
 from teacher.bev import TeacherBevSpec, make_renderer
+from teacher.config_keys import checked_fields
 from tt_envs import constants as C
+from tt_envs.envs.route_env import checked_action
 from tt_envs.geometry import points_in_boxes
 
 __all__ = [
@@ -104,12 +106,7 @@ class RewardConfig:
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "RewardConfig":
-        d = dict(d or {})
-        known = {f.name for f in fields(cls)}
-        bad = sorted(set(d) - known)
-        if bad:
-            raise ValueError(f"reward: unknown key(s) {bad}; known: {sorted(known)}")
-        return cls(**d)
+        return cls(**checked_fields("reward", d, cls))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -305,11 +302,7 @@ class RoachEnvWrapper(gym.Wrapper):
         return self._obs(obs), info
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float64).reshape(-1)
-        if a.shape != (2,):
-            raise ValueError(f"action: expected (acc, steer), got shape {np.shape(action)}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action: values must be finite, got {a.tolist()}")
+        a = checked_action(action, 2, "(acc, steer)")
         w = self.world
         last_steer = float(w.control[1])
         throttle, steer, brake = acc_to_control(a[0], a[1])
@@ -444,11 +437,7 @@ class EnvConfig:
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "EnvConfig":
-        d = dict(d or {})
-        known = {f.name for f in fields(cls)}
-        bad = sorted(set(d) - known)
-        if bad:
-            raise ValueError(f"env: unknown key(s) {bad}; known: {sorted(known)}")
+        d = checked_fields("env", d, cls)
         for k in ("towns", "town_weights", "density_range", "route_length"):
             if d.get(k) is not None:
                 d[k] = tuple(d[k])

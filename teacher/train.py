@@ -292,16 +292,25 @@ def _callbacks(cfg: dict, out: Path, book: _Book, log: Callable[[str], None], cl
     t = cfg["train"]
     budget = float(t.get("time_budget_s") or 0.0)
 
-    class Checkpoints(BaseCallback):
-        def __init__(self) -> None:
-            super().__init__()
-            self.last = None
+    class Every(BaseCallback):
+        """Due once per ``freq`` steps, counted from the first step it sees."""
 
-        def _on_step(self) -> bool:
+        def __init__(self, freq: int) -> None:
+            super().__init__()
+            self.freq = int(freq)
+            self.last: int | None = None
+
+        def _due(self) -> bool:
             if self.last is None:
                 self.last = self.num_timesteps
-            if self.num_timesteps - self.last >= int(t["checkpoint_freq"]):
+            if self.num_timesteps - self.last >= self.freq:
                 self.last = self.num_timesteps
+                return True
+            return False
+
+    class Checkpoints(Every):
+        def _on_step(self) -> bool:
+            if self._due():
                 d = out / "checkpoints"
                 d.mkdir(parents=True, exist_ok=True)
                 self.model.save(d / f"roach_{self.num_timesteps}_steps.zip")
@@ -314,16 +323,9 @@ def _callbacks(cfg: dict, out: Path, book: _Book, log: Callable[[str], None], cl
                 return False
             return True
 
-    class Evals(BaseCallback):
-        def __init__(self) -> None:
-            super().__init__()
-            self.last = None
-
+    class Evals(Every):
         def _on_step(self) -> bool:
-            if self.last is None:
-                self.last = self.num_timesteps
-            if int(t["eval_freq"]) > 0 and self.num_timesteps - self.last >= int(t["eval_freq"]):
-                self.last = self.num_timesteps
+            if self.freq > 0 and self._due():
                 d = out / "evals"
                 d.mkdir(parents=True, exist_ok=True)
                 ck = d / f"roach_{self.num_timesteps}_steps.zip"
@@ -361,7 +363,7 @@ def _callbacks(cfg: dict, out: Path, book: _Book, log: Callable[[str], None], cl
                     self.logger.record(f"roach/reason_{k}", v / n)
             self.reasons, self.completion = {}, []
 
-    return [Stats(), Checkpoints(), Evals()]
+    return [Stats(), Checkpoints(t["checkpoint_freq"]), Evals(t["eval_freq"])]
 
 
 def _logger(out: Path, verbose: int):

@@ -294,24 +294,33 @@ def test_feature_export_matches_forward(tiny_model):
     assert one["maps"][5].shape == (256, 2, 2)
 
 
-def test_roach_agent_drives_a_world(tiny_model, tmp_path):
-    from tt_agents.base import Control
-    from tt_agents.registry import load_agent
+def _drive_roach(agent, vehicles: int, ticks: int):
+    """Drive ``agent`` for ``ticks`` on town01 (seed 0, no pedestrians); the world and the controls."""
     from tt_agents.sensor_interface import SensorInterface, global_plans
     from tt_envs.world import World, WorldConfig
 
-    _model, _venv, path, _ = tiny_model
-    agent = load_agent("roach", {"checkpoint": str(path)})
-    assert agent.privileged
-    world = World(WorldConfig(town="town01", vehicles=3, pedestrians=0))
+    world = World(WorldConfig(town="town01", vehicles=vehicles, pedestrians=0))
     world.reset(0)
     sensors = SensorInterface(agent.sensors(), privileged=True)
     agent.set_world(world)
     agent.set_global_plan(*global_plans(world))
-    for _ in range(5):
+    controls = []
+    for _ in range(ticks):
         c = agent(sensors.read(world), world.time)
-        assert isinstance(c, Control)
+        controls.append(c)
         world.step(c.throttle, c.steer, c.brake)
+    return world, controls
+
+
+def test_roach_agent_drives_a_world(tiny_model, tmp_path):
+    from tt_agents.base import Control
+    from tt_agents.registry import load_agent
+
+    _model, _venv, path, _ = tiny_model
+    agent = load_agent("roach", {"checkpoint": str(path)})
+    assert agent.privileged
+    _world, controls = _drive_roach(agent, vehicles=3, ticks=5)
+    assert len(controls) == 5 and all(isinstance(c, Control) for c in controls)
     assert agent.last_output["feature"].shape == (256,)
     with pytest.raises(FileNotFoundError, match="does not exist"):
         load_agent("roach", str(tmp_path / "missing.zip"))
@@ -478,8 +487,6 @@ def test_packaged_checkpoint_matches_its_provenance_and_drives():
 
     from teacher.ship import MAX_SHIPPED_BYTES, PACKAGED_CHECKPOINT, PACKAGED_PROVENANCE, sha256_of
     from tt_agents.registry import load_agent
-    from tt_agents.sensor_interface import SensorInterface, global_plans
-    from tt_envs.world import World, WorldConfig
 
     assert PACKAGED_CHECKPOINT.is_file() and PACKAGED_PROVENANCE.is_file()
     assert PACKAGED_CHECKPOINT.stat().st_size <= MAX_SHIPPED_BYTES
@@ -489,13 +496,5 @@ def test_packaged_checkpoint_matches_its_provenance_and_drives():
     assert prov["training"]["seed"] is not None
     suites = {r["suite"] for r in prov["evaluation"]}
     assert "town05_long" in suites
-    agent = load_agent("roach", None)
-    world = World(WorldConfig(town="town01", vehicles=5, pedestrians=0))
-    world.reset(0)
-    sensors = SensorInterface(agent.sensors(), privileged=True)
-    agent.set_world(world)
-    agent.set_global_plan(*global_plans(world))
-    for _ in range(60):
-        c = agent(sensors.read(world), world.time)
-        world.step(c.throttle, c.steer, c.brake)
+    world, _controls = _drive_roach(load_agent("roach", None), vehicles=5, ticks=60)
     assert world.ego.speed > 0.5  # the trained teacher drives off on an empty-ish road

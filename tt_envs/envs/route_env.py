@@ -62,6 +62,17 @@ RENDER_SIZE_PX = 384
 GEAR_STEP_MS = 7.0
 
 
+def checked_action(action, size: int, expected: str) -> np.ndarray:
+    """``action`` as a flat float64 array of ``size`` finite values; else a ``ValueError`` that says
+    what was ``expected`` and shows what came."""
+    a = np.asarray(action, dtype=np.float64).reshape(-1)
+    if a.shape != (size,):
+        raise ValueError(f"action: expected {expected}, got shape {np.shape(action)}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"action: values must be finite, got {a.tolist()}")
+    return a
+
+
 class ThinkTwiceEnv(gym.Env):
     """One route in one town under CARLA Leaderboard 1.0 rules (see the module docstring)."""
 
@@ -110,11 +121,7 @@ class ThinkTwiceEnv(gym.Env):
         return self._obs(), {"events": ev, "route_length": self.world.route.length, "town": self.world.cmap.name}
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float64).reshape(-1)
-        if a.shape != (3,):
-            raise ValueError(f"action: expected 3 values (throttle, steer, brake), got shape {np.shape(action)}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action: values must be finite, got {a.tolist()}")
+        a = checked_action(action, 3, "3 values (throttle, steer, brake)")
         throttle, steer, brake = float(np.clip(a[0], 0, 1)), float(np.clip(a[1], -1, 1)), float(np.clip(a[2], 0, 1))
         ev = self.world.step(throttle, steer, brake)
         self._steps += 1
