@@ -280,16 +280,7 @@ class RoachEnvWrapper(gym.Wrapper):
             f = float(self._rng.uniform(*self.density_range))
             w.n_vehicles = int(round(self._default_traffic[0] * f))
             w.n_pedestrians = int(round(self._default_traffic[1] * f))
-        options = dict(options or {})
-        scenarios = options.pop("scenarios", None)
-        obs, info = self.env.reset(seed=seed, options=options or None)
-        if scenarios:
-            # the env's reset takes no scenarios yet: re-run the world's reset on the same route with
-            # them (a seed drawn from the env's RNG) and observe again
-            route = options.get("route")
-            w.reset(int(self.env.unwrapped.np_random.integers(2**63 - 1)), route_keypoints=route, scenarios=scenarios)
-            obs = self.env.unwrapped._obs()
-            info = {**info, "events": w.last_events, "route_length": w.route.length}
+        obs, info = self.env.reset(seed=seed, options=options)
         self._stops = route_stops(w)
         m = w.cmap
         self._stop_boxes = {a: m.approach_trigger_box[a] for _s, a, c in self._stops if c == 2}

@@ -498,3 +498,16 @@ def test_packaged_checkpoint_matches_its_provenance_and_drives():
     assert "town05_long" in suites
     world, _controls = _drive_roach(load_agent("roach", None), vehicles=5, ticks=60)
     assert world.ego.speed > 0.5  # the trained teacher drives off on an empty-ish road
+
+
+def test_suite_episodes_reset_the_world_once_with_their_scenarios(monkeypatch):
+    from tt_envs.world import World
+
+    calls = []
+    orig = World.reset
+    monkeypatch.setattr(World, "reset", lambda self, *a, **k: (calls.append(k.get("scenarios")), orig(self, *a, **k))[1])
+    env = MultiTownEnv({**TINY_ENV, "suite_share": 1.0}, None, TINY_BEV)
+    calls.clear()  # building the env may reset its world once
+    obs, _info = env.reset(seed=3)
+    assert len(calls) == 1 and calls[0]  # one reset, and it placed the route's scenarios
+    assert env.world.scenario_manager is not None and obs["bev"].shape == (15, 48, 48)
