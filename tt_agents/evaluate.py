@@ -20,7 +20,6 @@ import numpy as np
 from tt_agents.base import Agent
 from tt_agents.registry import load_agent
 from tt_agents.sensor_interface import SensorInterface, global_plans
-from tt_envs.geometry import points_in_boxes
 
 __all__ = ["drive_route", "main"]
 
@@ -39,13 +38,6 @@ def drive_route(world, agent: Agent, seed: int, keypoints=None, *, rules=None, r
         agent.set_world(world)
     agent.set_global_plan(*global_plans(world))
     scorer = RouteScorer(rules, world.route, route_id, index)
-    # stop-sign passes reported although the ego's centre never entered the sign's trigger area
-    # (tt_envs/world.py checks one look-ahead point 20 m ahead, CARLA every point of the 20 m)
-    m = world.cmap
-    stop_app = np.nonzero(m.approach_control == 2)[0]
-    stop_boxes = m.approach_trigger_box[stop_app]
-    visited: set[int] = set()
-    spurious: list[int] = []
     limit = int(math.ceil(scorer.timeout_s / world.dt)) + 10
     crashed = None
     for _ in range(limit):
@@ -55,13 +47,6 @@ def drive_route(world, agent: Agent, seed: int, keypoints=None, *, rules=None, r
             crashed = e
             break
         ev = world.step(ctrl.throttle, ctrl.steer, ctrl.brake)
-        if len(stop_app):
-            ins = points_in_boxes(np.array([[world.ego.x, world.ego.y]]), stop_boxes)[0]
-            visited.update(int(a) for a in stop_app[ins])
-        for sp in ev.stop_signs:
-            if not sp.stopped and sp.approach not in visited:
-                spurious.append(int(sp.approach))
-            visited.discard(sp.approach)
         if log is not None and (ev.collisions or ev.red_lights or any(not s.stopped for s in ev.stop_signs)):
             log(world, agent, ev)
         scorer.update(ev)
@@ -70,10 +55,6 @@ def drive_route(world, agent: Agent, seed: int, keypoints=None, *, rules=None, r
     rec = scorer.finish(status_override="Failed - Agent crashed" if crashed else None, duration_system=time.perf_counter() - t0)
     if crashed is not None:
         rec["meta"]["error"] = f"{type(crashed).__name__}: {crashed}"
-    rec["extras"]["spurious_stop_infractions"] = spurious
-    pen = rec["scores"]["score_penalty"] / (rules.penalties.stop_sign ** len(spurious)) if spurious else rec["scores"]["score_penalty"]
-    rec["extras"]["score_penalty_core_fixed"] = min(pen, 1.0)
-    rec["extras"]["score_composed_core_fixed"] = rec["scores"]["score_route"] * min(pen, 1.0)
     return rec
 
 
@@ -172,9 +153,7 @@ def main(argv: list[str] | None = None) -> int:
             sc = rec["scores"]
             print(f"route {rid:>4} seed {seed}: {rec['meta']['route_length']:7.1f} m  RC {sc['score_route']:6.2f}  "
                   f"IS {sc['score_penalty']:.3f}  DS {sc['score_composed']:6.2f}  {rec['status']:<32} "
-                  f"t={rec['meta']['duration_game']:6.1f}s ({rec['meta']['duration_system']:.1f}s wall)  {_counts(rec)}"
-                  + (f"  [spurious stop: {len(rec['extras']['spurious_stop_infractions'])}, DS w/o them "
-                     f"{rec['extras']['score_composed_core_fixed']:.2f}]" if rec["extras"]["spurious_stop_infractions"] else ""),
+                  f"t={rec['meta']['duration_game']:6.1f}s ({rec['meta']['duration_system']:.1f}s wall)  {_counts(rec)}",
                   flush=True)
     if records:
         ds = np.array([r["scores"]["score_composed"] for r in records])
@@ -188,12 +167,6 @@ def main(argv: list[str] | None = None) -> int:
         sd = ds.std(ddof=1) if len(ds) > 1 else 0.0
         print(f"MEAN over {len(records)} records: DS {ds.mean():.2f} ± {sd:.2f}  RC {rc.mean():.2f}  IS {is_.mean():.3f}  "
               f"driven {km:.2f} km  infractions: " + ", ".join(f"{k}={v}" for k, v in tot.items() if v))
-        dsf = np.array([r["extras"]["score_composed_core_fixed"] for r in records])
-        isf = np.array([r["extras"]["score_penalty_core_fixed"] for r in records])
-        nsp = sum(len(r["extras"]["spurious_stop_infractions"]) for r in records)
-        if nsp:
-            print(f"  without the {nsp} spurious stop-sign infractions (core look-ahead bug): DS {dsf.mean():.2f} ± "
-                  f"{dsf.std(ddof=1) if len(dsf) > 1 else 0.0:.2f}  IS {isf.mean():.3f}")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(records, f, indent=1)
