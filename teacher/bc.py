@@ -52,6 +52,7 @@ class BCConfig:
     first_updates: int | None = None  # updates after iteration 0 (default updates_per_iter)
     batch_size: int = 256
     lr: float = 3e-4
+    lr_final: float | None = None  # learning rate of the last iteration (geometric decay from lr; None: constant)
     max_grad_norm: float = 1.0
     vf_coef: float = 0.05
     label_clip: float = 0.02
@@ -242,9 +243,26 @@ def bc_update(policy, optimizer, bev: np.ndarray, state: np.ndarray, label: np.n
     return {"nll": float(nll.detach()), "vf_mse": float(vf.detach()), "l1_acc": float(l1[0]), "l1_steer": float(l1[1])}
 
 
+def iteration_lr(cfg: BCConfig, k: int) -> float:
+    """Adam's rate in iteration ``k``: ``lr`` decayed geometrically to ``lr_final`` at the last iteration.
+
+    Later iterations add a small share of new frames to a large aggregate; a constant rate keeps
+    moving the policy as much as in the first ones, which showed as ±30 DS swings between iterations.
+    """
+    if cfg.lr_final is None or cfg.iterations <= 1:
+        return float(cfg.lr)
+    frac = min(max(k / (cfg.iterations - 1), 0.0), 1.0)
+    return float(cfg.lr) * (float(cfg.lr_final) / float(cfg.lr)) ** frac
+
+
 def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[[str], None] = print,
-               after_iteration: Callable[[int, Any], None] | None = None) -> dict:
-    """DAgger warm start of ``model.policy`` (see the module docstring); resumable from ``OUT/bc``."""
+               after_iteration: Callable[[int, Any], None] | None = None,
+               out_of_time: Callable[[float], bool] | None = None) -> dict:
+    """DAgger warm start of ``model.policy`` (see the module docstring); resumable from ``OUT/bc``.
+
+    ``out_of_time(estimate_s)`` is asked before each iteration with the previous iteration's wall time;
+    when it answers True the warm start stops there (``state["stopped"] = "time_budget"``).
+    """
     from tt_agents.registry import load_agent
 
     out = Path(out_dir) / "bc"
@@ -268,8 +286,16 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
     optimizer = th.optim.Adam(policy.parameters(), lr=cfg.lr)
     rng = np.random.default_rng([cfg.seed, start])
     expert_factory = lambda: load_agent(cfg.expert, dict(cfg.expert_config))  # noqa: E731
+    last_s = float(state["history"][-1].get("wall_s", 0.0)) if state["history"] else 0.0
     for k in range(start, cfg.iterations):
+        if out_of_time is not None and out_of_time(last_s):
+            state["stopped"] = "time_budget"
+            log(f"[bc] time budget: stopping before iteration {k} (the last one took {last_s:.0f} s)")
+            break
         beta = cfg.beta0 * cfg.beta_decay**k
+        lr = iteration_lr(cfg, k)
+        for group in optimizer.param_groups:
+            group["lr"] = lr
         t0 = time.perf_counter()
         policy.set_training_mode(False)
         stats = collect(env, model, expert_factory, cfg.steps_per_iter, beta, cfg, rng, store, log)
@@ -294,6 +320,7 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         rec = {
             "iteration": k,
             "beta": beta,
+            "lr": lr,
             "frames": len(store),
             "collect_s": round(t1 - t0, 1),
             "train_s": round(t2 - t1, 1),
@@ -312,6 +339,7 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
             prev.unlink()
         if after_iteration is not None:
             rec.update(after_iteration(k, model) or {})
+        rec["wall_s"] = last_s = round(time.perf_counter() - t0, 1)
         state["done_iterations"] = k + 1
         state["history"].append(rec)
         tmp = state_path.with_suffix(".tmp")

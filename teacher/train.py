@@ -417,6 +417,12 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
         with run_log.open("a") as fh:
             fh.write(line + "\n")
 
+    budget = float(t.get("time_budget_s") or 0.0)
+
+    def out_of_time(estimate_s: float) -> bool:
+        """Would a step taking ``estimate_s`` more seconds overrun ``train.time_budget_s``?"""
+        return budget > 0 and clock.elapsed() + estimate_s > budget
+
     model = None
     if ck is None and bc_cfg.enabled:
         # BC warm start on a single in-process env (the expert reads the world)
@@ -433,9 +439,17 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
                 f" (run wall {clock.save():.0f} s)")
             return {"ds": res["ds"], "rc": res["rc"], "is": res["is"]}
 
-        run_dagger(model, env, bc_cfg, out, log=say, after_iteration=after)
+        bc_state = run_dagger(model, env, bc_cfg, out, log=say, after_iteration=after, out_of_time=out_of_time)
         env.close()
-        bc_final = out / "bc" / f"iter_{bc_cfg.iterations - 1}.zip"
+        if int(bc_state["done_iterations"]) == 0:
+            raise ValueError(f"train.time_budget_s: {budget:g} s was spent before the first DAgger iteration")
+        bc_final = out / "bc" / f"iter_{int(bc_state['done_iterations']) - 1}.zip"
+        if n_total <= 0 or out_of_time(0.0):
+            shutil.copyfile(bc_final, out / "final.zip.tmp")
+            (out / "final.zip.tmp").replace(out / "final.zip")
+            why = "n_timesteps is 0" if n_total <= 0 else f"the time budget of {budget:.0f} s is spent"
+            say(f"[ppo] skipped: {why}; final.zip = {bc_final.name}; run wall {clock.save():.0f} s")
+            return book.best or {}
     venv = make_vec_env(cfg)
     if ck is not None:
         say(f"[ppo] resuming from {ck}")

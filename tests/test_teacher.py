@@ -440,6 +440,49 @@ def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
     assert len(run["sessions"]) == 1 and run["sessions"][0]["seed"] == 0
 
 
+def test_bc_learning_rate_decays_geometrically_to_lr_final():
+    from teacher.bc import BCConfig, iteration_lr
+
+    c = BCConfig(iterations=5, lr=3e-4, lr_final=3e-6)
+    lrs = [iteration_lr(c, k) for k in range(5)]
+    assert lrs[0] == pytest.approx(3e-4) and lrs[-1] == pytest.approx(3e-6)
+    assert lrs[2] == pytest.approx(3e-5)  # geometric: the middle iteration is the geometric mean
+    assert iteration_lr(BCConfig(iterations=5, lr=1e-4), 3) == 1e-4  # lr_final None: constant
+
+
+def test_dagger_stops_when_the_next_iteration_would_overrun_the_budget(tmp_path):
+    from teacher.bc import BCConfig, run_dagger
+    from teacher.train import _spaces_env, build_model, load_config
+
+    cfg = load_config(overrides={"bev": TINY_BEV, "env": TINY_ENV, "n_steps": 64, "batch_size": 32})
+    env = MultiTownEnv(TINY_ENV, {"blocked_s": 5.0}, TINY_BEV, vehicles=4, pedestrians=0)
+    model = build_model(cfg, _spaces_env(env), verbose=0)
+    asked: list[float] = []
+    bc = BCConfig(iterations=10, steps_per_iter=30, updates_per_iter=1, batch_size=8, lr=1e-3, lr_final=1e-5)
+    state = run_dagger(model, env, bc, tmp_path, log=lambda _m: None,
+                       out_of_time=lambda est: asked.append(est) or len(asked) > 2)
+    env.close()
+    assert state["done_iterations"] == 2 and state["stopped"] == "time_budget"
+    h = state["history"]
+    # each question carries the previous iteration's wall time (0 before the first)
+    assert asked == [0.0, h[0]["wall_s"], h[1]["wall_s"]] and h[1]["wall_s"] > 0
+    assert h[0]["lr"] == pytest.approx(1e-3) and h[1]["lr"] == pytest.approx(1e-3 * (1e-2) ** (1 / 9))
+    assert not (tmp_path / "bc" / "iter_2.zip").exists()
+
+
+def test_zero_ppo_timesteps_ships_the_last_dagger_iteration_as_final(tmp_path):
+    from teacher.train import load_config, train
+
+    over = {"bev": TINY_BEV, "env": TINY_ENV, "n_envs": 1, "n_steps": 32, "batch_size": 32, "n_timesteps": 0,
+            "bc": {"iterations": 2, "steps_per_iter": 30, "updates_per_iter": 1, "batch_size": 8},
+            "train": {"vec_env": "dummy", "eval_after_bc_iterations": False, "verbose": 0}}
+    lines: list[str] = []
+    train(load_config(overrides=over), tmp_path / "run", log=lines.append)
+    assert any("[ppo] skipped: n_timesteps is 0" in m for m in lines)
+    assert not (tmp_path / "run" / "checkpoints").exists()
+    assert (tmp_path / "run" / "final.zip").read_bytes() == (tmp_path / "run" / "bc" / "iter_1.zip").read_bytes()
+
+
 def _fake_eval(folder, checkpoint, suite="town05_long", ds=80.0):
     import json
 

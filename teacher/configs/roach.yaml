@@ -12,7 +12,11 @@
 #     Roach's ~10M PPO steps from scratch are ~100x our budget.
 #   * DAgger minibatches are weighted (bc.brake_weight / failure_weight): uniform draws rarely visit
 #     the hazard frames that decide the driving score; updates use bf16 autocast on both cores.
-#   * one wall-clock budget (train.time_budget_s = 2 h) covers BC, PPO and the evaluations.
+#   * one wall-clock budget (train.time_budget_s = 2 h) covers BC, PPO and the evaluations; the
+#     DAgger loop stops before an iteration that would overrun it.
+#   * the BC expert keeps a 4 m / 1.2 s gap to its lead (autopilot: 2 m / 0.8 s): the clone rear-ended
+#     stopped leads at 1-4 m/s, accelerating at gaps < 2 m where the expert brakes.
+#   * no PPO by default (n_timesteps 0): fine-tuning a cloned policy for ~180k steps lowered its DS.
 #   * the previous throttle and brake of the 6-d state are masked (state_mask): a cloned policy
 #     that sees its own last brake keeps braking once stopped (copycat); the state stays 6-d.
 #   * PPO: 2 envs x 1024 steps per update (Roach 6 x 2048), 4 epochs (20), lr 2e-5 (1e-5: a
@@ -20,7 +24,8 @@
 #     entropy / value / grad-norm / target-KL and un-normalised advantages.
 ThinkTwice-Roach-v0:
   n_envs: 2
-  n_timesteps: 400000           # an upper bound: train.time_budget_s ends the run first
+  n_timesteps: 0                # PPO fine-tuning off: in run v4 it took teacher_val DS from 64.5 to 17-47
+                                # (teacher/checkpoints/roach.provenance.json); --set n_timesteps=N turns it on
   policy: teacher.policy:RoachPolicy
   learning_rate: 2.0e-5
   n_steps: 1024
@@ -60,7 +65,7 @@ ThinkTwice-Roach-v0:
 
   bc:
     enabled: true
-    iterations: 9
+    iterations: 14
     steps_per_iter: 12000
     beta0: 1.0                   # expert-driven share of episodes: 1, .5, .25, ...
     beta_decay: 0.5
@@ -68,12 +73,14 @@ ThinkTwice-Roach-v0:
     first_updates: 1200
     batch_size: 256
     lr: 3.0e-4
+    lr_final: 5.0e-5             # geometric decay over the iterations (constant 3e-4 swung teacher_val DS by +-30)
     vf_coef: 0.05
     label_clip: 0.02
     stationary_keep: 0.2
     blocked_s: 20.0              # cut stuck policy episodes early (less redundant data)
     expert: autopilot
-    expert_config: {max_speed: 6.0}
+    expert_config: {max_speed: 6.0, gap_min_m: 4.0, headway_s: 1.2}   # a wider following gap than the
+                                # autopilot's 2 m / 0.8 s: the clone's stopping errors of ~2 m stay short of the lead
     brake_weight: 3.0            # sample expert-braking-while-moving frames 3x as often
     failure_weight: 4.0          # and the last 3 s before a policy episode's failure 4x
     failure_window_s: 3.0
