@@ -111,3 +111,17 @@ def test_shards_merge_to_the_full_result(serial, tmp_path):
     merged = merge_results(tmp_path / "m", [tmp_path / "a", tmp_path / "b"], total=3)
     assert _strip(merged) == _strip(res)
     assert merged["global_record"]["scores"] == res["global_record"]["scores"]
+
+
+def test_dev_evaluate_tool_drives_the_runners_loop(serial, tmp_path):
+    """``python -m tt_agents.evaluate`` scores a record exactly as the leaderboard runner does."""
+    from tt_agents.evaluate import main
+
+    first = _strip(serial[1])[0]
+    out = tmp_path / "dev.json"
+    assert main(["--suite", "smoke", "--routes", first["route_id"], "--seeds", "0", "--verbose", "--json", str(out)]) == 0
+    (dev,) = json.loads(out.read_text())
+    dev["meta"].pop("duration_system")
+    runner_only = ("seed", "repetition", "suite", "suite_digest", "agent")
+    assert dev["meta"] == {k: v for k, v in first["meta"].items() if k not in runner_only}
+    assert {k: v for k, v in dev.items() if k != "meta"} == {k: v for k, v in first.items() if k != "meta"}

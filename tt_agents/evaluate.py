@@ -13,7 +13,7 @@ import argparse
 import json
 import math
 import sys
-import time
+from typing import Any, Callable
 
 import numpy as np
 
@@ -24,38 +24,26 @@ from tt_agents.sensor_interface import SensorInterface, global_plans
 __all__ = ["drive_route", "main"]
 
 
-def drive_route(world, agent: Agent, seed: int, keypoints=None, *, rules=None, route_id: str = "0", index: int = 0,
-                log=None, scenarios=None) -> dict:
-    """Reset ``world`` on a route, drive it with ``agent`` until the scorer ends it; the LB 1.0 record."""
+def drive_route(world, make_agent: Callable[[], Agent], seed: int, keypoints=None, *, rules=None, route_id: str = "0",
+                index: int = 0, log: Callable[[Any, Agent, Any], None] | None = None, scenarios=None) -> dict:
+    """Drive one route with the runner's loop (:func:`tt_envs.leaderboard.runner.drive_record`); the
+    LB 1.0 record. ``log(world, agent, events)`` is called on every tick with an infraction."""
     from tt_envs.leaderboard.rules import Rules
-    from tt_envs.leaderboard.scoring import RouteScorer
+    from tt_envs.leaderboard.runner import drive_record
 
-    rules = rules if rules is not None else Rules()
-    t0 = time.perf_counter()
-    world.reset(seed, route_keypoints=keypoints, scenarios=scenarios or None)
-    sensors = SensorInterface(agent.sensors(), privileged=agent.privileged)
-    if agent.privileged:
-        agent.set_world(world)
-    agent.set_global_plan(*global_plans(world))
-    scorer = RouteScorer(rules, world.route, route_id, index)
-    limit = int(math.ceil(scorer.timeout_s / world.dt)) + 10
-    crashed = None
-    for _ in range(limit):
-        try:
-            ctrl = agent(sensors.read(world), float(world.time))
-        except Exception as e:  # noqa: BLE001
-            crashed = e
-            break
-        ev = world.step(ctrl.throttle, ctrl.steer, ctrl.brake)
-        if log is not None and (ev.collisions or ev.red_lights or any(not s.stopped for s in ev.stop_signs)):
-            log(world, agent, ev)
-        scorer.update(ev)
-        if scorer.done:
-            break
-    rec = scorer.finish(status_override="Failed - Agent crashed" if crashed else None, duration_system=time.perf_counter() - t0)
-    if crashed is not None:
-        rec["meta"]["error"] = f"{type(crashed).__name__}: {crashed}"
-    return rec
+    built: list[Agent] = []
+
+    def build() -> Agent:
+        built.append(make_agent())
+        return built[-1]
+
+    def on_tick(w) -> None:
+        ev = w.last_events
+        if ev.collisions or ev.red_lights or any(not s.stopped for s in ev.stop_signs):
+            log(w, built[-1], ev)
+
+    return drive_record(world, build, rules if rules is not None else Rules(), route_id, keypoints, index, seed,
+                        scenarios, on_tick if log is not None else None)
 
 
 def _log_event(world, agent, ev) -> None:
@@ -114,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     config = a.config
     if config is not None and config.strip().startswith("{"):
         config = json.loads(config)
-    agent = load_agent(a.agent, config)
+    load_agent(a.agent, config)  # a bad name or config fails here, before any route
     seeds = [int(s) for s in a.seeds.split(",")]
     jobs = []  # (town, route id, keypoints, vehicles, pedestrians, scenario entries)
     rules = Rules()
@@ -147,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
             worlds[key] = World(WorldConfig(town=town, vehicles=nv, pedestrians=npd))
         w = worlds[key]
         for rep, seed in enumerate(seeds):
-            rec = drive_route(w, agent, seed, kp, rules=rules, route_id=rid, index=rep, log=_log_event if a.verbose else None,
+            rec = drive_route(w, lambda: load_agent(a.agent, config), seed, kp, rules=rules, route_id=rid, index=rep, log=_log_event if a.verbose else None,
                               scenarios=scen)
             records.append(rec)
             sc = rec["scores"]

@@ -7,5 +7,5 @@ Module map (CARLA Leaderboard 1.0 semantics, SPEC §2–§5):
   (RC, IS, DS, infractions, status) and aggregates records into the LB 1.0 results JSON.
 - ``benchmarks``: the validated schema of ``benchmarks.yaml`` (suites, routes, scenarios, traffic).
 - ``routes_io``: CARLA-style routes XML and scenario JSON, and their deterministic generation.
-- ``runner``: ``evaluate_route(agent, route, seed, rules)`` and the parallel, resumable suite runner.
+- ``runner``: ``drive_record`` (the one driving loop), ``evaluate_route(agent, suite, job)`` and the parallel, resumable suite runner.
 """

@@ -74,26 +74,25 @@ def _world_for(suite: Suite, town: str):
     return _WORLDS[key]
 
 
-def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job, on_tick: Callable[[Any], None] | None = None) -> dict:
-    """Drive one record and return its LB 1.0 record (with our provenance under ``meta``).
+def drive_record(world, make_agent: Callable[[], Any], rules, route_id: str, keypoints, index: int, seed: int,
+                 scenarios: list[dict] | None = None, on_tick: Callable[[Any], None] | None = None) -> dict:
+    """Reset ``world`` on a route, drive it with the agent ``make_agent()`` builds until the scorer ends
+    it, and return the LB 1.0 record. The one driving loop of the runner and of the dev tools.
 
-    ``on_tick(world)`` is called after every tick (e.g. to record a video); it must not change the world.
+    The agent is built after the reset so that a failing setup still scores the route ("Failed - Agent
+    couldn't be set up"); an exception in ``run_step`` ends only this record ("Failed - Agent crashed").
+    ``on_tick(world)`` runs after every tick (videos, event logs); it must not change the world.
     """
-    from tt_agents.registry import load_agent
     from tt_agents.sensor_interface import SensorInterface, global_plans
 
     t0 = time.perf_counter()
-    route = suite.route(job.route_id)
-    rules = suite.rules_for()
-    world = _world_for(suite, route.town)
-    scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
-    world.reset(job.seed, route_keypoints=route.keypoints, **_scenario_kwargs(world, scenarios))
-    scorer = RouteScorer(rules, world.route, route.id, job.index)
+    world.reset(seed, route_keypoints=keypoints, **_scenario_kwargs(world, list(scenarios or [])))
+    scorer = RouteScorer(rules, world.route, route_id, index)
     agent = None
     status = None
     error = None
     try:
-        agent = load_agent(agent_name, agent_config)
+        agent = make_agent()
         sensors = SensorInterface(agent.sensors(), privileged=agent.privileged)
         if agent.privileged:
             agent.set_world(world)
@@ -117,6 +116,22 @@ def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job, o
         except Exception:  # noqa: BLE001
             pass
     rec = scorer.finish(status_override=status, duration_system=time.perf_counter() - t0)
+    if error is not None:
+        rec["meta"]["error"] = "".join(traceback.format_exception_only(type(error), error)).strip()
+    return rec
+
+
+def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job, on_tick: Callable[[Any], None] | None = None) -> dict:
+    """Drive one record and return its LB 1.0 record (with our provenance under ``meta``).
+
+    ``on_tick(world)`` is called after every tick (e.g. to record a video); it must not change the world.
+    """
+    from tt_agents.registry import load_agent
+
+    route = suite.route(job.route_id)
+    scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
+    rec = drive_record(_world_for(suite, route.town), lambda: load_agent(agent_name, agent_config), suite.rules_for(),
+                       route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
     rec["meta"].update(
         {
             "seed": job.seed,
@@ -126,8 +141,6 @@ def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job, o
             "agent": agent_name,
         }
     )
-    if error is not None:
-        rec["meta"]["error"] = "".join(traceback.format_exception_only(type(error), error)).strip()
     return rec
 
 
