@@ -58,7 +58,7 @@ def train_cmd(
 def eval_cmd(
     checkpoint: Path = typer.Argument(..., help="a teacher checkpoint zip"),
     suite: str = typer.Option("teacher_val", "--suite", "-s"),
-    benchmarks: Optional[Path] = typer.Option(None, "--benchmarks", help="benchmarks YAML (default: teacher/configs/benchmarks_teacher.yaml for teacher_val, else the package's)"),
+    benchmarks: Optional[Path] = typer.Option(None, "--benchmarks", help="benchmarks YAML (default: teacher/configs/benchmarks_teacher.yaml for its suites teacher_val / teacher_val_long, else the package's)"),
     out: Optional[Path] = typer.Option(None, "--out", "-o"),
     workers: int = typer.Option(1, "--workers", "-j"),
     repetitions: Optional[int] = typer.Option(None, "--repetitions", "-r", help="default: the suite's"),
@@ -66,9 +66,12 @@ def eval_cmd(
     """Score a checkpoint with the leaderboard runner (agent ``roach``)."""
     from tt_envs.leaderboard.runner import run_suite
 
+    from tt_envs.leaderboard.benchmarks import load_benchmarks
+
     bench = benchmarks
-    if bench is None and suite == "teacher_val":
-        bench = Path(__file__).resolve().parent / "configs" / "benchmarks_teacher.yaml"
+    teacher_bench = Path(__file__).resolve().parent / "configs" / "benchmarks_teacher.yaml"
+    if bench is None and suite in load_benchmarks(teacher_bench).suites:
+        bench = teacher_bench
     res = run_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, workers=workers, repetitions=repetitions,
                     out=str(out) if out else None, benchmarks_path=str(bench) if bench else None)
     sc = res["global_record"]["scores"]
@@ -100,7 +103,7 @@ def export_cmd(
 def ship_cmd(
     run: Path = typer.Argument(..., help="the run folder the checkpoint comes from"),
     eval_: list[Path] = typer.Option(..., "--eval", "-e", help="leaderboard folder(s) that scored this checkpoint (thinktwice teacher eval ... --out DIR)"),
-    checkpoint: Optional[Path] = typer.Option(None, "--checkpoint", help="default: RUN/best.zip"),
+    checkpoint: Optional[Path] = typer.Option(None, "--checkpoint", help="default: RUN/selected.zip (teacher select), else RUN/best.zip"),
     dest: Optional[Path] = typer.Option(None, "--dest", help="default: the package's teacher/checkpoints/roach.zip"),
     note: str = typer.Option("", "--note", help="free text for the provenance file"),
 ) -> None:
@@ -111,6 +114,24 @@ def ship_cmd(
     typer.echo(f"shipped {prov['source']['checkpoint']} -> {dest or PACKAGED_CHECKPOINT} ({prov['bytes'] / 2**20:.1f} MiB)")
     for r in prov["evaluation"]:
         typer.echo(f"  {r['suite']}: DS {r['ds']:.2f} RC {r['rc']:.2f} IS {r['is']:.3f} ({r['records']} records)")
+
+
+@teacher_app.command("select")
+def select_cmd(
+    run: Path = typer.Argument(..., help="a run folder (its evals.csv and checkpoints)"),
+    top: int = typer.Option(3, "--top", help="how many of the best checkpoints by validation DS to re-score"),
+    suite: str = typer.Option("teacher_val_long", "--suite", "-s", help="a suite of teacher/configs/benchmarks_teacher.yaml"),
+    workers: int = typer.Option(1, "--workers", "-j"),
+    average_last: int = typer.Option(0, "--average-last", help="also score the weight average of the last N DAgger iterations"),
+) -> None:
+    """Re-score the run's best checkpoints on the long validation suite; RUN/selected.zip is the winner."""
+    from teacher.select import select_checkpoint
+
+    doc = select_checkpoint(run, top=top, suite=suite, workers=workers, average_last=average_last)
+    for c in doc["candidates"]:
+        val = "-" if c["val_ds"] is None else f"{c['val_ds']:.1f}"
+        typer.echo(f"  {c['tag']:>10}: {suite} DS {c['ds']:.2f} RC {c['rc']:.2f} IS {c['is']:.3f} (validation DS {val})")
+    typer.echo(f"selected {doc['selected']} -> {run / 'selected.zip'}")
 
 
 @teacher_app.command("curves")

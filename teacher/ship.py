@@ -1,6 +1,7 @@
 """Shipping a trained teacher: the checkpoint into the package with its provenance file.
 
 ``thinktwice teacher ship RUN --eval EVAL_DIR ...`` copies a checkpoint of the run folder (default
+``RUN/selected.zip`` when ``thinktwice teacher select RUN`` chose one (:mod:`teacher.select`), else
 ``RUN/best.zip``, the best by DS on the run's validation suite) to ``teacher/checkpoints/roach.zip``
 and writes ``teacher/checkpoints/roach.provenance.json`` next to it with what a user needs to trust
 and reproduce it: the training command(s) and commit(s) (``RUN/run.json``), the seed, the wall time
@@ -67,7 +68,10 @@ def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | N
          dest: str | Path = PACKAGED_CHECKPOINT, note: str = "") -> dict[str, Any]:
     """Copy the run's checkpoint to ``dest`` and write ``<dest stem>.provenance.json``; returns it."""
     run = Path(run)
-    src = Path(checkpoint) if checkpoint is not None else run / "best.zip"
+    if checkpoint is not None:
+        src = Path(checkpoint)
+    else:
+        src = run / "selected.zip" if (run / "selected.zip").is_file() else run / "best.zip"
     if not src.is_file():
         raise FileNotFoundError(f"checkpoint: {src} does not exist")
     size = src.stat().st_size
@@ -102,7 +106,8 @@ def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | N
         "sha256": digest,
         "bytes": size,
         "shipped": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
-        "source": {"run": str(run), "checkpoint": str(src), "selected_by": _json("best.json")},
+        "source": {"run": str(run), "checkpoint": str(src), "selected_by": _json("best.json"),
+                   "selection": _json("selection.json")},
         "training": {
             "commands": [s.get("command") for s in sessions],
             "commits": [s.get("commit") for s in sessions],

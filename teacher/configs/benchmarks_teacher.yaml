@@ -1,4 +1,4 @@
-# Model-selection suites of the teacher (never town05): the last 2 routes of each training suite
+# Model-selection suites of the teacher (never town05). teacher_val: the last 2 routes of each training suite
 # (train_town01/03/04/06 routes 48, 49, with their scenarios), held out from the training env's
 # suite-route sampling (teacher.env.EnvConfig.suite_holdout). Rules = benchmarks.yaml's top-level rules.
 version: 1
@@ -20,6 +20,16 @@ suites:
     towns: [town01, town03, town04, town06]
     routes: data/routes_teacher_val.xml
     scenarios: data/scenarios_teacher_val.json
+    traffic: {vehicles: default, pedestrians: default}
+    repetitions: 1
+    seeds: 0
+    training: true
+
+  teacher_val_long:
+    description: 12 routes of 1-2 km (18.1 km), 3 per town01/03/04/06, with scenarios, default traffic; the town05_long lengths, for re-scoring a run's best checkpoints (teacher.val_suites).
+    towns: [town01, town03, town04, town06]
+    routes: data/routes_teacher_val_long.xml
+    scenarios: data/scenarios_teacher_val_long.json
     traffic: {vehicles: default, pedestrians: default}
     repetitions: 1
     seeds: 0

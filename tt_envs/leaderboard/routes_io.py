@@ -617,9 +617,20 @@ def _draw_route(cmap: CompiledMap, rng: np.random.Generator, lo: float, hi: floa
 
 def generate_suite(name: str, seed: int = DEFAULT_SEED) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
     """Routes and scenarios of suite ``name`` (one of :data:`SUITE_NAMES`); deterministic in ``seed``."""
+    return _generate(name, _suite_specs(name, seed), seed)
+
+
+def generate_routes(name: str, specs: Sequence[tuple[str, float, float]], seed: int = DEFAULT_SEED
+                    ) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
+    """Routes of a suite defined outside this module (e.g. the teacher's validation suites): one
+    route per ``(town, min_m, max_m)``, default weather and daylight, scenarios placed as for the
+    benchmark suites; deterministic in ``(name, seed)``."""
+    return _generate(name, [_RouteSpec(str(t), float(lo), float(hi)) for t, lo, hi in specs], seed)
+
+
+def _generate(name: str, specs: list[_RouteSpec], seed: int) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
     from tt_envs.towns import get_town
 
-    specs = _suite_specs(name, seed)
     routes: list[RouteDef] = []
     scenarios: dict[str, list[ScenarioDef]] = {}
     for k, sp in enumerate(specs):

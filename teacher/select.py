@@ -1,0 +1,106 @@
+"""Choosing the checkpoint to ship: re-score a run's best few on the long validation suite.
+
+A run keeps ``OUT/best.zip``, the best checkpoint by DS on ``train.eval_suite`` (``teacher_val``, 8
+short routes, scored after every DAgger iteration). The maximum of a dozen noisy scores is biased
+upward (the winner's curse) and short routes say little about the infraction rate per km that
+decides long routes, so before shipping, :func:`select_checkpoint` re-scores the ``top`` checkpoints
+of ``OUT/evals.csv`` on ``teacher_val_long`` (training towns, 1-2 km routes, :mod:`teacher.val_suites`)
+and picks the best there. Still training towns only: the held-out town05 never takes part in a choice.
+
+``average_last=k`` adds one more candidate: the uniform average of the weights of the last ``k`` DAgger
+iterations (:func:`average_checkpoints`, stochastic weight averaging over iterates). With a decaying
+learning rate the late iterates sit close together and differ mostly by the noise of their last
+updates, which an average cancels; the network has no normalisation layers, so averaging is exact.
+
+Writes ``OUT/selection/<tag>/`` (resumable leaderboard folders), ``OUT/selection.json`` and
+``OUT/selected.zip``, which :func:`teacher.ship.ship` takes by default.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+import time
+from pathlib import Path
+from typing import Any
+
+from teacher.val_suites import LONG_SUITE
+
+__all__ = ["TEACHER_BENCHMARKS", "average_checkpoints", "select_checkpoint"]
+
+TEACHER_BENCHMARKS = Path(__file__).resolve().parent / "configs" / "benchmarks_teacher.yaml"
+
+
+def average_checkpoints(paths: list[Path], out: str | Path) -> Path:
+    """Write ``out``: the last of ``paths`` with its policy weights replaced by the mean over ``paths``."""
+    import torch as th
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    if not paths:
+        raise ValueError("average_checkpoints: no checkpoints to average")
+    states = [load_from_zip_file(str(p), device="cpu", print_system_info=False)[1]["policy"] for p in paths]
+    keys = states[0].keys()
+    for p, st in zip(paths, states):
+        if st.keys() != keys or any(st[k].shape != states[0][k].shape for k in keys):
+            raise ValueError(f"average_checkpoints: {p} has another architecture than {paths[0]}")
+    mean = {k: th.stack([st[k].double() for st in states]).mean(0).to(states[0][k].dtype) for k in keys}
+    model = PPO.load(paths[-1], device="cpu")
+    model.policy.load_state_dict(mean)
+    out = Path(out)
+    tmp = out.with_name(out.name + ".tmp.zip")
+    model.save(tmp)
+    tmp.replace(out)
+    return out
+
+
+def select_checkpoint(run: str | Path, *, top: int = 3, suite: str = LONG_SUITE, workers: int = 1,
+                      benchmarks: str | Path = TEACHER_BENCHMARKS, average_last: int = 0) -> dict[str, Any]:
+    """Re-score the run's ``top`` checkpoints by validation DS (and, with ``average_last``, the average
+    of the last DAgger iterations) on ``suite``; returns ``selection.json``."""
+    from tt_envs.leaderboard.runner import run_suite
+
+    run = Path(run)
+    f = run / "evals.csv"
+    if not f.is_file():
+        raise FileNotFoundError(f"run: {f} does not exist (no evaluations to select from)")
+    if top < 1:
+        raise ValueError(f"top: must be >= 1, got {top}")
+    rows = sorted(csv.DictReader(f.open()), key=lambda r: -float(r["ds"]))  # stable: earlier first on ties
+    picked, missing = [], []
+    for r in rows:
+        if len(picked) == top:
+            break
+        (picked if Path(r["checkpoint"]).is_file() else missing).append(r)
+    if not picked:
+        raise FileNotFoundError(f"run: none of the checkpoints in {f} exists any more")
+    if average_last > 0:
+        state_file = run / "bc" / "state.json"
+        done = int(json.loads(state_file.read_text())["done_iterations"]) if state_file.is_file() else 0
+        if done < average_last:
+            raise ValueError(f"average_last: {average_last}, but {run / 'bc'} holds {done} finished DAgger iterations")
+        its = list(range(done - average_last, done))
+        avg = average_checkpoints([run / "bc" / f"iter_{k}.zip" for k in its], run / "bc" / f"avg_{its[0]}_{its[-1]}.zip")
+        picked.append({"tag": f"bc_avg_{its[0]}_{its[-1]}", "checkpoint": str(avg), "ds": None})
+    t0 = time.perf_counter()
+    candidates = []
+    for r in picked:
+        res = run_suite("roach", suite, agent_config={"checkpoint": r["checkpoint"]}, workers=workers,
+                        out=str(run / "selection" / r["tag"]), resume=True, benchmarks_path=str(benchmarks))
+        sc = res["global_record"]["scores"]
+        candidates.append({"tag": r["tag"], "checkpoint": r["checkpoint"], "val_ds": None if r["ds"] is None else float(r["ds"]),
+                           "ds": float(sc["score_composed"]), "rc": float(sc["score_route"]), "is": float(sc["score_penalty"]),
+                           "infractions": res["global_record"]["meta"].get("infraction_counts", {})})
+    best = max(candidates, key=lambda c: c["ds"])  # first of equals: the higher validation DS
+    # (val_ds is None for the average, which no per-iteration evaluation scored)
+    doc = {"suite": suite, "benchmarks": str(benchmarks), "top": top, "selected": best["tag"],
+           "checkpoint": best["checkpoint"], "candidates": candidates,
+           "skipped_missing": [r["tag"] for r in missing], "wall_s": round(time.perf_counter() - t0, 1)}
+    tmp = run / "selected.zip.tmp"
+    shutil.copyfile(best["checkpoint"], tmp)
+    tmp.replace(run / "selected.zip")
+    t2 = run / "selection.json.tmp"
+    t2.write_text(json.dumps(doc, indent=1))
+    t2.replace(run / "selection.json")
+    return doc

@@ -1,0 +1,43 @@
+"""Files of the teacher's long validation suite ``teacher_val_long`` (training towns only, never town05).
+
+``teacher_val`` (the held-out routes 48-49 of each ``train_<town>`` suite, 200-600 m) scores a
+checkpoint in ~45 s, which makes it the per-iteration evaluation of a run, but its routes are short:
+the driving score multiplies one penalty per infraction, so what decides a 1-2 km route (the
+``town05_long`` lengths) is the infraction rate per km, which 8 short routes estimate poorly (a
+checkpoint's teacher_val DS swung by +-30 between DAgger iterations). ``teacher_val_long`` has
+:data:`ROUTES_PER_TOWN` routes of :data:`LENGTH_M` in each training town, with scenarios, for
+re-scoring a run's best few checkpoints before one is shipped.
+
+    python -m teacher.val_suites      # (re)writes teacher/configs/data/*_teacher_val_long.*
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tt_envs.leaderboard.routes_io import (DEFAULT_SEED, TRAINING_TOWNS, RouteDef, ScenarioDef, generate_routes,
+                                           save_routes, save_scenarios)
+
+__all__ = ["LONG_SUITE", "LENGTH_M", "ROUTES_PER_TOWN", "DATA_DIR", "generate_long", "write_long"]
+
+LONG_SUITE = "teacher_val_long"
+LENGTH_M = (1000.0, 2000.0)
+ROUTES_PER_TOWN = 3
+DATA_DIR = Path(__file__).resolve().parent / "configs" / "data"
+
+
+def generate_long(seed: int = DEFAULT_SEED) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
+    specs = [(town, *LENGTH_M) for town in TRAINING_TOWNS for _ in range(ROUTES_PER_TOWN)]
+    return generate_routes(LONG_SUITE, specs, seed)
+
+
+def write_long(out_dir: str | Path = DATA_DIR, seed: int = DEFAULT_SEED) -> tuple[Path, Path]:
+    routes, scenarios = generate_long(seed)
+    out = Path(out_dir)
+    return (save_routes(out / f"routes_{LONG_SUITE}.xml", routes, suite=LONG_SUITE, seed=seed),
+            save_scenarios(out / f"scenarios_{LONG_SUITE}.json", scenarios, suite=LONG_SUITE, seed=seed))
+
+
+if __name__ == "__main__":
+    for p in write_long():
+        print(p)
