@@ -498,6 +498,9 @@ def test_zero_ppo_timesteps_ships_the_last_dagger_iteration_as_final(tmp_path):
     assert any("[ppo] skipped: n_timesteps is 0" in m for m in lines)
     assert not (tmp_path / "run" / "checkpoints").exists()
     assert (tmp_path / "run" / "final.zip").read_bytes() == (tmp_path / "run" / "bc" / "iter_1.zip").read_bytes()
+    with pytest.raises(ValueError, match="n_timesteps: 0 with bc.enabled false"):
+        train(load_config(overrides={**over, "bc": {"enabled": False}}), tmp_path / "run2", log=lines.append)
+    assert not (tmp_path / "run2").exists()  # refused before anything is written
 
 
 def test_select_rescores_the_top_checkpoints_and_ship_takes_the_winner(tiny_model, tmp_path, monkeypatch):

@@ -24,8 +24,8 @@
 #     entropy / value / grad-norm / target-KL and un-normalised advantages.
 ThinkTwice-Roach-v0:
   n_envs: 2
-  n_timesteps: 0                # PPO fine-tuning off: in run v4 it took teacher_val DS from 64.5 to 17-47
-                                # (teacher/checkpoints/roach.provenance.json); --set n_timesteps=N turns it on
+  n_timesteps: 0                # PPO fine-tuning off: in run v4 (9 DAgger iterations, then 182k PPO steps)
+                                # it took teacher_val DS from 64.5 to 17-47; --set n_timesteps=N turns it on
   policy: teacher.policy:RoachPolicy
   learning_rate: 2.0e-5
   n_steps: 1024
