@@ -66,12 +66,12 @@ def eval_cmd(
     """Score a checkpoint with the leaderboard runner (agent ``roach``)."""
     from tt_envs.leaderboard.runner import run_suite
 
+    from teacher.val_suites import TEACHER_BENCHMARKS
     from tt_envs.leaderboard.benchmarks import load_benchmarks
 
     bench = benchmarks
-    teacher_bench = Path(__file__).resolve().parent / "configs" / "benchmarks_teacher.yaml"
-    if bench is None and suite in load_benchmarks(teacher_bench).suites:
-        bench = teacher_bench
+    if bench is None and suite in load_benchmarks(TEACHER_BENCHMARKS).suites:
+        bench = TEACHER_BENCHMARKS
     res = run_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, workers=workers, repetitions=repetitions,
                     out=str(out) if out else None, benchmarks_path=str(bench) if bench else None)
     sc = res["global_record"]["scores"]

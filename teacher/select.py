@@ -20,16 +20,14 @@ from __future__ import annotations
 
 import csv
 import json
-import shutil
 import time
 from pathlib import Path
 from typing import Any
 
-from teacher.val_suites import LONG_SUITE
+from teacher.val_suites import LONG_SUITE, TEACHER_BENCHMARKS
+from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
-__all__ = ["TEACHER_BENCHMARKS", "average_checkpoints", "select_checkpoint"]
-
-TEACHER_BENCHMARKS = Path(__file__).resolve().parent / "configs" / "benchmarks_teacher.yaml"
+__all__ = ["average_checkpoints", "select_checkpoint"]
 
 
 def average_checkpoints(paths: list[Path], out: str | Path) -> Path:
@@ -97,10 +95,6 @@ def select_checkpoint(run: str | Path, *, top: int = 3, suite: str = LONG_SUITE,
     doc = {"suite": suite, "benchmarks": str(benchmarks), "top": top, "selected": best["tag"],
            "checkpoint": best["checkpoint"], "candidates": candidates,
            "skipped_missing": [r["tag"] for r in missing], "wall_s": round(time.perf_counter() - t0, 1)}
-    tmp = run / "selected.zip.tmp"
-    shutil.copyfile(best["checkpoint"], tmp)
-    tmp.replace(run / "selected.zip")
-    t2 = run / "selection.json.tmp"
-    t2.write_text(json.dumps(doc, indent=1))
-    t2.replace(run / "selection.json")
+    atomic_write_bytes(run / "selected.zip", Path(best["checkpoint"]).read_bytes())
+    atomic_write_bytes(run / "selection.json", json.dumps(doc, indent=1).encode())
     return doc

@@ -16,12 +16,13 @@ from __future__ import annotations
 import csv
 import hashlib
 import json
-import shutil
 import time
 from pathlib import Path
 from typing import Any
 
 import yaml
+
+from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
 __all__ = ["PACKAGED_CHECKPOINT", "PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "sha256_of", "suite_result", "ship"]
 
@@ -122,12 +123,6 @@ def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | N
         "note": note,
     }
     dest = Path(dest)
-    dest.parent.mkdir(parents=True, exist_ok=True)
-    tmp = dest.with_suffix(".zip.tmp")
-    shutil.copyfile(src, tmp)
-    tmp.replace(dest)
-    pf = dest.with_name(dest.stem + ".provenance.json")
-    t2 = pf.with_suffix(".tmp")
-    t2.write_text(json.dumps(prov, indent=1))
-    t2.replace(pf)
+    atomic_write_bytes(dest, src.read_bytes())
+    atomic_write_bytes(dest.with_name(dest.stem + ".provenance.json"), json.dumps(prov, indent=1).encode())
     return prov

@@ -28,7 +28,6 @@ import copy
 import csv
 import json
 import re
-import shutil
 import time
 from pathlib import Path
 from typing import Any, Callable
@@ -39,6 +38,7 @@ import yaml
 from teacher.bc import BCConfig, run_dagger
 from teacher.bev import TeacherBevSpec
 from teacher.env import EnvConfig, MultiTownEnv, RewardConfig, make_env_fn
+from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
 __all__ = ["ENV_ID", "DEFAULT_CONFIG", "load_config", "build_model", "train", "latest_checkpoint", "evaluate_checkpoint"]
 
@@ -276,8 +276,7 @@ class _Book:
                 w.writeheader()
             w.writerow(row)
         if self.best is None or res["ds"] > self.best["ds"]:
-            shutil.copyfile(ckpt, self.out / "best.zip.tmp")
-            (self.out / "best.zip.tmp").replace(self.out / "best.zip")
+            atomic_write_bytes(self.out / "best.zip", Path(ckpt).read_bytes())
             self.best = {**row, "infractions": res.get("infractions", {})}
             tmp = self.best_path.with_suffix(".tmp")
             tmp.write_text(json.dumps(self.best, indent=1))
@@ -448,8 +447,7 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
             raise ValueError(f"train.time_budget_s: {budget:g} s was spent before the first DAgger iteration")
         bc_final = out / "bc" / f"iter_{int(bc_state['done_iterations']) - 1}.zip"
         if n_total <= 0 or out_of_time(0.0):
-            shutil.copyfile(bc_final, out / "final.zip.tmp")
-            (out / "final.zip.tmp").replace(out / "final.zip")
+            atomic_write_bytes(out / "final.zip", bc_final.read_bytes())
             why = "n_timesteps is 0" if n_total <= 0 else f"the time budget of {budget:.0f} s is spent"
             say(f"[ppo] skipped: {why}; final.zip = {bc_final.name}; run wall {clock.save():.0f} s")
             return book.best or {}

@@ -18,7 +18,10 @@ from pathlib import Path
 from tt_envs.leaderboard.routes_io import (DEFAULT_SEED, TRAINING_TOWNS, RouteDef, ScenarioDef, generate_routes,
                                            save_routes, save_scenarios)
 
-__all__ = ["LONG_SUITE", "LENGTH_M", "ROUTES_PER_TOWN", "DATA_DIR", "generate_long", "write_long"]
+__all__ = ["TEACHER_BENCHMARKS", "LONG_SUITE", "LENGTH_M", "ROUTES_PER_TOWN", "DATA_DIR", "generate_long", "write_long"]
+
+#: The benchmarks file of the teacher's validation suites (teacher_val, teacher_val_long).
+TEACHER_BENCHMARKS = Path(__file__).resolve().parent / "configs" / "benchmarks_teacher.yaml"
 
 LONG_SUITE = "teacher_val_long"
 LENGTH_M = (1000.0, 2000.0)
