@@ -9,6 +9,11 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   data covers the states the policy itself reaches;
 * frames: the teacher BEV (zlib-compressed, ~2 KB), the state, the label, and the discounted return of
   the Roach reward along the episode (value-head target); long stationary stretches are thinned;
+* braking labels lead by ``brake_lead_s``: a frame's acceleration label is the minimum of the expert's
+  labels over the next ``brake_lead_s`` (:func:`lead_brakes`). The clone reacts a few ticks after
+  the expert (replays of run v6 on teacher_val_long: the expert brakes fully ~1 s before a
+  pedestrian collision, the clone's ego was still decelerating at ~2 m/s²), so the target brakes
+  that much earlier; a start after a stop is not delayed (the minimum only pulls braking forward);
 * minibatches are drawn with per-frame weights: ``brake_weight`` for frames where the expert
   brakes while moving, times ``failure_weight`` for the last ``failure_window_s`` of a policy-driven
   episode that ended in a failure (collision, red light, ...). Most ticks are cruising; the frames
@@ -37,8 +42,9 @@ import torch as th
 
 from teacher.config_keys import checked_fields
 from teacher.env import FAILURE_REASONS, control_to_acc
+from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
-__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update"]
+__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "lead_brakes"]
 
 
 @dataclass
@@ -68,6 +74,7 @@ class BCConfig:
     brake_weight: float = 1.0  # frames where the expert brakes (acc < -0.2) while moving (> 1 m/s)
     failure_weight: float = 1.0  # frames of a policy-driven episode within failure_window_s of its failure
     failure_window_s: float = 3.0
+    brake_lead_s: float = 0.0  # acc label = min of the expert's labels over the next brake_lead_s (0: as labelled)
     # compute: threads for the updates (0: leave torch's setting) and bf16 autocast of the network
     # (CPU AMX / AVX-512 BF16 make it ~1.5x faster; the loss and the Beta head stay float32)
     torch_threads: int = 0
@@ -76,6 +83,11 @@ class BCConfig:
     @classmethod
     def from_dict(cls, d: dict | None) -> "BCConfig":
         return cls(**checked_fields("bc", d, cls))
+
+    def __post_init__(self) -> None:
+        v = self.brake_lead_s
+        if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0.0):
+            raise ValueError(f"bc.brake_lead_s: expected a finite number >= 0 (seconds), got {v!r}")
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -162,6 +174,16 @@ def _discounted(rewards: list[float], gamma: float) -> np.ndarray:
     return out
 
 
+def lead_brakes(acc: np.ndarray, n: int) -> np.ndarray:
+    """``out[t] = min(acc[t : t + n + 1])``: each label takes the hardest braking of the next ``n`` ticks
+    (the window is cut at the episode's end)."""
+    acc = np.asarray(acc, np.float32)
+    if n <= 0 or len(acc) == 0:
+        return acc.copy()
+    padded = np.concatenate([acc, np.full(n, np.inf, np.float32)])
+    return np.lib.stride_tricks.sliding_window_view(padded, n + 1).min(axis=1)
+
+
 def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: float, cfg: BCConfig,
             rng: np.random.Generator, store: FrameStore, log: Callable[[str], None] = print) -> dict:
     """Drive ``n_steps`` ticks (episodes by the expert with probability ``beta``), label with the expert."""
@@ -176,7 +198,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         expert.set_world(world)
         expert.set_global_plan(*global_plans(world))
         by_expert = bool(rng.random() < beta)
-        ep = {"bev": [], "state": [], "label": [], "keep": [], "brake": []}
+        ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": []}
         rewards: list[float] = []
         while True:
             c = expert.run_step({}, float(world.time))
@@ -191,7 +213,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
             ep["state"].append(obs["state"])
             ep["label"].append(label)
             ep["keep"].append(keep)
-            ep["brake"].append(label[0] < -0.2 and float(world.ego.speed) > 1.0)
+            ep["moving"].append(float(world.ego.speed) > 1.0)
             obs, r, te, tr, info = env.step(action)
             rewards.append(float(r))
             steps += 1
@@ -199,12 +221,15 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
                 break
         ret = _discounted(rewards, cfg.gamma)
         k = np.nonzero(ep["keep"])[0]
-        weights = np.where(np.asarray(ep["brake"], bool), float(cfg.brake_weight), 1.0)
+        labels = np.asarray(ep["label"], np.float32).reshape(-1, 2)
+        labels[:, 0] = lead_brakes(labels[:, 0], int(round(cfg.brake_lead_s / float(world.dt))))
+        brake = (labels[:, 0] < -0.2) & np.asarray(ep["moving"], bool)
+        weights = np.where(brake, float(cfg.brake_weight), 1.0)
         reason = info.get("reason") or "cut"
         if not by_expert and te and reason in FAILURE_REASONS:
             n_win = int(round(cfg.failure_window_s / float(world.dt)))
             weights[-n_win:] *= float(cfg.failure_weight)
-        store.add([ep["bev"][i] for i in k], [ep["state"][i] for i in k], [ep["label"][i] for i in k], ret[k], by_expert,
+        store.add([ep["bev"][i] for i in k], [ep["state"][i] for i in k], list(labels[k]), ret[k], by_expert,
                   weights[k])
         stats["episodes"] += 1
         stats["expert_episodes"] += int(by_expert)
@@ -342,8 +367,6 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         rec["wall_s"] = last_s = round(time.perf_counter() - t0, 1)
         state["done_iterations"] = k + 1
         state["history"].append(rec)
-        tmp = state_path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(state, indent=1))
-        tmp.replace(state_path)
+        atomic_write_bytes(state_path, json.dumps(state, indent=1).encode())
         log(f"[bc] iteration {k}: " + json.dumps(rec))
     return state

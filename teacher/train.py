@@ -232,9 +232,7 @@ def _note_session(out: Path, cfg: dict) -> None:
     doc["sessions"].append({"command": " ".join([Path(sys.argv[0]).name, *sys.argv[1:]]),
                             "commit": _git_commit(), "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
                             "seed": int(cfg["train"]["seed"])})
-    tmp = f.with_suffix(".tmp")
-    tmp.write_text(json.dumps(doc, indent=1))
-    tmp.replace(f)
+    atomic_write_bytes(f, json.dumps(doc, indent=1).encode())
 
 
 class _Clock:
@@ -251,9 +249,7 @@ class _Clock:
 
     def save(self) -> float:
         e = self.elapsed()
-        tmp = self.path.with_suffix(".tmp")
-        tmp.write_text(json.dumps({"elapsed_s": round(e, 1)}))
-        tmp.replace(self.path)
+        atomic_write_bytes(self.path, json.dumps({"elapsed_s": round(e, 1)}).encode())
         return e
 
 
@@ -278,9 +274,7 @@ class _Book:
         if self.best is None or res["ds"] > self.best["ds"]:
             atomic_write_bytes(self.out / "best.zip", Path(ckpt).read_bytes())
             self.best = {**row, "infractions": res.get("infractions", {})}
-            tmp = self.best_path.with_suffix(".tmp")
-            tmp.write_text(json.dumps(self.best, indent=1))
-            tmp.replace(self.best_path)
+            atomic_write_bytes(self.best_path, json.dumps(self.best, indent=1).encode())
             return True
         return False
 

@@ -426,7 +426,7 @@ def test_dagger_iteration_with_weights_and_bf16(tmp_path):
     model = build_model(cfg, _spaces_env(env), verbose=0)
     before = [p.detach().clone() for p in model.policy.parameters()]
     bc = BCConfig(iterations=1, steps_per_iter=80, updates_per_iter=2, batch_size=16, brake_weight=3.0,
-                  failure_weight=2.0, autocast_bf16=True, torch_threads=1)
+                  failure_weight=2.0, autocast_bf16=True, torch_threads=1, brake_lead_s=0.5)
     state = run_dagger(model, env, bc, tmp_path, log=lambda _m: None)
     env.close()
     assert state["done_iterations"] == 1 and (tmp_path / "bc" / "iter_0.zip").is_file()
@@ -455,6 +455,23 @@ def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
     assert wall >= 0.5
     run = json.loads((tmp_path / "run" / "run.json").read_text())
     assert len(run["sessions"]) == 1 and run["sessions"][0]["seed"] == 0
+
+
+def test_lead_brakes_pulls_braking_forward_and_never_delays_a_start():
+    from teacher.bc import BCConfig, lead_brakes
+
+    acc = np.array([0.5, 0.5, 0.5, 0.5, -1.0, -1.0, 0.6, 0.6, 0.6, -0.3], np.float32)
+    out = lead_brakes(acc, 2)
+    # each label is the hardest braking of itself and the next 2 ticks (cut at the episode's end)
+    assert out.tolist() == pytest.approx([0.5, 0.5, -1.0, -1.0, -1.0, -1.0, 0.6, -0.3, -0.3, -0.3])
+    assert (out <= acc).all()  # only ever brakes earlier / harder
+    assert out[6] == pytest.approx(0.6)  # the start after the stop is not delayed
+    assert lead_brakes(acc, 0).tolist() == pytest.approx(acc.tolist())
+    assert lead_brakes(np.zeros(0), 3).shape == (0,)
+    with pytest.raises(ValueError, match="bc.brake_lead_s"):
+        BCConfig(brake_lead_s=-0.5)
+    with pytest.raises(ValueError, match="bc.brake_lead_s"):
+        BCConfig.from_dict({"brake_lead_s": float("nan")})
 
 
 def test_bc_learning_rate_decays_geometrically_to_lr_final():
