@@ -13,7 +13,8 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   labels over the next ``brake_lead_s`` (:func:`lead_brakes`). The clone reacts a few ticks after
   the expert (replays of run v6 on teacher_val_long: the expert brakes fully ~1 s before a
   pedestrian collision, the clone's ego was still decelerating at ~2 m/s²), so the target brakes
-  that much earlier; a start after a stop is not delayed (the minimum only pulls braking forward);
+  that much earlier; a start after a stop is not delayed (the minimum only pulls braking forward).
+  Off in the recipe: at 0.5 s (run v7) the clone had more vehicle collisions on teacher_val_long;
 * minibatches are drawn with per-frame weights: ``brake_weight`` for frames where the expert
   brakes while moving, times ``failure_weight`` for the last ``failure_window_s`` of a policy-driven
   episode that ended in a failure (collision, red light, ...). Most ticks are cruising; the frames

@@ -16,8 +16,6 @@
 #     DAgger loop stops before an iteration that would overrun it.
 #   * the BC expert keeps a 4 m / 1.2 s gap to its lead (autopilot: 2 m / 0.8 s): the clone rear-ended
 #     stopped leads at 1-4 m/s, accelerating at gaps < 2 m where the expert brakes.
-#   * braking labels lead by 0.5 s (bc.brake_lead_s): each acc label is the hardest braking the expert
-#     asks for in the next 0.5 s, so the clone's reaction lag eats into a margin, not into the obstacle.
 #   * no PPO by default (n_timesteps 0): fine-tuning a cloned policy for ~180k steps lowered its DS.
 #   * the previous throttle and brake of the 6-d state are masked (state_mask): a cloned policy
 #     that sees its own last brake keeps braking once stopped (copycat); the state stays 6-d.
@@ -83,8 +81,8 @@ ThinkTwice-Roach-v0:
     expert: autopilot
     expert_config: {max_speed: 6.0, gap_min_m: 4.0, headway_s: 1.2}   # a wider following gap than the
                                 # autopilot's 2 m / 0.8 s: the clone's stopping errors of ~2 m stay short of the lead
-    brake_lead_s: 0.5            # acc label = hardest expert braking of the next 0.5 s: the clone reacts a few
-                                # ticks after the expert (v6 hit crossing pedestrians ~1 s after the expert braked)
+    brake_lead_s: 0.0            # > 0: acc label = hardest expert braking of the next brake_lead_s. Off: run v7
+                                # (0.5 s, else this recipe) scored teacher_val_long DS 33.9 vs v6's 40.4 (more vehicle collisions)
     brake_weight: 3.0            # sample expert-braking-while-moving frames 3x as often
     failure_weight: 4.0          # and the last 3 s before a policy episode's failure 4x
     failure_window_s: 3.0
