@@ -390,21 +390,21 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
     else:
         cfg = load_config(config, overrides)
     n_total = int(total_timesteps if total_timesteps is not None else cfg["n_timesteps"])
-    if n_total <= 0 and not BCConfig.from_dict(cfg.get("bc")).enabled:
+    bc_cfg = BCConfig.from_dict(cfg.get("bc"))
+    if n_total <= 0 and not bc_cfg.enabled:
         raise ValueError(f"n_timesteps: {n_total} with bc.enabled false trains nothing; "
                          "pass --total-timesteps N (or --set n_timesteps=N) for PPO from scratch")
     if out.exists() and not resume and any(out.iterdir()):
         raise FileExistsError(f"out: {out} is not empty; pass --resume to continue it or use a new folder")
     out.mkdir(parents=True, exist_ok=True)
     cfg_save = {k: v for k, v in cfg.items() if not k.startswith("_")}
-    saved.write_text(yaml.safe_dump({ENV_ID: cfg_save}, sort_keys=False))
+    atomic_write_bytes(saved, yaml.safe_dump({ENV_ID: cfg_save}, sort_keys=False).encode())
     t = cfg["train"]
     th.set_num_threads(int(t["torch_threads"]))
     book = _Book(out)
     clock = _Clock(out)
     _note_session(out, cfg)
     ck = latest_checkpoint(out) if resume else None
-    bc_cfg = BCConfig.from_dict(cfg.get("bc"))
     run_log = out / "train.log"
 
     def say(msg: str) -> None:
