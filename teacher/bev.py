@@ -5,6 +5,8 @@ Roach's BEV (SPEC §7) is 192×192 px at 5 px/m with the ego 40 px (8 m) above t
 half the resolution**: 96×96 px at 2.5 px/m, ego 20 px (8 m) above the bottom, route 8 px, stop
 lines 3 px (x ∈ [−8, 30.4] m, y ∈ [−19.2, 19.2] m as Roach). Every pixel-sized parameter defaults
 to Roach's metric size at the chosen resolution, so any (size, ppm) keeps Roach's geometry.
+Pedestrians default to SPEC's 0.8 m minimum side (2 px at 2.5 px/m); ``pedestrian_min_side_m=1.6``
+is what Roach's code draws (4 px here), for a raster at half Roach's resolution.
 
 The World's own renderer only takes ``bev_size`` / ``bev_pixels_per_meter`` (its ego offset and
 thicknesses are Roach's pixel values), so the teacher owns a :class:`BevRenderer` per town and
@@ -39,6 +41,8 @@ class TeacherBevSpec:
     ego_from_bottom_px: int | None = None
     route_thickness_px: int | None = None
     light_thickness_px: int | None = None
+    #: None: SPEC's 0.8 m minimum side after the x2 scaling; 1.6 is Roach's code (half-extent clamp 0.8 m)
+    pedestrian_min_side_m: float | None = None
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "TeacherBevSpec":
@@ -52,8 +56,9 @@ class TeacherBevSpec:
         ego = self.ego_from_bottom_px if self.ego_from_bottom_px is not None else int(round(_EGO_BEHIND_M * p))
         route = self.route_thickness_px if self.route_thickness_px is not None else max(1, int(round(_ROUTE_THICK_M * p)))
         light = self.light_thickness_px if self.light_thickness_px is not None else max(1, int(round(_LIGHT_THICK_M * p)))
+        ped = {} if self.pedestrian_min_side_m is None else {"pedestrian_min_side_m": float(self.pedestrian_min_side_m)}
         return BevConfig(size_px=int(self.size_px), pixels_per_meter=p, ego_from_bottom_px=int(ego),
-                         route_thickness_px=int(route), light_thickness_px=int(light))
+                         route_thickness_px=int(route), light_thickness_px=int(light), **ped)
 
     @property
     def shape(self) -> tuple[int, int, int]:

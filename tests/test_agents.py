@@ -231,3 +231,47 @@ def test_autopilot_stops_at_red_and_goes_on_green():
     events = _drive(w, agent, 20.0)
     assert not any(ev.red_lights for ev in events)
     assert w.route.s_along[w.route_index] > s_line + 10.0, "drives on at green"
+
+
+@pytest.mark.parametrize("past_m, waits", [(1.0, True), (5.0, False)])
+def test_autopilot_past_the_line_at_red_stops_until_its_rear_is_past(past_m, waits):
+    """CARLA's red-light rule tracks the rear point: with the front past the line and the rear before it
+    (a DAgger clone's late stop, a queue across the line) the expert stops; with the rear past, it goes."""
+    w, seed, (s_line, a) = _signal_world()
+    orig = w.signals.approach_states
+    forced = {"state": GREEN}
+
+    def states(t):
+        st = orig(t).copy()
+        st[a] = forced["state"]
+        return st
+
+    w.signals.approach_states = states
+    w.reset(seed)
+    agent = load_agent("autopilot", {"max_speed": 3.0})
+    agent.set_world(w)
+    agent.set_global_plan(*global_plans(w))
+    line0, direction = w.cmap.approach_stop_line[a, 0], w.cmap.approach_direction[a]
+    length = w.ego.params.length
+
+    def front_past_line() -> float:
+        e = w.ego
+        front = np.array([e.x, e.y]) + np.array([math.cos(e.yaw), math.sin(e.yaw)]) * length / 2.0
+        return float((front - line0) @ direction)
+
+    for _ in range(int(60.0 / w.dt)):
+        if front_past_line() >= past_m:
+            break
+        c = agent({}, w.time)
+        w.step(c.throttle, c.steer, c.brake)
+    assert past_m <= front_past_line() < past_m + 0.5
+    forced["state"] = RED
+    events = _drive(w, agent, 8.0)
+    assert not any(ev.red_lights for ev in events)
+    if waits:
+        assert w.ego.speed < 0.1 and agent.debug["reason"] == "red_light"
+        assert front_past_line() < length - 0.5, "the rear stays before the line"
+        forced["state"] = GREEN
+        events = _drive(w, agent, 10.0)
+        assert not any(ev.red_lights for ev in events)
+    assert w.route.s_along[w.route_index] > s_line + 10.0, "drives on (at green, or at once when committed)"

@@ -667,3 +667,23 @@ def test_suite_episodes_reset_the_world_once_with_their_scenarios(monkeypatch):
     obs, _info = env.reset(seed=3)
     assert len(calls) == 1 and calls[0]  # one reset, and it placed the route's scenarios
     assert env.world.scenario_manager is not None and obs["bev"].shape == (15, 48, 48)
+
+
+def test_teacher_bev_pedestrian_min_side_is_configurable():
+    """None keeps SPEC's 0.8 m (2 px at 2.5 px/m); 1.6 m (Roach's code) draws a 0.3 m pedestrian 4 px wide."""
+    from teacher.bev import TeacherBevSpec
+    from tt_envs.sensors.bev import BevRenderer, rasterize_static_layers
+
+    ego, yaw = np.array([10.0, 20.0]), 0.0
+    sizes = {}
+    for side in (None, 1.6):
+        spec = TeacherBevSpec.from_dict({"pedestrian_min_side_m": side})
+        assert TeacherBevSpec.from_dict(spec.as_dict()) == spec
+        cfg = spec.bev_config()
+        assert cfg.pedestrian_min_side_m == (0.8 if side is None else 1.6)
+        static = rasterize_static_layers([], [], [], (-50.0, -40.0, 70.0, 80.0), cfg.pixels_per_meter)
+        ped = np.array([[ego[0] + 8.0, ego[1], yaw, 0.3, 0.3]])
+        bev = BevRenderer(cfg, static).render(ego, yaw, None, [None] * 4, [None, None, None, ped], [None] * 4, [None] * 4)
+        rows, cols = np.nonzero(bev[cfg.channel_pedestrians + 3])
+        sizes[side] = (rows.max() - rows.min() + 1, cols.max() - cols.min() + 1)
+    assert all(2 <= v <= 3 for v in sizes[None]) and all(4 <= v <= 5 for v in sizes[1.6]), sizes

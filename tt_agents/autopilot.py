@@ -74,6 +74,7 @@ class AutopilotConfig:
     speed_gain: float = 1.5  # k_v (1/s)
     # signals and stop signs
     stop_line_margin_m: float = 1.0  # front bumper before the stop line at red
+    red_rear_margin_m: float = 0.5  # past the line at red: committed once the rear is this close to it
     yellow_comfort_decel: float = 3.0
     yellow_max_decel: float = 7.0
     stop_sign_centre_m: float = 3.0  # centre this far before the stop line at a stop sign
@@ -269,13 +270,16 @@ class Autopilot(Agent):
                 break
             if ctrl == 1:
                 d_line = s_line - s_front  # front bumper to the stop line
-                if d_line < -0.3:
-                    continue  # committed
                 st = int(states[a])
-                if st != YELLOW:
-                    self._yellow.pop(ks, None)
                 if st == GREEN:
+                    self._yellow.pop(ks, None)  # a yellow's decision holds until the next green
                     continue
+                if d_line < -0.3:
+                    # the front is past the line: committed once the rear point (the one the red-light
+                    # rule tracks) is within red_rear_margin_m of it, or after a "go" on this yellow;
+                    # else (a late stop overshot the line, a queue stopped across it) stop where it is
+                    if d_line < c.red_rear_margin_m - p.length or self._yellow.get(ks) == "go":
+                        continue
                 d_stop = d_line - c.stop_line_margin_m  # front bumper to its stop point
                 if st == RED:
                     stop = True

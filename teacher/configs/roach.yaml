@@ -51,6 +51,7 @@ ThinkTwice-Roach-v0:
   bev:
     size_px: 96
     pixels_per_meter: 2.5        # ego_from_bottom / route / light thickness follow Roach's metres
+    pedestrian_min_side_m: 1.6   # Roach's code (SPEC's 0.8 m is 2 px here): the clone drove into side-on pedestrians
 
   env:
     towns: [town01, town03, town04, town06]   # never town05 (held out)
@@ -76,7 +77,7 @@ ThinkTwice-Roach-v0:
     lr_final: 5.0e-5             # geometric decay over the iterations (constant 3e-4 swung teacher_val DS by +-30)
     vf_coef: 0.05
     label_clip: 0.02
-    stationary_keep: 0.2
+    stationary_keep: 0.4         # share of standstill braking frames kept (0.2 before run v8: the clone crept at red lights)
     blocked_s: 20.0              # cut stuck policy episodes early (less redundant data)
     expert: autopilot
     expert_config: {max_speed: 6.0, gap_min_m: 4.0, headway_s: 1.2}   # a wider following gap than the
