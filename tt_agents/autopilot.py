@@ -15,6 +15,10 @@ Longitudinal: a target speed that is the minimum of
 * traffic lights on the route: stop (front bumper ``stop_line_margin_m`` before the stop line) on
   red; on yellow, decided once per yellow: stop when a comfortable stop is possible, else go when
   the rear clears the line before red at the speed the route allows there, else stop if at all possible;
+  with the front already past the line at red, committed only once the rear point (the point the
+  red-light rule tracks) is within ``red_rear_margin_m`` of it, else stop where it is (rare for the
+  expert, in a queue stopped across the line; common in the states of a DAgger clone that overshot
+  its stop, which the expert labels);
 * stop signs: a full stop (``stop_sign_dwell_s``) with the centre inside the trigger area, then go
   when the forecasts say the junction is free (each pass of a sign counts, routes may pass twice);
 * obstacles now in the route corridor ahead (vehicles, pedestrians on the carriageway): an
