@@ -199,10 +199,15 @@ def _signal_world():
     raise AssertionError("no route through a signalized junction found")
 
 
-def test_autopilot_stops_at_red_and_goes_on_green():
+def _forced_light_run(state: int, agent_config: dict | None = None):
+    """The autopilot on :func:`_signal_world` with that route's light held at ``forced["state"]``.
+
+    Returns ``(world, agent, s_line, forced, front_past_line)``: set ``forced["state"]`` to switch the
+    light; ``front_past_line()`` is the ego's front bumper ahead of the stop line (m, negative before it).
+    """
     w, seed, (s_line, a) = _signal_world()
     orig = w.signals.approach_states
-    forced = {"state": RED}
+    forced = {"state": state}
 
     def states(t):
         st = orig(t).copy()
@@ -211,17 +216,21 @@ def test_autopilot_stops_at_red_and_goes_on_green():
 
     w.signals.approach_states = states  # both the world's red-light check and the agent see it
     w.reset(seed)
-    agent = load_agent("autopilot")
+    agent = load_agent("autopilot", agent_config)
     agent.set_world(w)
     agent.set_global_plan(*global_plans(w))
-    m = w.cmap
-    line0, direction = m.approach_stop_line[a, 0], m.approach_direction[a]
+    line0, direction = w.cmap.approach_stop_line[a, 0], w.cmap.approach_direction[a]
 
     def front_past_line() -> float:
         e = w.ego
         front = np.array([e.x, e.y]) + np.array([math.cos(e.yaw), math.sin(e.yaw)]) * e.params.length / 2.0
         return float((front - line0) @ direction)
 
+    return w, agent, s_line, forced, front_past_line
+
+
+def test_autopilot_stops_at_red_and_goes_on_green():
+    w, agent, s_line, forced, front_past_line = _forced_light_run(RED)
     events = _drive(w, agent, 40.0)
     assert not any(ev.red_lights for ev in events)
     assert w.ego.speed < 0.1, "waits at the red light"
@@ -237,28 +246,8 @@ def test_autopilot_stops_at_red_and_goes_on_green():
 def test_autopilot_past_the_line_at_red_stops_until_its_rear_is_past(past_m, waits):
     """CARLA's red-light rule tracks the rear point: with the front past the line and the rear before it
     (a DAgger clone's late stop, a queue across the line) the expert stops; with the rear past, it goes."""
-    w, seed, (s_line, a) = _signal_world()
-    orig = w.signals.approach_states
-    forced = {"state": GREEN}
-
-    def states(t):
-        st = orig(t).copy()
-        st[a] = forced["state"]
-        return st
-
-    w.signals.approach_states = states
-    w.reset(seed)
-    agent = load_agent("autopilot", {"max_speed": 3.0})
-    agent.set_world(w)
-    agent.set_global_plan(*global_plans(w))
-    line0, direction = w.cmap.approach_stop_line[a, 0], w.cmap.approach_direction[a]
+    w, agent, s_line, forced, front_past_line = _forced_light_run(GREEN, {"max_speed": 3.0})
     length = w.ego.params.length
-
-    def front_past_line() -> float:
-        e = w.ego
-        front = np.array([e.x, e.y]) + np.array([math.cos(e.yaw), math.sin(e.yaw)]) * length / 2.0
-        return float((front - line0) @ direction)
-
     for _ in range(int(60.0 / w.dt)):
         if front_past_line() >= past_m:
             break
