@@ -15,6 +15,15 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   pedestrian collision, the clone's ego was still decelerating at ~2 m/s²), so the target brakes
   that much earlier; a start after a stop is not delayed (the minimum only pulls braking forward).
   Off in the recipe: at 0.5 s (run v7) the clone had more vehicle collisions on teacher_val_long;
+* the acceleration labels of each episode pass a running median of ``label_median_ticks`` ticks
+  (:func:`median_labels`) before the lead: the autopilot's forecasts flicker, and in the v8
+  aggregate 651 of the 894 braking runs (acc < -0.2) of expert-driven episodes were one tick long
+  (1035 of 1943 over all episodes), 54 % of the single-tick ones at -1, between labels of about
+  +0.2 / +0.3 (median): a conflict that is gone on the next tick. Harmless for the expert, which
+  drives on; for the clone they are brake targets in states that look like cruising, which (our
+  reading) teaches it that braking cues are unreliable. A median of ``n`` ticks removes runs of at
+  most ``n // 2`` ticks, of braking in cruising and of "go" inside a stop, and keeps the onset of a
+  sustained brake where it was (a step passes a median unchanged);
 * minibatches are drawn with per-frame weights: ``brake_weight`` for frames where the expert
   brakes while moving, times ``failure_weight`` for the last ``failure_window_s`` of a policy-driven
   episode that ended in a failure (collision, red light, ...). Most ticks are cruising; the frames
@@ -45,7 +54,7 @@ from teacher.config_keys import checked_fields
 from teacher.env import FAILURE_REASONS, control_to_acc
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
-__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "lead_brakes"]
+__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "lead_brakes", "median_labels"]
 
 
 @dataclass
@@ -76,6 +85,7 @@ class BCConfig:
     failure_weight: float = 1.0  # frames of a policy-driven episode within failure_window_s of its failure
     failure_window_s: float = 3.0
     brake_lead_s: float = 0.0  # acc label = min of the expert's labels over the next brake_lead_s (0: as labelled)
+    label_median_ticks: int = 1  # running median of the acc labels over this many ticks (odd; 1: as labelled)
     # compute: threads for the updates (0: leave torch's setting) and bf16 autocast of the network
     # (CPU AMX / AVX-512 BF16 make it ~1.5x faster; the loss and the Beta head stay float32)
     torch_threads: int = 0
@@ -89,6 +99,9 @@ class BCConfig:
         v = self.brake_lead_s
         if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0.0):
             raise ValueError(f"bc.brake_lead_s: expected a finite number >= 0 (seconds), got {v!r}")
+        m = self.label_median_ticks
+        if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1 and m % 2 == 1):
+            raise ValueError(f"bc.label_median_ticks: expected an odd integer >= 1 (ticks), got {m!r}")
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -185,6 +198,17 @@ def lead_brakes(acc: np.ndarray, n: int) -> np.ndarray:
     return np.lib.stride_tricks.sliding_window_view(padded, n + 1).min(axis=1)
 
 
+def median_labels(acc: np.ndarray, n: int) -> np.ndarray:
+    """Running median over ``n`` ticks (odd), centred, the episode's first / last label repeated at its
+    ends: runs shorter than ``(n + 1) // 2`` ticks between longer ones are removed, steps are kept."""
+    acc = np.asarray(acc, np.float32)
+    if n <= 1 or len(acc) == 0:
+        return acc.copy()
+    h = n // 2
+    padded = np.concatenate([np.full(h, acc[0]), acc, np.full(h, acc[-1])]).astype(np.float32)
+    return np.median(np.lib.stride_tricks.sliding_window_view(padded, n), axis=1).astype(np.float32)
+
+
 def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: float, cfg: BCConfig,
             rng: np.random.Generator, store: FrameStore, log: Callable[[str], None] = print) -> dict:
     """Drive ``n_steps`` ticks (episodes by the expert with probability ``beta``), label with the expert."""
@@ -223,6 +247,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         ret = _discounted(rewards, cfg.gamma)
         k = np.nonzero(ep["keep"])[0]
         labels = np.asarray(ep["label"], np.float32).reshape(-1, 2)
+        labels[:, 0] = median_labels(labels[:, 0], cfg.label_median_ticks)
         labels[:, 0] = lead_brakes(labels[:, 0], int(round(cfg.brake_lead_s / float(world.dt))))
         brake = (labels[:, 0] < -0.2) & np.asarray(ep["moving"], bool)
         weights = np.where(brake, float(cfg.brake_weight), 1.0)

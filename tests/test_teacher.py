@@ -426,7 +426,8 @@ def test_dagger_iteration_with_weights_and_bf16(tmp_path):
     model = build_model(cfg, _spaces_env(env), verbose=0)
     before = [p.detach().clone() for p in model.policy.parameters()]
     bc = BCConfig(iterations=1, steps_per_iter=80, updates_per_iter=2, batch_size=16, brake_weight=3.0,
-                  failure_weight=2.0, autocast_bf16=True, torch_threads=1, brake_lead_s=0.5)
+                  failure_weight=2.0, autocast_bf16=True, torch_threads=1, brake_lead_s=0.5,
+                  label_median_ticks=5)
     state = run_dagger(model, env, bc, tmp_path, log=lambda _m: None)
     env.close()
     assert state["done_iterations"] == 1 and (tmp_path / "bc" / "iter_0.zip").is_file()
@@ -472,6 +473,27 @@ def test_lead_brakes_pulls_braking_forward_and_never_delays_a_start():
         BCConfig(brake_lead_s=-0.5)
     with pytest.raises(ValueError, match="bc.brake_lead_s"):
         BCConfig.from_dict({"brake_lead_s": float("nan")})
+
+
+def test_median_labels_removes_short_runs_and_keeps_a_brake_onset():
+    from teacher.bc import BCConfig, median_labels
+
+    # cruising with a one-tick full brake (a flickering forecast), then a sustained stop with a two-tick
+    # "go" inside it, then the start
+    acc = np.array([0.3, 0.3, -1.0, 0.3, 0.3, 0.3, -1.0, -1.0, -1.0, 0.6, 0.6, -1.0, -1.0, -1.0, 0.5, 0.5, 0.5], np.float32)
+    out = median_labels(acc, 5)
+    assert out[2] == pytest.approx(0.3)  # the spike is gone
+    assert out[:6].tolist() == pytest.approx([0.3] * 6)
+    assert out[6:14].tolist() == pytest.approx([-1.0] * 8)  # the onset stays at tick 6, the short go is filled
+    assert out[14:].tolist() == pytest.approx([0.5] * 3)  # the start is not delayed
+    assert median_labels(acc, 3)[9:11].tolist() == pytest.approx([0.6, 0.6])  # a window of 3 keeps 2-tick runs
+    assert median_labels(acc, 1).tolist() == pytest.approx(acc.tolist())
+    assert median_labels(np.zeros(0), 5).shape == (0,)
+    # the episode's ends are padded with its first / last label: a brake in the last two ticks survives
+    assert median_labels(np.array([0.4, 0.4, 0.4, -1.0, -1.0]), 5)[-2:].tolist() == pytest.approx([-1.0, -1.0])
+    for bad in (0, 4, -3, 2.0, True):
+        with pytest.raises(ValueError, match="bc.label_median_ticks"):
+            BCConfig(label_median_ticks=bad)
 
 
 def test_bc_learning_rate_decays_geometrically_to_lr_final():

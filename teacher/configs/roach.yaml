@@ -84,6 +84,8 @@ ThinkTwice-Roach-v0:
                                 # autopilot's 2 m / 0.8 s: the clone's stopping errors of ~2 m stay short of the lead
     brake_lead_s: 0.0            # > 0: acc label = hardest expert braking of the next brake_lead_s. Off: run v7
                                 # (0.5 s, else this recipe) scored teacher_val_long DS 33.9 vs v6's 40.4 (more vehicle collisions)
+    label_median_ticks: 5        # running median of the acc labels (0.5 s): the expert's one-tick brakes (1035 of
+                                # the 1943 braking runs in run v8's aggregate) are forecast flicker, not targets
     brake_weight: 3.0            # sample expert-braking-while-moving frames 3x as often
     failure_weight: 4.0          # and the last 3 s before a policy episode's failure 4x
     failure_window_s: 3.0
