@@ -24,6 +24,12 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   reading) teaches it that braking cues are unreliable. A median of ``n`` ticks removes runs of at
   most ``n // 2`` ticks, of braking in cruising and of "go" inside a stop, and keeps the onset of a
   sustained brake where it was (a step passes a median unchanged);
+* a policy-driven episode that ends in a collision drives on for ``post_collision_s`` (still labelled
+  by the expert, return 0 after the failure, failure-weighted) unless the route ends first: Roach's
+  MDP stops at the collision, but the leaderboard does not, so without these frames the states in
+  contact with a car are never in the data. On longest6 run v9's clone crept on through queues it
+  had touched (119 vehicle collisions, 59 of them repeats within 15 s of the previous one; route 21:
+  21) while the expert labelled -1;
 * minibatches are drawn with per-frame weights: ``brake_weight`` for frames where the expert
   brakes while moving, times ``failure_weight`` for the last ``failure_window_s`` of a policy-driven
   episode that ended in a failure (collision, red light, ...). Most ticks are cruising; the frames
@@ -86,6 +92,7 @@ class BCConfig:
     failure_window_s: float = 3.0
     brake_lead_s: float = 0.0  # acc label = min of the expert's labels over the next brake_lead_s (0: as labelled)
     label_median_ticks: int = 1  # running median of the acc labels over this many ticks (odd; 1: as labelled)
+    post_collision_s: float = 0.0  # policy episodes drive on this long after a collision (expert-labelled; 0: stop)
     # compute: threads for the updates (0: leave torch's setting) and bf16 autocast of the network
     # (CPU AMX / AVX-512 BF16 make it ~1.5x faster; the loss and the Beta head stay float32)
     torch_threads: int = 0
@@ -99,6 +106,9 @@ class BCConfig:
         v = self.brake_lead_s
         if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0.0):
             raise ValueError(f"bc.brake_lead_s: expected a finite number >= 0 (seconds), got {v!r}")
+        v = self.post_collision_s
+        if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0.0):
+            raise ValueError(f"bc.post_collision_s: expected a finite number >= 0 (seconds), got {v!r}")
         m = self.label_median_ticks
         if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1 and m % 2 == 1):
             raise ValueError(f"bc.label_median_ticks: expected an odd integer >= 1 (ticks), got {m!r}")
@@ -215,7 +225,8 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
     from tt_agents.sensor_interface import global_plans
 
     expert = expert_factory()
-    stats = {"episodes": 0, "expert_episodes": 0, "reasons": {}, "completion": [], "frames": 0, "ticks": 0}
+    stats = {"episodes": 0, "expert_episodes": 0, "reasons": {}, "completion": [], "frames": 0, "ticks": 0,
+             "post_collision_ticks": 0}
     steps = 0
     while steps < n_steps:
         obs, info = env.reset()
@@ -225,6 +236,9 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         by_expert = bool(rng.random() < beta)
         ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": []}
         rewards: list[float] = []
+        n_post = int(round(cfg.post_collision_s / float(world.dt)))
+        fail_at: int | None = None  # frames up to the collision of a policy episode that drives on
+        post_left = 0
         while True:
             c = expert.run_step({}, float(world.time))
             label = control_to_acc(c.throttle, c.steer, c.brake)
@@ -239,12 +253,25 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
             ep["label"].append(label)
             ep["keep"].append(keep)
             ep["moving"].append(float(world.ego.speed) > 1.0)
-            obs, r, te, tr, info = env.step(action)
-            rewards.append(float(r))
+            obs, r, te, tr, info_now = env.step(action)
             steps += 1
+            if fail_at is not None:  # after the collision: drive on until the window or the route ends
+                post_left -= 1
+                ev = info_now["events"]
+                if post_left <= 0 or ev.route_completed or info_now.get("timeout") or info_now.get("deviated") \
+                        or steps >= n_steps + 2000:
+                    break
+                continue
+            info = info_now
+            rewards.append(float(r))
             if te or tr or steps >= n_steps + 2000:
+                if te and not by_expert and n_post > 0 and info.get("reason") == "collision":
+                    fail_at, post_left = len(ep["bev"]), n_post
+                    continue
                 break
-        ret = _discounted(rewards, cfg.gamma)
+        n_pre = len(rewards)
+        # the Roach MDP ends at the failure: frames driven on after a collision have return 0
+        ret = np.concatenate([_discounted(rewards, cfg.gamma), np.zeros(len(ep["bev"]) - n_pre)])
         k = np.nonzero(ep["keep"])[0]
         labels = np.asarray(ep["label"], np.float32).reshape(-1, 2)
         labels[:, 0] = median_labels(labels[:, 0], cfg.label_median_ticks)
@@ -252,9 +279,9 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         brake = (labels[:, 0] < -0.2) & np.asarray(ep["moving"], bool)
         weights = np.where(brake, float(cfg.brake_weight), 1.0)
         reason = info.get("reason") or "cut"
-        if not by_expert and te and reason in FAILURE_REASONS:
+        if not by_expert and (fail_at is not None or (te and reason in FAILURE_REASONS)):
             n_win = int(round(cfg.failure_window_s / float(world.dt)))
-            weights[-n_win:] *= float(cfg.failure_weight)
+            weights[max(n_pre - n_win, 0):] *= float(cfg.failure_weight)  # the run-up and any drive-on
         store.add([ep["bev"][i] for i in k], [ep["state"][i] for i in k], list(labels[k]), ret[k], by_expert,
                   weights[k])
         stats["episodes"] += 1
@@ -262,6 +289,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         stats["reasons"][reason] = stats["reasons"].get(reason, 0) + 1
         stats["completion"].append(float(info.get("route_completion", 0.0)))
         stats["frames"] += len(k)
+        stats["post_collision_ticks"] += len(ep["bev"]) - n_pre
     stats["ticks"] = steps
     stats["completion"] = float(np.mean(stats["completion"])) if stats["completion"] else 0.0
     return stats
@@ -380,6 +408,7 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
             "episodes": stats["episodes"],
             "expert_episodes": stats["expert_episodes"],
             "reasons": stats["reasons"],
+            "post_collision_ticks": stats["post_collision_ticks"],
             "completion": round(stats["completion"], 3),
             **{key: round(float(np.mean(v[-100:])), 4) for key, v in agg.items()},
         }

@@ -496,6 +496,80 @@ def test_median_labels_removes_short_runs_and_keeps_a_brake_onset():
             BCConfig(label_median_ticks=bad)
 
 
+class _ScriptedEnv:
+    """A route of ``n`` ticks whose Roach wrapper reports a collision terminal at tick ``hit`` (and
+    every tick after it, as an ongoing contact would); the base env ends the route at tick ``n``."""
+
+    def __init__(self, hit: int, n: int) -> None:
+        from types import SimpleNamespace
+
+        self.hit, self.n, self.t = hit, n, 0
+        self.world = SimpleNamespace(dt=0.1, time=0.0, ego=SimpleNamespace(speed=2.0))
+        self._ns = SimpleNamespace
+
+    def _obs(self):
+        return {"bev": np.full((1, 2, 2), self.t, np.uint8), "state": np.zeros(6, np.float32)}
+
+    def reset(self):
+        self.t = 0
+        return self._obs(), {}
+
+    def step(self, action):
+        self.t += 1
+        done = self.t >= self.n
+        ev = self._ns(route_completed=done)
+        reason = "collision" if self.t >= self.hit else ("route_completed" if done else None)
+        info = {"events": ev, "reason": reason, "route_completion": self.t / self.n}
+        return self._obs(), 1.0, reason is not None, False, info
+
+
+class _BrakingExpert:
+    def set_world(self, w): ...
+    def set_global_plan(self, *a): ...
+    def run_step(self, _data, _t):
+        from types import SimpleNamespace
+
+        return SimpleNamespace(throttle=0.0, steer=0.0, brake=1.0)
+
+
+class _ThrottlePolicy:
+    def predict(self, obs, deterministic=True):
+        return np.array([0.5, 0.0], np.float32), None
+
+
+@pytest.mark.parametrize("post_s, n_frames", [(0.0, 5), (0.3, 8), (2.0, 10)])
+def test_policy_episodes_drive_on_after_a_collision(monkeypatch, post_s, n_frames):
+    import tt_agents.sensor_interface as si
+    from teacher.bc import BCConfig, FrameStore, collect
+
+    monkeypatch.setattr(si, "global_plans", lambda _w: ((), ()))
+    cfg = BCConfig(post_collision_s=post_s, failure_weight=4.0, failure_window_s=0.2, stationary_keep=1.0)
+    store = FrameStore((1, 2, 2))
+    stats = collect(_ScriptedEnv(hit=5, n=10), _ThrottlePolicy(), _BrakingExpert, 1, 0.0, cfg,
+                    np.random.default_rng(0), store)
+    # the collision is at the 5th tick; 0.3 s drives on 3 more, 2 s is cut where the route ends (tick 10)
+    assert len(store) == n_frames and stats["post_collision_ticks"] == n_frames - 5
+    assert stats["reasons"] == {"collision": 1}
+    assert [int(b[0]) for b in (zlib_frames(store))] == list(range(n_frames))
+    ret = np.asarray(store.returns)
+    assert (ret[:5] > 0).all() and (ret[5:] == 0).all()  # the MDP ends at the collision
+    w = np.asarray(store.weights)
+    assert w[:3].tolist() == [1.0] * 3 and (w[3:] == 4.0).all()  # the last 0.2 s and the drive-on
+    assert np.asarray(store.labels)[:, 0].tolist() == pytest.approx([-1.0] * n_frames)  # expert-labelled
+    # expert-driven episodes stop at the collision as before
+    store2 = FrameStore((1, 2, 2))
+    collect(_ScriptedEnv(hit=5, n=10), _ThrottlePolicy(), _BrakingExpert, 1, 1.0, cfg, np.random.default_rng(0), store2)
+    assert len(store2) == 5
+    with pytest.raises(ValueError, match="bc.post_collision_s"):
+        BCConfig(post_collision_s=-1.0)
+
+
+def zlib_frames(store):
+    import zlib
+
+    return [np.frombuffer(zlib.decompress(b), np.uint8).reshape(store.bev_shape)[0, 0] for b in store.bevs]
+
+
 def test_bc_learning_rate_decays_geometrically_to_lr_final():
     from teacher.bc import BCConfig, iteration_lr
 
