@@ -220,8 +220,11 @@ def median_labels(acc: np.ndarray, n: int) -> np.ndarray:
 
 
 def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: float, cfg: BCConfig,
-            rng: np.random.Generator, store: FrameStore, log: Callable[[str], None] = print) -> dict:
-    """Drive ``n_steps`` ticks (episodes by the expert with probability ``beta``), label with the expert."""
+            rng: np.random.Generator, store: FrameStore, log: Callable[[str], None] = print,
+            seed: int | None = None) -> dict:
+    """Drive ``n_steps`` ticks (episodes by the expert with probability ``beta``), label with the expert.
+
+    ``seed`` seeds the env's first reset (its later resets draw from the env's own RNG)."""
     from tt_agents.sensor_interface import global_plans
 
     expert = expert_factory()
@@ -229,7 +232,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
              "post_collision_ticks": 0}
     steps = 0
     while steps < n_steps:
-        obs, info = env.reset()
+        obs, info = env.reset(seed=seed if steps == 0 else None)
         world = env.world
         expert.set_world(world)
         expert.set_global_plan(*global_plans(world))
@@ -363,7 +366,6 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
     if start >= cfg.iterations:
         return state
     optimizer = th.optim.Adam(policy.parameters(), lr=cfg.lr)
-    rng = np.random.default_rng([cfg.seed, start])
     expert_factory = lambda: load_agent(cfg.expert, dict(cfg.expert_config))  # noqa: E731
     last_s = float(state["history"][-1].get("wall_s", 0.0)) if state["history"] else 0.0
     for k in range(start, cfg.iterations):
@@ -376,8 +378,12 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         for group in optimizer.param_groups:
             group["lr"] = lr
         t0 = time.perf_counter()
+        # each iteration's randomness (episodes, expert shares, minibatches) comes from (seed, k) alone, so a
+        # resumed run collects what an uninterrupted one does
+        rng = np.random.default_rng([cfg.seed, k])
         policy.set_training_mode(False)
-        stats = collect(env, model, expert_factory, cfg.steps_per_iter, beta, cfg, rng, store, log)
+        stats = collect(env, model, expert_factory, cfg.steps_per_iter, beta, cfg, rng, store, log,
+                        seed=int(rng.integers(2**31)))
         store.trim(cfg.max_frames)
         t1 = time.perf_counter()
         n_up = cfg.first_updates if (k == 0 and cfg.first_updates) else cfg.updates_per_iter

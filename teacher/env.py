@@ -31,6 +31,7 @@ route (its junction approaches), measured along the route from the ego.
 from __future__ import annotations
 
 import math
+import zlib
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -493,8 +494,10 @@ class MultiTownEnv(gym.Env):
                 jaywalk_share=c.jaywalk_share,
                 disable_env_checker=True,
             )
+            # every reset passes the wrapper a seed from this env's RNG, so its own seed is only a default;
+            # it is not drawn from that RNG, which would make the episodes depend on which towns exist yet
             self._envs[town] = RoachEnvWrapper(base, self.reward_cfg, self.bev_spec, c.density_range,
-                                               seed=int(self.np_random.integers(2**31)))
+                                               seed=zlib.crc32(town.encode()))
         return self._envs[town]
 
     @property

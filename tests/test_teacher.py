@@ -439,6 +439,37 @@ def test_dagger_iteration_with_weights_and_bf16(tmp_path):
     assert (w[lab[:, 0] >= -0.2] != 3.0).all()  # weight 3 only where the expert brakes
 
 
+def test_dagger_is_seeded_and_a_resumed_run_collects_what_an_uninterrupted_one_does(tmp_path):
+    from teacher.bc import BCConfig, FrameStore, run_dagger
+    from teacher.train import _spaces_env, build_model, load_config
+
+    cfg = load_config(overrides={"bev": TINY_BEV, "env": TINY_ENV, "n_steps": 64, "batch_size": 32})
+
+    def run(out, iterations: int, seed: int = 0):
+        env = MultiTownEnv(TINY_ENV, {"blocked_s": 5.0}, TINY_BEV, vehicles=4, pedestrians=2)
+        model = build_model(cfg, _spaces_env(env), verbose=0)
+        bc = BCConfig(iterations=iterations, steps_per_iter=60, updates_per_iter=2, batch_size=8, beta0=0.5,
+                      torch_threads=1, seed=seed)
+        run_dagger(model, env, bc, out, log=lambda _m: None)
+        env.close()
+        return FrameStore.load(out / "bc" / f"data_{iterations - 1}.npz"), model
+
+    def same(a, b) -> bool:
+        return (a.bevs == b.bevs and np.array_equal(np.asarray(a.states), np.asarray(b.states))
+                and np.array_equal(np.asarray(a.labels), np.asarray(b.labels)) and a.weights == b.weights)
+
+    a, ma = run(tmp_path / "a", 2)
+    b0, _ = run(tmp_path / "b", 1)
+    assert not same(a, b0) and len(b0) < len(a)
+    b, _ = run(tmp_path / "b", 2)  # resumed after iteration 0
+    assert same(a, b)  # iteration 1 collected the same frames (resumed Adam starts fresh, the policy it drives does not)
+    c, mc = run(tmp_path / "c", 2)
+    assert same(a, c)
+    assert all(th.equal(p, q) for p, q in zip(ma.policy.parameters(), mc.policy.parameters()))
+    d, _ = run(tmp_path / "d", 1, seed=1)
+    assert d.bevs != b0.bevs  # another seed, other episodes
+
+
 def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
     import json
 
@@ -510,7 +541,7 @@ class _ScriptedEnv:
     def _obs(self):
         return {"bev": np.full((1, 2, 2), self.t, np.uint8), "state": np.zeros(6, np.float32)}
 
-    def reset(self):
+    def reset(self, seed=None):
         self.t = 0
         return self._obs(), {}
 
