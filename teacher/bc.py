@@ -29,7 +29,9 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   MDP stops at the collision, but the leaderboard does not, so without these frames the states in
   contact with a car are never in the data. On longest6 run v9's clone crept on through queues it
   had touched (119 vehicle collisions, 59 of them repeats within 15 s of the previous one; route 21:
-  21) while the expert labelled -1;
+  21) while the expert labelled -1. Off in the recipe: at 3 s (run v10) the best candidate scored
+  teacher_val_long DS 29.9 against run v9's 45.95 (only 30-300 such ticks per iteration, so most of
+  the gap is likely the run-to-run spread: the DAgger env was unseeded until then);
 * minibatches are drawn with per-frame weights: ``brake_weight`` for frames where the expert
   brakes while moving, times ``failure_weight`` for the last ``failure_window_s`` of a policy-driven
   episode that ended in a failure (collision, red light, ...). Most ticks are cruising; the frames

@@ -86,9 +86,8 @@ ThinkTwice-Roach-v0:
                                 # (0.5 s, else this recipe) scored teacher_val_long DS 33.9 vs v6's 40.4 (more vehicle collisions)
     label_median_ticks: 5        # running median of the acc labels (0.5 s): the expert's one-tick brakes (1035 of
                                 # the 1943 braking runs in run v8's aggregate) are forecast flicker, not targets
-    post_collision_s: 3.0        # policy episodes drive on 3 s after a collision (expert-labelled): the leaderboard
-                                # does not stop there, and run v9's clone crept on through queues it had touched
-                                # (longest6: 59 of 119 vehicle collisions were repeats within 15 s)
+    post_collision_s: 0.0        # > 0: policy episodes drive on after a collision (expert-labelled). Off: run v10
+                                # (3 s, else this recipe) selected at teacher_val_long DS 29.9 vs v9's 45.95
     brake_weight: 3.0            # sample expert-braking-while-moving frames 3x as often
     failure_weight: 4.0          # and the last 3 s before a policy episode's failure 4x
     failure_window_s: 3.0
