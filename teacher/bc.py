@@ -105,12 +105,10 @@ class BCConfig:
         return cls(**checked_fields("bc", d, cls))
 
     def __post_init__(self) -> None:
-        v = self.brake_lead_s
-        if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0.0):
-            raise ValueError(f"bc.brake_lead_s: expected a finite number >= 0 (seconds), got {v!r}")
-        v = self.post_collision_s
-        if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0.0):
-            raise ValueError(f"bc.post_collision_s: expected a finite number >= 0 (seconds), got {v!r}")
+        for name in ("brake_lead_s", "post_collision_s"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0.0):
+                raise ValueError(f"bc.{name}: expected a finite number >= 0 (seconds), got {v!r}")
         m = self.label_median_ticks
         if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1 and m % 2 == 1):
             raise ValueError(f"bc.label_median_ticks: expected an odd integer >= 1 (ticks), got {m!r}")
@@ -233,6 +231,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
     stats = {"episodes": 0, "expert_episodes": 0, "reasons": {}, "completion": [], "frames": 0, "ticks": 0,
              "post_collision_ticks": 0}
     steps = 0
+    cap = n_steps + 2000  # the last episode may overrun n_steps by this much
     while steps < n_steps:
         obs, info = env.reset(seed=seed if steps == 0 else None)
         world = env.world
@@ -264,12 +263,12 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
                 post_left -= 1
                 ev = info_now["events"]
                 if post_left <= 0 or ev.route_completed or info_now.get("timeout") or info_now.get("deviated") \
-                        or steps >= n_steps + 2000:
+                        or steps >= cap:
                     break
                 continue
             info = info_now
             rewards.append(float(r))
-            if te or tr or steps >= n_steps + 2000:
+            if te or tr or steps >= cap:
                 if te and not by_expert and n_post > 0 and info.get("reason") == "collision":
                     fail_at, post_left = len(ep["bev"]), n_post
                     continue

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -532,11 +533,8 @@ class _ScriptedEnv:
     every tick after it, as an ongoing contact would); the base env ends the route at tick ``n``."""
 
     def __init__(self, hit: int, n: int) -> None:
-        from types import SimpleNamespace
-
         self.hit, self.n, self.t = hit, n, 0
         self.world = SimpleNamespace(dt=0.1, time=0.0, ego=SimpleNamespace(speed=2.0))
-        self._ns = SimpleNamespace
 
     def _obs(self):
         return {"bev": np.full((1, 2, 2), self.t, np.uint8), "state": np.zeros(6, np.float32)}
@@ -548,7 +546,7 @@ class _ScriptedEnv:
     def step(self, action):
         self.t += 1
         done = self.t >= self.n
-        ev = self._ns(route_completed=done)
+        ev = SimpleNamespace(route_completed=done)
         reason = "collision" if self.t >= self.hit else ("route_completed" if done else None)
         info = {"events": ev, "reason": reason, "route_completion": self.t / self.n}
         return self._obs(), 1.0, reason is not None, False, info
@@ -558,8 +556,6 @@ class _BrakingExpert:
     def set_world(self, w): ...
     def set_global_plan(self, *a): ...
     def run_step(self, _data, _t):
-        from types import SimpleNamespace
-
         return SimpleNamespace(throttle=0.0, steer=0.0, brake=1.0)
 
 
@@ -581,7 +577,7 @@ def test_policy_episodes_drive_on_after_a_collision(monkeypatch, post_s, n_frame
     # the collision is at the 5th tick; 0.3 s drives on 3 more, 2 s is cut where the route ends (tick 10)
     assert len(store) == n_frames and stats["post_collision_ticks"] == n_frames - 5
     assert stats["reasons"] == {"collision": 1}
-    assert [int(b[0]) for b in (zlib_frames(store))] == list(range(n_frames))
+    assert store.batch(np.arange(len(store)))[0][:, 0, 0, 0].tolist() == list(range(n_frames))
     ret = np.asarray(store.returns)
     assert (ret[:5] > 0).all() and (ret[5:] == 0).all()  # the MDP ends at the collision
     w = np.asarray(store.weights)
@@ -593,12 +589,6 @@ def test_policy_episodes_drive_on_after_a_collision(monkeypatch, post_s, n_frame
     assert len(store2) == 5
     with pytest.raises(ValueError, match="bc.post_collision_s"):
         BCConfig(post_collision_s=-1.0)
-
-
-def zlib_frames(store):
-    import zlib
-
-    return [np.frombuffer(zlib.decompress(b), np.uint8).reshape(store.bev_shape)[0, 0] for b in store.bevs]
 
 
 def test_bc_learning_rate_decays_geometrically_to_lr_final():
