@@ -37,6 +37,14 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   episode that ended in a failure (collision, red light, ...). Most ticks are cruising; the frames
   that decide the driving score are the few where the expert reacts to a hazard and the states the
   policy reached just before it failed, and uniform sampling visits them rarely;
+* frames whose binding constraint is a forecast conflict (the expert's ``debug["reason"]`` is
+  ``conflict_vehicle`` / ``conflict_pedestrian``: a crossing or merging actor, whether the expert
+  brakes, holds or moves off) weigh ``conflict_weight`` (the larger of it and ``brake_weight``), and
+  standing ones are kept with ``conflict_keep`` instead of ``stationary_keep``. In a 6.6k-tick
+  expert collection 210 standstill ticks held for a conflicting car against 1034 at red lights, and
+  the thinning kept as few of the first as of the second; replaying run v9 on town05_long, the clone
+  moved off at a green light while the expert held -1 for a crossing car, and cruised on through a
+  conflict the expert braked for from 7 m;
 * after each collection, ``updates_per_iter`` Adam steps on minibatches of the aggregate: Beta
   negative log-likelihood of the label (clipped ``label_clip`` inside the unit interval) plus
   ``vf_coef`` · MSE of the value head trained on *detached* features (so the return scale cannot
@@ -62,7 +70,10 @@ from teacher.config_keys import checked_fields
 from teacher.env import FAILURE_REASONS, control_to_acc
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
-__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "lead_brakes", "median_labels"]
+#: the expert's ``debug["reason"]`` values of a forecast conflict with a crossing / merging actor
+CONFLICT_REASONS = ("conflict_vehicle", "conflict_pedestrian")
+
+__all__ = ["BCConfig", "CONFLICT_REASONS", "FrameStore", "run_dagger", "bc_update", "lead_brakes", "median_labels"]
 
 
 @dataclass
@@ -92,6 +103,8 @@ class BCConfig:
     brake_weight: float = 1.0  # frames where the expert brakes (acc < -0.2) while moving (> 1 m/s)
     failure_weight: float = 1.0  # frames of a policy-driven episode within failure_window_s of its failure
     failure_window_s: float = 3.0
+    conflict_weight: float = 1.0  # frames whose binding constraint is a forecast conflict (expert.debug reason)
+    conflict_keep: float | None = None  # share of stationary conflict frames kept (None: stationary_keep)
     brake_lead_s: float = 0.0  # acc label = min of the expert's labels over the next brake_lead_s (0: as labelled)
     label_median_ticks: int = 1  # running median of the acc labels over this many ticks (odd; 1: as labelled)
     post_collision_s: float = 0.0  # policy episodes drive on this long after a collision (expert-labelled; 0: stop)
@@ -109,6 +122,13 @@ class BCConfig:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0.0):
                 raise ValueError(f"bc.{name}: expected a finite number >= 0 (seconds), got {v!r}")
+        for name in ("stationary_keep", "conflict_keep"):
+            v = getattr(self, name)
+            if v is not None and not (isinstance(v, (int, float)) and 0.0 <= v <= 1.0):
+                raise ValueError(f"bc.{name}: expected a share in [0, 1], got {v!r}")
+        if not (isinstance(self.conflict_weight, (int, float)) and np.isfinite(self.conflict_weight)
+                and self.conflict_weight > 0.0):
+            raise ValueError(f"bc.conflict_weight: expected a finite number > 0, got {self.conflict_weight!r}")
         m = self.label_median_ticks
         if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1 and m % 2 == 1):
             raise ValueError(f"bc.label_median_ticks: expected an odd integer >= 1 (ticks), got {m!r}")
@@ -229,7 +249,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
 
     expert = expert_factory()
     stats = {"episodes": 0, "expert_episodes": 0, "reasons": {}, "completion": [], "frames": 0, "ticks": 0,
-             "post_collision_ticks": 0}
+             "post_collision_ticks": 0, "conflict_frames": 0}
     steps = 0
     cap = n_steps + 2000  # the last episode may overrun n_steps by this much
     while steps < n_steps:
@@ -238,7 +258,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         expert.set_world(world)
         expert.set_global_plan(*global_plans(world))
         by_expert = bool(rng.random() < beta)
-        ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": []}
+        ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": [], "conflict": []}
         rewards: list[float] = []
         n_post = int(round(cfg.post_collision_s / float(world.dt)))
         fail_at: int | None = None  # frames up to the collision of a policy episode that drives on
@@ -250,13 +270,16 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
                 action = np.array(label, np.float32)
             else:
                 action, _ = policy.predict(obs, deterministic=cfg.policy_deterministic)
+            conflict = (getattr(expert, "debug", None) or {}).get("reason") in CONFLICT_REASONS
             stationary = float(world.ego.speed) < 0.1 and label[0] < 0
-            keep = (not stationary) or rng.random() < cfg.stationary_keep
+            share = cfg.stationary_keep if cfg.conflict_keep is None or not conflict else cfg.conflict_keep
+            keep = (not stationary) or rng.random() < share
             ep["bev"].append(obs["bev"])
             ep["state"].append(obs["state"])
             ep["label"].append(label)
             ep["keep"].append(keep)
             ep["moving"].append(float(world.ego.speed) > 1.0)
+            ep["conflict"].append(conflict)
             obs, r, te, tr, info_now = env.step(action)
             steps += 1
             if fail_at is not None:  # after the collision: drive on until the window or the route ends
@@ -282,6 +305,8 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         labels[:, 0] = lead_brakes(labels[:, 0], int(round(cfg.brake_lead_s / float(world.dt))))
         brake = (labels[:, 0] < -0.2) & np.asarray(ep["moving"], bool)
         weights = np.where(brake, float(cfg.brake_weight), 1.0)
+        conflicts = np.asarray(ep["conflict"], bool)
+        weights[conflicts] = np.maximum(weights[conflicts], float(cfg.conflict_weight))
         reason = info.get("reason") or "cut"
         if not by_expert and (fail_at is not None or (te and reason in FAILURE_REASONS)):
             n_win = int(round(cfg.failure_window_s / float(world.dt)))
@@ -293,6 +318,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         stats["reasons"][reason] = stats["reasons"].get(reason, 0) + 1
         stats["completion"].append(float(info.get("route_completion", 0.0)))
         stats["frames"] += len(k)
+        stats["conflict_frames"] += int(conflicts[k].sum())
         stats["post_collision_ticks"] += len(ep["bev"]) - n_pre
     stats["ticks"] = steps
     stats["completion"] = float(np.mean(stats["completion"])) if stats["completion"] else 0.0
@@ -416,6 +442,7 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
             "expert_episodes": stats["expert_episodes"],
             "reasons": stats["reasons"],
             "post_collision_ticks": stats["post_collision_ticks"],
+            "conflict_frames": stats["conflict_frames"],
             "completion": round(stats["completion"], 3),
             **{key: round(float(np.mean(v[-100:])), 4) for key, v in agg.items()},
         }

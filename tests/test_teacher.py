@@ -591,6 +591,53 @@ def test_policy_episodes_drive_on_after_a_collision(monkeypatch, post_s, n_frame
         BCConfig(post_collision_s=-1.0)
 
 
+class _ConflictExpert:
+    """Brakes every tick; per tick it sets the ego speed and names its binding constraint like the
+    autopilot's ``debug["reason"]``: moving for a speed limit (2 ticks), moving for a conflict (2),
+    standing for a conflict (2), standing at a red light (4)."""
+
+    PLAN = [(2.0, "speed_limit")] * 2 + [(2.0, "conflict_vehicle")] * 2 + [(0.0, "conflict_pedestrian")] * 2 \
+        + [(0.0, "red_light")] * 4
+
+    def __init__(self) -> None:
+        self.t, self.debug = 0, {}
+
+    def set_world(self, w):
+        self.world = w
+
+    def set_global_plan(self, *a): ...
+
+    def run_step(self, _data, _t):
+        speed, why = self.PLAN[min(self.t, len(self.PLAN) - 1)]
+        self.world.ego.speed, self.debug = speed, {"reason": why}
+        self.t += 1
+        return SimpleNamespace(throttle=0.0, steer=0.0, brake=1.0)
+
+
+@pytest.mark.parametrize("conflict_weight, conflict_keep, weights", [
+    (5.0, 1.0, [3, 3, 5, 5, 5, 5]),  # conflicts weigh 5, standing ones all kept, red-light waits thinned away
+    (2.0, 1.0, [3, 3, 3, 3, 2, 2]),  # the larger of brake_weight and conflict_weight, not their product
+    (5.0, None, [3, 3, 5, 5]),  # conflict_keep None: standing conflicts are thinned like the rest
+])
+def test_conflict_frames_are_weighted_and_kept(monkeypatch, conflict_weight, conflict_keep, weights):
+    import tt_agents.sensor_interface as si
+    from teacher.bc import BCConfig, FrameStore, collect
+
+    monkeypatch.setattr(si, "global_plans", lambda _w: ((), ()))
+    cfg = BCConfig(brake_weight=3.0, conflict_weight=conflict_weight, conflict_keep=conflict_keep,
+                   stationary_keep=0.0)
+    store = FrameStore((1, 2, 2))
+    stats = collect(_ScriptedEnv(hit=100, n=10), _ThrottlePolicy(), _ConflictExpert, 1, 1.0, cfg,
+                    np.random.default_rng(0), store)
+    assert store.batch(np.arange(len(store)))[0][:, 0, 0, 0].tolist() == list(range(len(weights)))
+    assert np.asarray(store.weights).tolist() == weights
+    assert stats["conflict_frames"] == sum(1 for t in range(len(weights)) if t >= 2)
+    for bad in ({"conflict_weight": 0.0}, {"conflict_weight": float("nan")}, {"conflict_keep": 1.5},
+                {"stationary_keep": -0.1}):
+        with pytest.raises(ValueError, match=f"bc.{next(iter(bad))}"):
+            BCConfig(**bad)
+
+
 def test_bc_learning_rate_decays_geometrically_to_lr_final():
     from teacher.bc import BCConfig, iteration_lr
 

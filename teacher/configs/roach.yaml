@@ -91,6 +91,9 @@ ThinkTwice-Roach-v0:
     brake_weight: 3.0            # sample expert-braking-while-moving frames 3x as often
     failure_weight: 4.0          # and the last 3 s before a policy episode's failure 4x
     failure_window_s: 3.0
+    conflict_weight: 3.0         # frames the expert drives for a forecast conflict (crossing / merging actor)
+    conflict_keep: 1.0           # and all standing ones (red-light waits stay thinned): run v9's clone moved off
+                                # at a green light while the expert held for a crossing car
     torch_threads: 2             # the env is idle during the updates: both cores
     autocast_bf16: true          # ~1.5x faster updates on CPUs with AMX / AVX-512 BF16
 
