@@ -91,9 +91,11 @@ ThinkTwice-Roach-v0:
     brake_weight: 3.0            # sample expert-braking-while-moving frames 3x as often
     failure_weight: 4.0          # and the last 3 s before a policy episode's failure 4x
     failure_window_s: 3.0
-    conflict_weight: 3.0         # frames the expert drives for a forecast conflict (crossing / merging actor)
-    conflict_keep: 1.0           # and all standing ones (red-light waits stay thinned): run v9's clone moved off
-                                # at a green light while the expert held for a crossing car
+    conflict_weight: 1.0         # > 1: weight of frames the expert drives for a forecast conflict (crossing actor),
+    conflict_keep: null          # and the share of standing ones kept (null: stationary_keep). Off: run v11 (3.0 / 1.0,
+                                # else this recipe) cut vehicle collisions per km (town05_long 1.02 -> 0.77, longest6
+                                # 2.36 -> 0.71) but raised pedestrian ones on town05_long (0.47 -> 0.74): DS 49.42 -> 39.62
+                                # there, 36.14 -> 44.93 on longest6 (teacher_val_long 45.95 -> 50.30)
     torch_threads: 2             # the env is idle during the updates: both cores
     autocast_bf16: true          # ~1.5x faster updates on CPUs with AMX / AVX-512 BF16
 
