@@ -42,7 +42,7 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   brakes, holds or moves off) weigh ``conflict_weight`` (the larger of it and ``brake_weight``), and
   standing ones are kept with ``conflict_keep`` instead of ``stationary_keep``. In a 6.6k-tick
   expert collection 210 standstill ticks held for a conflicting car against 1034 at red lights, and
-  the thinning kept as few of the first as of the second; replaying run v9 on town05_long, the clone
+  the thinning kept the same share (``stationary_keep``) of both; replaying run v9 on town05_long, the clone
   moved off at a green light while the expert held -1 for a crossing car, and cruised on through a
   conflict the expert braked for from 7 m. Off in the recipe: at 3.0 / 1.0 (run v11) vehicle
   collisions per km fell (town05_long 1.02 -> 0.77, longest6 2.36 -> 0.71) and pedestrian ones rose
