@@ -70,12 +70,10 @@ import torch as th
 
 from teacher.config_keys import checked_fields
 from teacher.env import FAILURE_REASONS, control_to_acc
+from tt_agents.autopilot import CONFLICT_REASONS
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
-#: the expert's ``debug["reason"]`` values of a forecast conflict with a crossing / merging actor
-CONFLICT_REASONS = ("conflict_vehicle", "conflict_pedestrian")
-
-__all__ = ["BCConfig", "CONFLICT_REASONS", "FrameStore", "run_dagger", "bc_update", "lead_brakes", "median_labels"]
+__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "lead_brakes", "median_labels"]
 
 
 @dataclass
@@ -274,7 +272,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
                 action, _ = policy.predict(obs, deterministic=cfg.policy_deterministic)
             conflict = (getattr(expert, "debug", None) or {}).get("reason") in CONFLICT_REASONS
             stationary = float(world.ego.speed) < 0.1 and label[0] < 0
-            share = cfg.stationary_keep if cfg.conflict_keep is None or not conflict else cfg.conflict_keep
+            share = cfg.conflict_keep if conflict and cfg.conflict_keep is not None else cfg.stationary_keep
             keep = (not stationary) or rng.random() < share
             ep["bev"].append(obs["bev"])
             ep["state"].append(obs["state"])

@@ -59,7 +59,12 @@ from tt_agents.base import Agent, Control
 from tt_envs.geometry import points_in_boxes
 from tt_envs.traffic.signals import GREEN, RED, YELLOW
 
-__all__ = ["Autopilot", "AutopilotConfig"]
+__all__ = ["Autopilot", "AutopilotConfig", "CONFLICT_REASONS", "HAZARD_REASONS"]
+
+#: ``debug["reason"]`` of a forecast conflict with a crossing / merging actor (``conflict_{kind}``)
+CONFLICT_REASONS = ("conflict_vehicle", "conflict_pedestrian")
+#: the reasons whose constraint brakes fully when it needs more than ``hazard_decel``
+HAZARD_REASONS = ("obstacle_vehicle", "obstacle_pedestrian") + CONFLICT_REASONS
 
 
 @dataclass
@@ -347,7 +352,7 @@ class Autopilot(Agent):
             a_ff = 0.0
         a_des = a_ff + c.speed_gain * (vdes - v)
         need = (v * v - vt * vt) / (2.0 * max(dmin, 0.05)) if v > vt else 0.0
-        if why in ("obstacle_vehicle", "obstacle_pedestrian", "conflict_vehicle", "conflict_pedestrian") and need > c.hazard_decel:
+        if why in HAZARD_REASONS and need > c.hazard_decel:
             hazard = True
         a_des = min(a_des, c.accel)
         if hazard:
