@@ -40,7 +40,8 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
 * frames whose binding constraint is a forecast conflict (the expert's ``debug["reason"]`` is
   ``conflict_vehicle`` / ``conflict_pedestrian``: a crossing or merging actor, whether the expert
   brakes, holds or moves off) weigh ``conflict_weight`` (the larger of it and ``brake_weight``), and
-  standing ones are kept with ``conflict_keep`` instead of ``stationary_keep``. In a 6.6k-tick
+  standing ones are kept with ``conflict_keep`` instead of ``stationary_keep``
+  (``conflict_reasons`` picks which of the two reasons count). In a 6.6k-tick
   expert collection 210 standstill ticks held for a conflicting car against 1034 at red lights, and
   the thinning kept the same share (``stationary_keep``) of both; replaying run v9 on town05_long, the clone
   moved off at a green light while the expert held -1 for a crossing car, and cruised on through a
@@ -105,6 +106,7 @@ class BCConfig:
     failure_window_s: float = 3.0
     conflict_weight: float = 1.0  # frames whose binding constraint is a forecast conflict (expert.debug reason)
     conflict_keep: float | None = None  # share of stationary conflict frames kept (None: stationary_keep)
+    conflict_reasons: tuple[str, ...] = CONFLICT_REASONS  # which conflict reasons count (a subset of them)
     brake_lead_s: float = 0.0  # acc label = min of the expert's labels over the next brake_lead_s (0: as labelled)
     label_median_ticks: int = 1  # running median of the acc labels over this many ticks (odd; 1: as labelled)
     post_collision_s: float = 0.0  # policy episodes drive on this long after a collision (expert-labelled; 0: stop)
@@ -129,6 +131,11 @@ class BCConfig:
         if not (isinstance(self.conflict_weight, (int, float)) and np.isfinite(self.conflict_weight)
                 and self.conflict_weight > 0.0):
             raise ValueError(f"bc.conflict_weight: expected a finite number > 0, got {self.conflict_weight!r}")
+        reasons = self.conflict_reasons
+        if isinstance(reasons, str) or not all(isinstance(r, str) for r in reasons) \
+                or not set(reasons) <= set(CONFLICT_REASONS):
+            raise ValueError(f"bc.conflict_reasons: expected a list of {', '.join(CONFLICT_REASONS)}, got {reasons!r}")
+        self.conflict_reasons = tuple(reasons)
         m = self.label_median_ticks
         if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1 and m % 2 == 1):
             raise ValueError(f"bc.label_median_ticks: expected an odd integer >= 1 (ticks), got {m!r}")
@@ -270,7 +277,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
                 action = np.array(label, np.float32)
             else:
                 action, _ = policy.predict(obs, deterministic=cfg.policy_deterministic)
-            conflict = (getattr(expert, "debug", None) or {}).get("reason") in CONFLICT_REASONS
+            conflict = (getattr(expert, "debug", None) or {}).get("reason") in cfg.conflict_reasons
             stationary = float(world.ego.speed) < 0.1 and label[0] < 0
             share = cfg.conflict_keep if conflict and cfg.conflict_keep is not None else cfg.stationary_keep
             keep = (not stationary) or rng.random() < share

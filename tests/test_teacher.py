@@ -614,26 +614,33 @@ class _ConflictExpert:
         return SimpleNamespace(throttle=0.0, steer=0.0, brake=1.0)
 
 
-@pytest.mark.parametrize("conflict_weight, conflict_keep, weights", [
-    (5.0, 1.0, [3, 3, 5, 5, 5, 5]),  # conflicts weigh 5, standing ones all kept, red-light waits thinned away
-    (2.0, 1.0, [3, 3, 3, 3, 2, 2]),  # the larger of brake_weight and conflict_weight, not their product
-    (5.0, None, [3, 3, 5, 5]),  # conflict_keep None: standing conflicts are thinned like the rest
+_BOTH = ("conflict_vehicle", "conflict_pedestrian")
+
+
+@pytest.mark.parametrize("conflict_weight, conflict_keep, reasons, ticks, weights", [
+    (5.0, 1.0, _BOTH, range(6), [3, 3, 5, 5, 5, 5]),  # conflicts weigh 5, standing ones all kept, red lights thinned
+    (2.0, 1.0, _BOTH, range(6), [3, 3, 3, 3, 2, 2]),  # the larger of brake_weight and conflict_weight, not the product
+    (5.0, None, _BOTH, range(4), [3, 3, 5, 5]),  # conflict_keep None: standing conflicts are thinned like the rest
+    # only vehicle conflicts count: the standing pedestrian conflict is a plain standstill (thinned away)
+    (5.0, 1.0, ("conflict_vehicle",), range(4), [3, 3, 5, 5]),
+    (5.0, 1.0, ("conflict_pedestrian",), range(6), [3, 3, 3, 3, 5, 5]),  # moving vehicle conflicts: brake weight
 ])
-def test_conflict_frames_are_weighted_and_kept(monkeypatch, conflict_weight, conflict_keep, weights):
+def test_conflict_frames_are_weighted_and_kept(monkeypatch, conflict_weight, conflict_keep, reasons, ticks, weights):
     import tt_agents.sensor_interface as si
     from teacher.bc import BCConfig, FrameStore, collect
 
     monkeypatch.setattr(si, "global_plans", lambda _w: ((), ()))
     cfg = BCConfig(brake_weight=3.0, conflict_weight=conflict_weight, conflict_keep=conflict_keep,
-                   stationary_keep=0.0)
+                   stationary_keep=0.0, conflict_reasons=list(reasons))
     store = FrameStore((1, 2, 2))
     stats = collect(_ScriptedEnv(hit=100, n=10), _ThrottlePolicy(), _ConflictExpert, 1, 1.0, cfg,
                     np.random.default_rng(0), store)
-    assert store.batch(np.arange(len(store)))[0][:, 0, 0, 0].tolist() == list(range(len(weights)))
+    assert store.batch(np.arange(len(store)))[0][:, 0, 0, 0].tolist() == list(ticks)
     assert np.asarray(store.weights).tolist() == weights
-    assert stats["conflict_frames"] == sum(1 for t in range(len(weights)) if t >= 2)
+    assert stats["conflict_frames"] == sum(1 for t in ticks if _ConflictExpert.PLAN[t][1] in reasons)
     for bad in ({"conflict_weight": 0.0}, {"conflict_weight": float("nan")}, {"conflict_keep": 1.5},
-                {"stationary_keep": -0.1}):
+                {"stationary_keep": -0.1}, {"conflict_reasons": ["obstacle_vehicle"]},
+                {"conflict_reasons": "conflict_vehicle"}):
         with pytest.raises(ValueError, match=f"bc.{next(iter(bad))}"):
             BCConfig(**bad)
 
