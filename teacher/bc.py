@@ -132,8 +132,7 @@ class BCConfig:
                 and self.conflict_weight > 0.0):
             raise ValueError(f"bc.conflict_weight: expected a finite number > 0, got {self.conflict_weight!r}")
         reasons = self.conflict_reasons
-        if isinstance(reasons, str) or not all(isinstance(r, str) for r in reasons) \
-                or not set(reasons) <= set(CONFLICT_REASONS):
+        if not isinstance(reasons, (list, tuple)) or not all(r in CONFLICT_REASONS for r in reasons):
             raise ValueError(f"bc.conflict_reasons: expected a list of {', '.join(CONFLICT_REASONS)}, got {reasons!r}")
         self.conflict_reasons = tuple(reasons)
         m = self.label_median_ticks

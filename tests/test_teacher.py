@@ -640,7 +640,7 @@ def test_conflict_frames_are_weighted_and_kept(monkeypatch, conflict_weight, con
     assert stats["conflict_frames"] == sum(1 for t in ticks if _ConflictExpert.PLAN[t][1] in reasons)
     for bad in ({"conflict_weight": 0.0}, {"conflict_weight": float("nan")}, {"conflict_keep": 1.5},
                 {"stationary_keep": -0.1}, {"conflict_reasons": ["obstacle_vehicle"]},
-                {"conflict_reasons": "conflict_vehicle"}):
+                {"conflict_reasons": "conflict_vehicle"}, {"conflict_reasons": 3}):
         with pytest.raises(ValueError, match=f"bc.{next(iter(bad))}"):
             BCConfig(**bad)
 
