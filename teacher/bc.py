@@ -47,7 +47,9 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   moved off at a green light while the expert held -1 for a crossing car, and cruised on through a
   conflict the expert braked for from 7 m. Off in the recipe: at 3.0 / 1.0 (run v11) vehicle
   collisions per km fell (town05_long 1.02 -> 0.77, longest6 2.36 -> 0.71) and pedestrian ones rose
-  on town05_long (0.47 -> 0.74), DS 39.62 there against run v9's 49.42 (longest6 44.93 vs 36.14);
+  on town05_long (0.47 -> 0.74), DS 39.62 there against run v9's 49.42 (longest6 44.93 vs 36.14).
+  Vehicle conflicts alone, with an expert yielding to pedestrians earlier (run v12), did worse: DS
+  34.71 on town05_long, 31.71 on longest6;
 * after each collection, ``updates_per_iter`` Adam steps on minibatches of the aggregate: Beta
   negative log-likelihood of the label (clipped ``label_clip`` inside the unit interval) plus
   ``vf_coef`` · MSE of the value head trained on *detached* features (so the return scale cannot

@@ -96,7 +96,9 @@ ThinkTwice-Roach-v0:
                                 # else this recipe) cut vehicle collisions per km (town05_long 1.02 -> 0.77, longest6
                                 # 2.36 -> 0.71) but raised pedestrian ones on town05_long (0.47 -> 0.74): DS 49.42 -> 39.62
                                 # there, 36.14 -> 44.93 on longest6 (teacher_val_long 45.95 -> 50.30)
-    conflict_reasons: [conflict_vehicle, conflict_pedestrian]   # which of the expert's conflict reasons count
+    conflict_reasons: [conflict_vehicle, conflict_pedestrian]   # which of the expert's conflict reasons count.
+                                # Run v12 (3.0 / 1.0 on [conflict_vehicle], expert pedestrian_time_buffer_s 2.5,
+                                # pedestrian margins 1.0 / 2.0 m) did worse: town05_long DS 34.71, longest6 31.71
     torch_threads: 2             # the env is idle during the updates: both cores
     autocast_bf16: true          # ~1.5x faster updates on CPUs with AMX / AVX-512 BF16
 
