@@ -26,6 +26,7 @@ from teacher.env import (
     vehicle_hazard_distance,
 )
 from teacher.policy import conv_output_shapes, default_convs, export_features
+from tt_agents.autopilot import CONFLICT_REASONS
 
 th.set_num_threads(1)
 
@@ -614,13 +615,10 @@ class _ConflictExpert:
         return SimpleNamespace(throttle=0.0, steer=0.0, brake=1.0)
 
 
-_BOTH = ("conflict_vehicle", "conflict_pedestrian")
-
-
 @pytest.mark.parametrize("conflict_weight, conflict_keep, reasons, ticks, weights", [
-    (5.0, 1.0, _BOTH, range(6), [3, 3, 5, 5, 5, 5]),  # conflicts weigh 5, standing ones all kept, red lights thinned
-    (2.0, 1.0, _BOTH, range(6), [3, 3, 3, 3, 2, 2]),  # the larger of brake_weight and conflict_weight, not the product
-    (5.0, None, _BOTH, range(4), [3, 3, 5, 5]),  # conflict_keep None: standing conflicts are thinned like the rest
+    (5.0, 1.0, CONFLICT_REASONS, range(6), [3, 3, 5, 5, 5, 5]),  # weigh 5; standing ones kept, red lights thinned
+    (2.0, 1.0, CONFLICT_REASONS, range(6), [3, 3, 3, 3, 2, 2]),  # max(brake_weight, conflict_weight), not the product
+    (5.0, None, CONFLICT_REASONS, range(4), [3, 3, 5, 5]),  # conflict_keep None: standing ones thinned like the rest
     # only vehicle conflicts count: the standing pedestrian conflict is a plain standstill (thinned away)
     (5.0, 1.0, ("conflict_vehicle",), range(4), [3, 3, 5, 5]),
     (5.0, 1.0, ("conflict_pedestrian",), range(6), [3, 3, 3, 3, 5, 5]),  # moving vehicle conflicts: brake weight
