@@ -50,6 +50,15 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   on town05_long (0.47 -> 0.74), DS 39.62 there against run v9's 49.42 (longest6 44.93 vs 36.14).
   Vehicle conflicts alone, with an expert yielding to pedestrians earlier (run v12), did worse: DS
   34.71 on town05_long, 31.71 on longest6;
+* with ``ema_decay`` > 0 the policy an iteration saves, evaluates and drives next is an exponential
+  moving average of the weights over the updates (Polyak averaging), while Adam keeps stepping the raw
+  weights (saved as ``OUT/bc/raw_k.pt`` for a resume). Fine-tuning run v9's averaged checkpoint for
+  1000 more updates (lr 1e-4) on its own aggregate, the raw weights' share of hard-braking frames
+  (label < -0.5, > 2 m/s) predicted as braking swung 0.72 -> 0.97 -> 0.94 -> 0.99 at every 250
+  updates, with cruising frames predicted as braking 0.02 -> 0.15 -> 0.11 -> 0.24 against it: the
+  brake / go balance of one snapshot is minibatch noise, which is what the per-iteration teacher_val
+  swings and the checkpoint averages of ``teacher select --average-last`` showed. An EMA (0.995) of the
+  same updates held 0.92-0.95 and 0.08-0.10;
 * after each collection, ``updates_per_iter`` Adam steps on minibatches of the aggregate: Beta
   negative log-likelihood of the label (clipped ``label_clip`` inside the unit interval) plus
   ``vf_coef`` · MSE of the value head trained on *detached* features (so the return scale cannot
@@ -76,7 +85,7 @@ from teacher.env import FAILURE_REASONS, control_to_acc
 from tt_agents.autopilot import CONFLICT_REASONS
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
-__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "lead_brakes", "median_labels"]
+__all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "ema_update", "lead_brakes", "median_labels"]
 
 
 @dataclass
@@ -112,6 +121,7 @@ class BCConfig:
     brake_lead_s: float = 0.0  # acc label = min of the expert's labels over the next brake_lead_s (0: as labelled)
     label_median_ticks: int = 1  # running median of the acc labels over this many ticks (odd; 1: as labelled)
     post_collision_s: float = 0.0  # policy episodes drive on this long after a collision (expert-labelled; 0: stop)
+    ema_decay: float = 0.0  # > 0: the policy each iteration saves and drives is this EMA of the updates' weights (0: off)
     # compute: threads for the updates (0: leave torch's setting) and bf16 autocast of the network
     # (CPU AMX / AVX-512 BF16 make it ~1.5x faster; the loss and the Beta head stay float32)
     torch_threads: int = 0
@@ -137,6 +147,9 @@ class BCConfig:
         if not isinstance(reasons, (list, tuple)) or not all(r in CONFLICT_REASONS for r in reasons):
             raise ValueError(f"bc.conflict_reasons: expected a list of {', '.join(CONFLICT_REASONS)}, got {reasons!r}")
         self.conflict_reasons = tuple(reasons)
+        d = self.ema_decay
+        if not (isinstance(d, (int, float)) and not isinstance(d, bool) and 0.0 <= d < 1.0):
+            raise ValueError(f"bc.ema_decay: expected a number in [0, 1) (0: off), got {d!r}")
         m = self.label_median_ticks
         if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1 and m % 2 == 1):
             raise ValueError(f"bc.label_median_ticks: expected an odd integer >= 1 (ticks), got {m!r}")
@@ -360,6 +373,28 @@ def bc_update(policy, optimizer, bev: np.ndarray, state: np.ndarray, label: np.n
     return {"nll": float(nll.detach()), "vf_mse": float(vf.detach()), "l1_acc": float(l1[0]), "l1_steer": float(l1[1])}
 
 
+def ema_update(ema: dict[str, th.Tensor], current: dict[str, th.Tensor], decay: float) -> None:
+    """``ema ← decay · ema + (1 − decay) · current`` for the floating-point entries (others are copied)."""
+    with th.no_grad():
+        for key, v in current.items():
+            if v.is_floating_point():
+                ema[key].mul_(decay).add_(v.detach(), alpha=1.0 - decay)
+            else:
+                ema[key].copy_(v)
+
+
+def _copy_state(module: th.nn.Module) -> dict[str, th.Tensor]:
+    return {name: v.detach().clone() for name, v in module.state_dict().items()}
+
+
+def _torch_bytes(obj: Any) -> bytes:
+    import io
+
+    buf = io.BytesIO()
+    th.save(obj, buf)
+    return buf.getvalue()
+
+
 def iteration_lr(cfg: BCConfig, k: int) -> float:
     """Adam's rate in iteration ``k``: ``lr`` decayed geometrically to ``lr_final`` at the last iteration.
 
@@ -400,6 +435,11 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         store = FrameStore(env.observation_space["bev"].shape)
     if start >= cfg.iterations:
         return state
+    # with ema_decay the policy holds the EMA between iterations (it is saved and drives); ``raw`` holds the
+    # weights Adam steps (a resumed run reads them from raw_k.pt; without one it goes on from the EMA)
+    raw_path = out / f"raw_{start - 1}.pt"
+    raw = (th.load(raw_path, weights_only=True) if start > 0 and raw_path.exists()
+           else _copy_state(policy))
     optimizer = th.optim.Adam(policy.parameters(), lr=cfg.lr)
     expert_factory = lambda: load_agent(cfg.expert, dict(cfg.expert_config))  # noqa: E731
     last_s = float(state["history"][-1].get("wall_s", 0.0)) if state["history"] else 0.0
@@ -419,6 +459,9 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         policy.set_training_mode(False)
         stats = collect(env, model, expert_factory, cfg.steps_per_iter, beta, cfg, rng, store, log,
                         seed=int(rng.integers(2**31)))
+        if cfg.ema_decay > 0.0:  # the EMA drove; Adam steps the raw weights
+            ema = _copy_state(policy)
+            policy.load_state_dict(raw)
         store.trim(cfg.max_frames)
         t1 = time.perf_counter()
         n_up = cfg.first_updates if (k == 0 and cfg.first_updates) else cfg.updates_per_iter
@@ -430,6 +473,8 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         for u in range(n_up):
             idx = draw(cfg.batch_size)
             m = bc_update(policy, optimizer, *store.batch(idx), cfg)
+            if cfg.ema_decay > 0.0:
+                ema_update(ema, policy.state_dict(), cfg.ema_decay)
             for key, v in m.items():
                 agg.setdefault(key, []).append(v)
             if (u + 1) % 100 == 0:
@@ -454,16 +499,20 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
             "completion": round(stats["completion"], 3),
             **{key: round(float(np.mean(v[-100:])), 4) for key, v in agg.items()},
         }
+        if cfg.ema_decay > 0.0:
+            raw = _copy_state(policy)
+            atomic_write_bytes(out / f"raw_{k}.pt", _torch_bytes(raw))
+            policy.load_state_dict(ema)  # saved, evaluated and driven next: the EMA
         model.save(out / f"iter_{k}.zip")
         store.save(out / f"data_{k}.npz")
-        prev = out / f"data_{k - 1}.npz"
-        if prev.exists():
-            prev.unlink()
         if after_iteration is not None:
             rec.update(after_iteration(k, model) or {})
         rec["wall_s"] = last_s = round(time.perf_counter() - t0, 1)
         state["done_iterations"] = k + 1
         state["history"].append(rec)
         atomic_write_bytes(state_path, json.dumps(state, indent=1).encode())
+        for prev in (out / f"data_{k - 1}.npz", out / f"raw_{k - 1}.pt"):  # only once the state points past them
+            if prev.exists():
+                prev.unlink()
         log(f"[bc] iteration {k}: " + json.dumps(rec))
     return state

@@ -472,6 +472,53 @@ def test_dagger_is_seeded_and_a_resumed_run_collects_what_an_uninterrupted_one_d
     assert d.bevs != b0.bevs  # another seed, other episodes
 
 
+def test_dagger_ema_is_the_policy_saved_and_driven_and_survives_a_resume(tmp_path, monkeypatch):
+    import teacher.bc as bcmod
+    from teacher.bc import BCConfig, FrameStore, run_dagger
+    from teacher.train import _spaces_env, build_model, load_config
+
+    with pytest.raises(ValueError, match="bc.ema_decay"):
+        BCConfig(ema_decay=1.0)
+    cfg = load_config(overrides={"bev": TINY_BEV, "env": TINY_ENV, "n_steps": 64, "batch_size": 32})
+    steps: list[list[th.Tensor]] = []  # the raw weights after each update
+    update = bcmod.bc_update
+
+    def recording_update(policy, *a, **kw):
+        out = update(policy, *a, **kw)
+        steps.append([p.detach().clone() for p in policy.parameters()])
+        return out
+
+    monkeypatch.setattr(bcmod, "bc_update", recording_update)
+
+    def run(out, iterations: int):
+        env = MultiTownEnv(TINY_ENV, {"blocked_s": 5.0}, TINY_BEV, vehicles=4, pedestrians=2)
+        model = build_model(cfg, _spaces_env(env), verbose=0)
+        init = [p.detach().clone() for p in model.policy.parameters()]
+        bc = BCConfig(iterations=iterations, steps_per_iter=60, updates_per_iter=2, batch_size=8, beta0=0.5,
+                      torch_threads=1, ema_decay=0.5, lr=1e-2)
+        run_dagger(model, env, bc, out, log=lambda _m: None)
+        env.close()
+        return init, model, FrameStore.load(out / "bc" / f"data_{iterations - 1}.npz")
+
+    init, model, _ = run(tmp_path / "a", 1)
+    w1, w2 = steps
+    for p, i0, a, b in zip(model.policy.parameters(), init, w1, w2):  # 0.5 · (0.5 · init + 0.5 · w1) + 0.5 · w2
+        assert th.allclose(p, 0.25 * i0 + 0.25 * a + 0.5 * b, atol=1e-6)
+    assert not all(th.equal(p, q) for p, q in zip(model.policy.parameters(), w2))
+    raw = th.load(tmp_path / "a" / "bc" / "raw_0.pt", weights_only=True)
+    names = [n for n, _ in model.policy.named_parameters()]
+    assert all(th.equal(raw[n], q) for n, q in zip(names, w2))  # Adam's weights, kept for a resume
+
+    steps.clear()
+    _, _, a = run(tmp_path / "b", 2)
+    steps.clear()
+    run(tmp_path / "c", 1)
+    _, _, c = run(tmp_path / "c", 2)  # resumed: iteration 1 is driven by the same EMA
+    assert a.bevs == c.bevs and np.array_equal(np.asarray(a.labels), np.asarray(c.labels))
+    assert not (tmp_path / "c" / "bc" / "raw_0.pt").exists() and (tmp_path / "c" / "bc" / "raw_1.pt").is_file()
+    assert not (tmp_path / "c" / "bc" / "data_0.npz").exists()
+
+
 def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
     import json
 
