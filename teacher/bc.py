@@ -54,11 +54,11 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   moving average of the weights over the updates (Polyak averaging), while Adam keeps stepping the raw
   weights (saved as ``OUT/bc/raw_k.pt`` for a resume). Fine-tuning run v9's averaged checkpoint for
   1000 more updates (lr 1e-4) on its own aggregate, the raw weights' share of hard-braking frames
-  (label < -0.5, > 2 m/s) predicted as braking swung 0.72 -> 0.97 -> 0.94 -> 0.99 at every 250
-  updates, with cruising frames predicted as braking 0.02 -> 0.15 -> 0.11 -> 0.24 against it: the
-  brake / go balance of one snapshot is minibatch noise, which is what the per-iteration teacher_val
-  swings and the checkpoint averages of ``teacher select --average-last`` showed. An EMA (0.995) of the
-  same updates held 0.92-0.95 and 0.08-0.10;
+  (label < -0.5, > 2 m/s) given acc < 0 went 0.88 (start) -> 0.72 -> 0.97 -> 0.94 -> 0.99 at every
+  250 updates, while the share of cruising frames (label > 0, > 1 m/s) given acc <= 0 went 0.05 ->
+  0.02 -> 0.15 -> 0.11 -> 0.24: the brake / go balance of one snapshot is minibatch noise, which is what
+  the per-iteration teacher_val swings and the gains of ``teacher select --average-last`` showed. An
+  EMA (0.995) of the same updates held 0.92-0.95 and 0.08-0.10 (ad-hoc script, 1000 frames each);
 * after each collection, ``updates_per_iter`` Adam steps on minibatches of the aggregate: Beta
   negative log-likelihood of the label (clipped ``label_clip`` inside the unit interval) plus
   ``vf_coef`` · MSE of the value head trained on *detached* features (so the return scale cannot
