@@ -58,7 +58,8 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   250 updates, while the share of cruising frames (label > 0, > 1 m/s) given acc <= 0 went 0.05 ->
   0.02 -> 0.15 -> 0.11 -> 0.24: the brake / go balance of one snapshot is minibatch noise, which is what
   the per-iteration teacher_val swings and the gains of ``teacher select --average-last`` showed. An
-  EMA (0.995) of the same updates held 0.92-0.95 and 0.08-0.10 (ad-hoc script, 1000 frames each);
+  EMA (0.995) of the same updates held 0.92-0.95 and 0.08-0.10 (ad-hoc script, 1000 frames each).
+  Off in the recipe: run v13 (0.995) scored DS 43.73 on town05_long against run v9's 49.42;
 * after each collection, ``updates_per_iter`` Adam steps on minibatches of the aggregate: Beta
   negative log-likelihood of the label (clipped ``label_clip`` inside the unit interval) plus
   ``vf_coef`` · MSE of the value head trained on *detached* features (so the return scale cannot
