@@ -439,8 +439,9 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
     # with ema_decay the policy holds the EMA between iterations (it is saved and drives); ``raw`` holds the
     # weights Adam steps (a resumed run reads them from raw_k.pt; without one it goes on from the EMA)
     raw_path = out / f"raw_{start - 1}.pt"
-    raw = (th.load(raw_path, weights_only=True) if start > 0 and raw_path.exists()
-           else _copy_state(policy))
+    raw = None
+    if cfg.ema_decay > 0.0:
+        raw = th.load(raw_path, weights_only=True) if start > 0 and raw_path.exists() else _copy_state(policy)
     optimizer = th.optim.Adam(policy.parameters(), lr=cfg.lr)
     expert_factory = lambda: load_agent(cfg.expert, dict(cfg.expert_config))  # noqa: E731
     last_s = float(state["history"][-1].get("wall_s", 0.0)) if state["history"] else 0.0

@@ -509,9 +509,7 @@ def test_dagger_ema_is_the_policy_saved_and_driven_and_survives_a_resume(tmp_pat
     names = [n for n, _ in model.policy.named_parameters()]
     assert all(th.equal(raw[n], q) for n, q in zip(names, w2))  # Adam's weights, kept for a resume
 
-    steps.clear()
     _, _, a = run(tmp_path / "b", 2)
-    steps.clear()
     run(tmp_path / "c", 1)
     _, _, c = run(tmp_path / "c", 2)  # resumed: iteration 1 is driven by the same EMA
     assert a.bevs == c.bevs and np.array_equal(np.asarray(a.labels), np.asarray(c.labels))
