@@ -110,6 +110,7 @@ class BCConfig:
     blocked_s: float = 60.0  # blocked terminal during collection
     expert: str = "autopilot"
     expert_config: dict = field(default_factory=lambda: {"max_speed": 6.0})
+    expert_sees_bev: bool = False  # the expert reacts only to actors inside the student's BEV (perception_box)
     policy_deterministic: bool = True
     seed: int = 0
     # minibatch sampling weights (DAgger's informative frames are rare: most ticks are cruising)
@@ -396,6 +397,17 @@ def _torch_bytes(obj: Any) -> bytes:
     return buf.getvalue()
 
 
+def expert_config_of(cfg: BCConfig, env) -> dict:
+    """The expert's config: ``bc.expert_config``, plus the BEV's field of view when ``expert_sees_bev``."""
+    out = dict(cfg.expert_config)
+    if cfg.expert_sees_bev:
+        if "perception_box" in out:
+            raise ValueError("bc.expert_sees_bev: true sets the expert's perception_box from the BEV; "
+                             f"bc.expert_config also gives one ({out['perception_box']!r})")
+        out["perception_box"] = list(env.bev_spec.field_of_view_m())
+    return out
+
+
 def iteration_lr(cfg: BCConfig, k: int) -> float:
     """Adam's rate in iteration ``k``: ``lr`` decayed geometrically to ``lr_final`` at the last iteration.
 
@@ -443,7 +455,8 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
     if cfg.ema_decay > 0.0:
         raw = th.load(raw_path, weights_only=True) if start > 0 and raw_path.exists() else _copy_state(policy)
     optimizer = th.optim.Adam(policy.parameters(), lr=cfg.lr)
-    expert_factory = lambda: load_agent(cfg.expert, dict(cfg.expert_config))  # noqa: E731
+    expert_config = expert_config_of(cfg, env)
+    expert_factory = lambda: load_agent(cfg.expert, dict(expert_config))  # noqa: E731
     last_s = float(state["history"][-1].get("wall_s", 0.0)) if state["history"] else 0.0
     for k in range(start, cfg.iterations):
         if out_of_time is not None and out_of_time(last_s):

@@ -60,6 +60,12 @@ class TeacherBevSpec:
         return BevConfig(size_px=int(self.size_px), pixels_per_meter=p, ego_from_bottom_px=int(ego),
                          route_thickness_px=int(route), light_thickness_px=int(light), **ped)
 
+    def field_of_view_m(self) -> tuple[float, float, float]:
+        """(ahead_m, behind_m, half_width_m) of the raster around the ego centre (96 px: 30.4, 8, 19.2)."""
+        b = self.bev_config()
+        p = float(b.pixels_per_meter)
+        return ((b.size_px - b.ego_from_bottom_px) / p, b.ego_from_bottom_px / p, b.size_px / 2.0 / p)
+
     @property
     def shape(self) -> tuple[int, int, int]:
         return (C.BEV_NUM_CHANNELS, int(self.size_px), int(self.size_px))

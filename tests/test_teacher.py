@@ -901,3 +901,22 @@ def test_teacher_bev_pedestrian_min_side_is_configurable():
         rows, cols = np.nonzero(bev[cfg.channel_pedestrians + 3])
         sizes[side] = (rows.max() - rows.min() + 1, cols.max() - cols.min() + 1)
     assert all(2 <= v <= 3 for v in sizes[None]) and all(4 <= v <= 5 for v in sizes[1.6]), sizes
+
+
+def test_expert_sees_bev_gives_the_expert_the_rasters_field_of_view():
+    from teacher.bc import BCConfig, expert_config_of
+    from teacher.bev import TeacherBevSpec
+
+    assert TeacherBevSpec().field_of_view_m() == pytest.approx((30.4, 8.0, 19.2))  # 96 px at 2.5 px/m, ego 8 m up
+    assert TeacherBevSpec(size_px=192, pixels_per_meter=5.0).field_of_view_m() == pytest.approx((30.4, 8.0, 19.2))
+
+    class _Env:
+        bev_spec = TeacherBevSpec(size_px=64, pixels_per_meter=2.0)  # ego 16 px up: 24 m ahead, 8 behind, 16 wide
+
+    base = {"max_speed": 6.0}
+    assert expert_config_of(BCConfig(expert_config=base), _Env()) == base
+    got = expert_config_of(BCConfig(expert_config=base, expert_sees_bev=True), _Env())
+    assert got == {"max_speed": 6.0, "perception_box": pytest.approx([24.0, 8.0, 16.0])}
+    assert base == {"max_speed": 6.0}  # the config is not modified
+    with pytest.raises(ValueError, match="expert_sees_bev"):
+        expert_config_of(BCConfig(expert_config={"perception_box": [1, 1, 1]}, expert_sees_bev=True), _Env())

@@ -110,6 +110,10 @@ class AutopilotConfig:
     yield_hold_s: float = 1.0  # extra time buffer for an actor we are already yielding to
     debug: bool = False  # keep the conflict arrays of the last tick in self.debug_conflicts
     deadlock_s: float = 8.0  # stopped this long by a stopped actor: stop predicting it to start
+    #: (ahead_m, behind_m, half_width_m) of an ego-frame box: only vehicles and pedestrians whose centre
+    #: is inside it are obstacles or forecast; None: all within the radii. A DAgger expert that sees
+    #: what its student's BEV shows (teacher.bc ``expert_sees_bev``) brakes only for visible actors.
+    perception_box: tuple[float, float, float] | None = None
 
     @classmethod
     def from_any(cls, config) -> "AutopilotConfig":
@@ -122,6 +126,16 @@ class AutopilotConfig:
         if bad:
             raise ValueError(f"autopilot config: unknown key(s) {bad}; known: {', '.join(sorted(known))}")
         return cls(**config)
+
+    def __post_init__(self) -> None:
+        box = self.perception_box
+        if box is not None:
+            ok = isinstance(box, (list, tuple)) and len(box) == 3
+            vals = tuple(float(x) for x in box) if ok else ()
+            if not ok or not all(math.isfinite(x) and x >= 0.0 for x in vals) or vals[0] + vals[1] <= 0 or vals[2] <= 0:
+                raise ValueError(f"autopilot config: perception_box must be [ahead_m, behind_m, half_width_m] "
+                                 f"(finite, >= 0, a non-empty box), got {box!r}")
+            self.perception_box = vals
 
 
 def _wrap(a):
@@ -425,7 +439,7 @@ class Autopilot(Agent):
         fl = w.fleet
         if fl.n:
             d = np.hypot(fl.xy[:, 0] - ex, fl.xy[:, 1] - ey)
-            sel = np.nonzero(d < c.vehicle_radius_m)[0]
+            sel = np.nonzero((d < c.vehicle_radius_m) & self._in_view(fl.xy))[0]
             if len(sel):
                 groups.append(("vehicle", sel, taus) + self._vehicle_forecast(sel, taus))
         cr = w.crowd
@@ -435,7 +449,7 @@ class Autopilot(Agent):
             # crossing only when the ego leaves them a gap). The geometric test (5 forecast points
             # against the lanes) also catches sidewalk edges that cut across a road, e.g. at bends.
             d = np.hypot(cr.xy[:, 0] - ex, cr.xy[:, 1] - ey)
-            sel = np.nonzero(d < c.pedestrian_radius_m)[0]
+            sel = np.nonzero((d < c.pedestrian_radius_m) & self._in_view(cr.xy))[0]
             if len(sel):
                 taus_p = np.arange(0.0, c.pedestrian_horizon_s + 1e-9, c.pedestrian_step_s)
                 pf = self._pedestrian_forecast(sel, taus_p)
@@ -568,6 +582,18 @@ class Autopilot(Agent):
             kk = int(np.argmin(vd))
             out.append((float(dist[kk]), 0.0, float(vd[kk]), f"conflict_{kind}", int(ids[rows[ok][kk]])))
         return out
+
+    def _in_view(self, xy: np.ndarray) -> np.ndarray | bool:
+        """Which of the (N, 2) centres ``xy`` lie in :attr:`AutopilotConfig.perception_box` (True: no box)."""
+        box = self.cfg.perception_box
+        if box is None:
+            return True
+        e = self.world.ego
+        dx, dy = xy[:, 0] - e.x, xy[:, 1] - e.y
+        cy, sy = math.cos(e.yaw), math.sin(e.yaw)
+        lon = dx * cy + dy * sy
+        lat = dy * cy - dx * sy
+        return (lon < box[0]) & (lon > -box[1]) & (np.abs(lat) < box[2])
 
     def _vehicle_forecast(self, sel: np.ndarray, taus: np.ndarray):
         """Rolled-out boxes of fleet vehicles ``sel`` along their lane paths: (K, T, 2), (K, T), ..."""
