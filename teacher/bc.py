@@ -9,6 +9,16 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   data covers the states the policy itself reaches;
 * frames: the teacher BEV (zlib-compressed, ~2 KB), the state, the label, and the discounted return of
   the Roach reward along the episode (value-head target); long stationary stretches are thinned;
+* with ``expert_sees_bev`` the expert reacts only to vehicles and pedestrians whose centre lies in the
+  teacher BEV's field of view (``AutopilotConfig.perception_box`` = ``TeacherBevSpec.field_of_view_m``,
+  30.4 m ahead, 8 m behind, 19.2 m to each side at 96 px / 2.5 px/m). Without it the expert forecasts
+  every vehicle within 80 m: in 5000 ticks of the recipe's expert driving the training env (ad-hoc
+  script, env seed 123), 57 of its 62 braking ticks (acc < -0.2, > 0.5 m/s) for a forecast vehicle
+  conflict were for a vehicle the BEV does not show (most 9-49 m behind the ego in its lane, some 50-64 m
+  ahead), against none of its 33 for pedestrian conflicts and 66 for obstacles. Those labels are
+  brakes in frames that show nothing to brake for. Off in the recipe: run v14 (true) selected at
+  teacher_val_long DS 33.39 and scored DS 30.18 on town05_long (v9 49.42), with more pedestrian
+  collisions (1.05 per km), red lights (0.35) and blocks (0.31);
 * braking labels lead by ``brake_lead_s``: a frame's acceleration label is the minimum of the expert's
   labels over the next ``brake_lead_s`` (:func:`lead_brakes`). The clone reacts a few ticks after
   the expert (replays of run v6 on teacher_val_long: the expert brakes fully ~1 s before a

@@ -82,6 +82,8 @@ ThinkTwice-Roach-v0:
     expert: autopilot
     expert_config: {max_speed: 6.0, gap_min_m: 4.0, headway_s: 1.2}   # a wider following gap than the
                                 # autopilot's 2 m / 0.8 s: the clone's stopping errors of ~2 m stay short of the lead
+    expert_sees_bev: false       # true: the expert reacts only to actors inside the BEV (perception_box). Off: run v14
+                                # (true, else this recipe) selected at teacher_val_long DS 33.39 (v9 45.95), town05_long 30.18 (49.42)
     brake_lead_s: 0.0            # > 0: acc label = hardest expert braking of the next brake_lead_s. Off: run v7
                                 # (0.5 s, else this recipe) scored teacher_val_long DS 33.9 vs v6's 40.4 (more vehicle collisions)
     label_median_ticks: 5        # running median of the acc labels (0.5 s): the expert's one-tick brakes (1035 of
