@@ -15,6 +15,7 @@ from tt_agents.autopilot import Autopilot
 from tt_agents.gym_adapter import AgentPolicy, run_episode
 from tt_agents.registry import AgentLoadError, known_agents
 from tt_agents.sensor_interface import SensorInterface, global_plans
+from tt_envs.geometry import world_to_ego
 from tt_envs.route.planning import random_route, route_keypoints
 from tt_envs.towns import get_town
 from tt_envs.traffic.signals import GREEN, RED
@@ -282,7 +283,7 @@ def test_autopilot_perception_box_keeps_only_actors_whose_centre_is_inside_it():
     xy = np.array([[e.x, e.y] + lon * fwd + lat * left for lon, lat, _ in offsets])
     assert agent._in_view(xy).tolist() == [inside for _, _, inside in offsets]
     assert load_agent("autopilot")._in_view(xy) is True  # no box: all
-    for bad in ([30.0, 8.0], [30.0, -1.0, 19.0], [0.0, 0.0, 19.0], [30.0, 8.0, float("nan")], "wide"):
+    for bad in ([30.0, 8.0], [30.0, -1.0, 19.0], [0.0, 0.0, 19.0], [30.0, 8.0, float("nan")], "wide", ["30", 8.0, 19.0]):
         with pytest.raises(ValueError, match="perception_box"):
             load_agent("autopilot", {"perception_box": bad})
 
@@ -301,10 +302,7 @@ def test_autopilot_with_a_perception_box_brakes_only_for_actors_inside_it():
         why, who = agent.debug.get("reason") or "", agent.debug.get("actor")
         if who is not None and who >= 0 and ("vehicle" in why or "pedestrian" in why):
             xy = (w.fleet.xy if "vehicle" in why else w.crowd.xy)[who]
-            e = w.ego
-            d = np.asarray(xy) - (e.x, e.y)
-            lon = d[0] * math.cos(e.yaw) + d[1] * math.sin(e.yaw)
-            lat = d[1] * math.cos(e.yaw) - d[0] * math.sin(e.yaw)
+            lon, lat = world_to_ego(xy, (w.ego.x, w.ego.y), w.ego.yaw)
             assert -box[1] < lon < box[0] and abs(lat) < box[2], (why, lon, lat)
             named[why] += 1
         w.step(c.throttle, c.steer, c.brake)

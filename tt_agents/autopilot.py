@@ -56,7 +56,7 @@ from dataclasses import asdict, dataclass, fields
 import numpy as np
 
 from tt_agents.base import Agent, Control
-from tt_envs.geometry import points_in_boxes
+from tt_envs.geometry import points_in_boxes, world_to_ego
 from tt_envs.traffic.signals import GREEN, RED, YELLOW
 
 __all__ = ["Autopilot", "AutopilotConfig", "CONFLICT_REASONS", "HAZARD_REASONS"]
@@ -130,7 +130,7 @@ class AutopilotConfig:
     def __post_init__(self) -> None:
         box = self.perception_box
         if box is not None:
-            ok = isinstance(box, (list, tuple)) and len(box) == 3
+            ok = isinstance(box, (list, tuple)) and len(box) == 3 and all(isinstance(x, (int, float)) for x in box)
             vals = tuple(float(x) for x in box) if ok else ()
             if not ok or not all(math.isfinite(x) and x >= 0.0 for x in vals) or vals[0] + vals[1] <= 0 or vals[2] <= 0:
                 raise ValueError(f"autopilot config: perception_box must be [ahead_m, behind_m, half_width_m] "
@@ -589,11 +589,8 @@ class Autopilot(Agent):
         if box is None:
             return True
         e = self.world.ego
-        dx, dy = xy[:, 0] - e.x, xy[:, 1] - e.y
-        cy, sy = math.cos(e.yaw), math.sin(e.yaw)
-        lon = dx * cy + dy * sy
-        lat = dy * cy - dx * sy
-        return (lon < box[0]) & (lon > -box[1]) & (np.abs(lat) < box[2])
+        p = world_to_ego(xy, (e.x, e.y), e.yaw)
+        return (p[:, 0] < box[0]) & (p[:, 0] > -box[1]) & (np.abs(p[:, 1]) < box[2])
 
     def _vehicle_forecast(self, sel: np.ndarray, taus: np.ndarray):
         """Rolled-out boxes of fleet vehicles ``sel`` along their lane paths: (K, T, 2), (K, T), ..."""
