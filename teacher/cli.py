@@ -66,17 +66,63 @@ def eval_cmd(
     """Score a checkpoint with the leaderboard runner (agent ``roach``)."""
     from tt_envs.leaderboard.runner import run_suite
 
-    from teacher.val_suites import TEACHER_BENCHMARKS
-    from tt_envs.leaderboard.benchmarks import load_benchmarks
-
-    bench = benchmarks
-    if bench is None and suite in load_benchmarks(TEACHER_BENCHMARKS).suites:
-        bench = TEACHER_BENCHMARKS
+    bench = _benchmarks_for(suite, benchmarks)
     res = run_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, workers=workers, repetitions=repetitions,
                     out=str(out) if out else None, benchmarks_path=str(bench) if bench else None)
     sc = res["global_record"]["scores"]
     typer.echo(json.dumps({"suite": suite, "ds": sc["score_composed"], "rc": sc["score_route"], "is": sc["score_penalty"],
                            "infractions": res["global_record"]["meta"].get("infraction_counts")}, indent=1))
+
+
+def _benchmarks_for(suite: str, benchmarks: Optional[Path]) -> Optional[Path]:
+    """``benchmarks``, else the teacher's YAML for its own suites (teacher_val / teacher_val_long), else None
+    (the package's)."""
+    from teacher.val_suites import TEACHER_BENCHMARKS
+    from tt_envs.leaderboard.benchmarks import load_benchmarks
+
+    if benchmarks is None and suite in load_benchmarks(TEACHER_BENCHMARKS).suites:
+        return TEACHER_BENCHMARKS
+    return benchmarks
+
+
+@teacher_app.command("diagnose")
+def diagnose_cmd(
+    checkpoint: Path = typer.Argument(..., help="a teacher checkpoint zip"),
+    suite: str = typer.Option("town05_long", "--suite", "-s"),
+    benchmarks: Optional[Path] = typer.Option(None, "--benchmarks", help="as for eval"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="write the full report (JSON, with each collision's history)"),
+    workers: int = typer.Option(1, "--workers", "-j"),
+    repetitions: int = typer.Option(1, "--repetitions", "-r"),
+    route: Optional[list[str]] = typer.Option(None, "--route", help="only these route ids (repeatable)"),
+    expert: Optional[str] = typer.Option(None, "--expert", help="the shadow autopilot's config as JSON (default: the recipe's DAgger expert)"),
+    window_s: float = typer.Option(3.0, "--window-s", help="seconds of history kept before each collision"),
+) -> None:
+    """Drive the checkpoint with the DAgger expert riding along; for each collision, what each of them did."""
+    from teacher.diagnose import diagnose_suite
+    from tt_envs.leaderboard.routes_io import atomic_write_bytes
+
+    try:
+        expert_config = None if expert is None else json.loads(expert)
+    except json.JSONDecodeError as e:
+        raise typer.BadParameter(f"--expert: not JSON ({e}): {expert!r}") from e
+    if expert_config is not None and not isinstance(expert_config, dict):
+        raise typer.BadParameter(f"--expert: expected a JSON object of autopilot options, got {expert!r}")
+    bench = _benchmarks_for(suite, benchmarks)
+    doc = diagnose_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, expert_config=expert_config,
+                         repetitions=repetitions, workers=workers, benchmarks_path=str(bench) if bench else None,
+                         window_s=window_s, route_ids=route)
+    if out is not None:
+        atomic_write_bytes(out, json.dumps(doc, indent=1).encode())
+    def lead(v: Optional[float]) -> str:
+        return "-" if v is None else f"{v:.1f}s"
+
+    for r in doc["routes"]:
+        for c in r["collisions"]:
+            typer.echo(f"route {c['route']} rep {c['repetition']} t={c['t']:6.1f} {c['kind']:>10} {c['actor']:>4} "
+                       f"v={c['ego_speed']:.1f} rel=({c['rel_xy'][0]:+.1f},{c['rel_xy'][1]:+.1f}) "
+                       f"expert brake {lead(c['expert_brake_lead_s'])} ({c['expert_reason']}) agent brake "
+                       f"{lead(c['agent_brake_lead_s'])} missed {c['missed_brake_s']:.1f}s")
+    typer.echo(json.dumps(doc["summary"], indent=1))
 
 
 @teacher_app.command("export")

@@ -1,0 +1,103 @@
+"""Collision forensics (teacher.diagnose): brake leads, a blind driver's collisions, the CLI's errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from teacher.diagnose import BRAKE_ACC, brake_lead_s, diagnose_suite
+
+#: an autopilot whose perception box holds no other actor's centre: it drives into whatever is there,
+#: while still keeping its lane, lights and speed limits
+BLIND = {"perception_box": [0.1, 0.0, 0.1]}
+
+
+def test_brake_lead_counts_the_last_unbroken_braking_run():
+    t = np.round(np.arange(12) * 0.1, 1)
+    acc = np.array([0.5, 0.5, -1.0, -1.0, 0.2, 0.3, 0.3, -0.6, -1.0, -1.0, -1.0, -1.0])
+    # the run that reaches the contact starts at t = 0.7; contact after the tick at 1.1
+    assert brake_lead_s(t, acc, 1.2) == pytest.approx(0.5)
+    # a release at the last tick: no brake at contact
+    assert brake_lead_s(t, np.r_[acc[:-1], 0.0], 1.2) is None
+    # ticks after the contact do not count
+    assert brake_lead_s(t, acc, 0.35) == pytest.approx(0.35 - 0.2)
+    # a light brake is not a brake
+    assert brake_lead_s(t, np.full(12, BRAKE_ACC + 0.01), 1.2) is None
+
+
+@pytest.fixture(scope="module")
+def blind_report():
+    return diagnose_suite("autopilot", "smoke", agent_config=BLIND, repetitions=1, workers=1)
+
+
+def test_the_blind_drivers_collisions_are_reported_with_their_geometry(blind_report):
+    from tt_envs.ego_dynamics import EgoParams
+    from tt_envs.traffic.vehicles import VEHICLE_TYPES
+
+    cols = [c for r in blind_report["routes"] for c in r["collisions"]]
+    assert any(c["kind"] == "vehicle" for c in cols), "the blind autopilot drove three smoke routes without hitting a car"
+    ego = EgoParams()
+    ego_half_diag = 0.5 * float(np.hypot(ego.length, ego.width))
+    longest = max(float(np.hypot(v[1], v[2])) for v in VEHICLE_TYPES)
+    for c in cols:
+        assert c["kind"] in ("vehicle", "pedestrian", "layout")
+        if c["kind"] == "vehicle":
+            # boxes that overlap have centres no farther apart than their half-diagonals
+            assert float(np.hypot(*c["rel_xy"])) <= ego_half_diag + 0.5 * longest + 1e-6
+            assert -180.0 <= c["rel_heading_deg"] <= 180.0 and c["other_speed"] >= 0.0
+        h = c["history"]
+        assert len(h["t"]) == len(h["agent_acc"]) == len(h["expert_acc"]) == len(h["speed"])
+        assert h["t"][-1] < c["t"] and c["t"] - h["t"][0] <= blind_report["window_s"] + 1e-6
+    # the expert sees what the blind driver does not: at least one collision it braked for in time
+    s = blind_report["summary"]
+    assert s["vehicle"]["collisions"] + s["pedestrian"]["collisions"] + s["layout"]["collisions"] == len(cols)
+    assert s["vehicle"]["missed"] + s["pedestrian"]["missed"] >= 1
+    for kind in ("vehicle", "pedestrian"):
+        assert s[kind]["missed"] + s[kind]["expert_late"] + s[kind]["both_braked"] == s[kind]["collisions"]
+    for c in cols:
+        assert 0.0 <= c["missed_brake_s"] <= c["expert_brake_s"] <= blind_report["window_s"] + 1e-6
+        # the blind driver brakes for no actor: where the expert brakes up to contact, it does not
+        if c["expert_brake_lead_s"] is not None:
+            assert c["agent_brake_lead_s"] is None and c["missed_brake_s"] > 0.0
+
+
+def test_the_shadow_expert_does_not_change_the_drive(blind_report):
+    from tt_envs.leaderboard.runner import run_suite
+
+    plain = run_suite("autopilot", "smoke", agent_config=BLIND, repetitions=1)
+    by_route = {r["route_id"]: r["scores"] for r in plain["_checkpoint"]["records"]}
+    for r in blind_report["routes"]:
+        assert r["scores"] == by_route[r["route"]]
+
+
+def test_bad_inputs_name_the_field():
+    from typer.testing import CliRunner
+
+    from teacher.cli import teacher_app
+
+    with pytest.raises(ValueError, match="route_ids"):
+        diagnose_suite("autopilot", "smoke", route_ids=["no-such-route"])
+    with pytest.raises(ValueError, match="window_s"):
+        diagnose_suite("autopilot", "smoke", window_s=0.0)
+    res = CliRunner().invoke(teacher_app, ["diagnose", "x.zip", "--suite", "smoke", "--expert", "{max_speed: 4"])
+    assert res.exit_code != 0 and "--expert" in res.output
+
+
+def test_cli_diagnoses_the_shipped_teacher_on_one_route(tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from teacher.cli import teacher_app
+    from teacher.ship import PACKAGED_CHECKPOINT
+
+    out = tmp_path / "diag.json"
+    res = CliRunner().invoke(teacher_app, ["diagnose", str(PACKAGED_CHECKPOINT), "--suite", "smoke", "--route", "0",
+                                           "--out", str(out), "--window-s", "2"])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(out.read_text())
+    assert [r["route"] for r in doc["routes"]] == ["0"] and doc["window_s"] == 2.0
+    assert doc["agent"] == "roach" and doc["expert_config"]["max_speed"] == 6.0
+    n = sum(len(r["collisions"]) for r in doc["routes"])
+    assert sum(doc["summary"][k]["collisions"] for k in ("vehicle", "pedestrian", "layout")) == n
+    assert res.output.count("route 0 rep 0") == n
