@@ -67,7 +67,8 @@ ThinkTwice-Roach-v0:
   bc:
     enabled: true
     iterations: 14
-    steps_per_iter: 12000
+    steps_per_iter: 12000        # run v16 (24000 with expert max_speed 4.5, else this recipe): town05_long DS 31.29,
+                                # vehicle collisions 0.38 / km (v9 1.02) but 23 of 30 records blocked
     beta0: 1.0                   # expert-driven share of episodes: 1, .5, .25, ...
     beta_decay: 0.5
     updates_per_iter: 800
