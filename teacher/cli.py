@@ -113,6 +113,7 @@ def diagnose_cmd(
                          window_s=window_s, route_ids=route)
     if out is not None:
         atomic_write_bytes(out, json.dumps(doc, indent=1).encode())
+
     def lead(v: Optional[float]) -> str:
         return "-" if v is None else f"{v:.1f}s"
 
