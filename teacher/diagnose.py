@@ -122,7 +122,7 @@ def _collision_report(world, col, ticks: list[_Tick], window_s: float) -> dict:
         other_yaw, other_speed = float(world.fleet.yaw[col.actor_id]), float(world.fleet.v[col.actor_id])
     elif col.kind == "pedestrian":
         other_yaw = float(world.crowd.yaw[col.actor_id])
-    rep["_xy"] = (float(col.x), float(col.y))
+    rep["xy"] = [float(col.x), float(col.y)]  # the actor's world centre (what the scorer records)
     rep["rel_xy"] = [float(v) for v in world_to_ego(np.array([[col.x, col.y]]), ego_xy, ego_yaw)[0]]
     if other_yaw is not None:
         d = other_yaw - ego_yaw
@@ -131,8 +131,8 @@ def _collision_report(world, col, ticks: list[_Tick], window_s: float) -> dict:
     win = [k for k in ticks if k.t > rep["t"] - window_s - 1e-9]
     t = np.array([k.t for k in win])
     a, e = np.array([k.agent_acc for k in win]), np.array([k.expert_acc for k in win])
-    rep["expert_brake_lead_s"] = brake_lead_s(t, e, rep["t"]) if len(win) else None
-    rep["agent_brake_lead_s"] = brake_lead_s(t, a, rep["t"]) if len(win) else None
+    rep["expert_brake_lead_s"] = brake_lead_s(t, e, rep["t"])
+    rep["agent_brake_lead_s"] = brake_lead_s(t, a, rep["t"])
     # the window's braking time of the expert, and the part of it where the agent did not brake
     rep["expert_brake_s"] = float(np.sum(e < BRAKE_ACC) * world.dt)
     rep["missed_brake_s"] = float(np.sum((e < BRAKE_ACC) & (a >= BRAKE_ACC)) * world.dt)
@@ -150,6 +150,7 @@ def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config
     """One (route, repetition): the LB record's scores and a report per collided actor."""
     from tt_agents.registry import load_agent
     from tt_envs.leaderboard.runner import _world_for, drive_record
+    from tt_envs.leaderboard.scoring import _KIND_KEY
 
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
@@ -171,14 +172,12 @@ def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config
                 reports.append(_collision_report(w, col, holder["a"].ticks, window_s))
 
     rec = drive_record(world, make, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
-    _KEY = {"vehicle": "collisions_vehicle", "pedestrian": "collisions_pedestrian", "layout": "collisions_layout"}
     counted = rec.get("extras", {}).get("positions", {})
     for r in reports:
         # the leaderboard counts a contact once (CollisionTest's filters): was this first contact one it counted?
         r.update(route=route.id, repetition=job.repetition, counted=any(
-            abs(p[2] - r["t"]) < 1e-6 and abs(p[3] - r["_xy"][0]) < 1e-6 and abs(p[4] - r["_xy"][1]) < 1e-6
-            for p in counted.get(_KEY[r["kind"]], [])))
-        del r["_xy"]
+            abs(p[2] - r["t"]) < 1e-6 and abs(p[3] - r["xy"][0]) < 1e-6 and abs(p[4] - r["xy"][1]) < 1e-6
+            for p in counted.get(_KIND_KEY[r["kind"]], [])))
     return {"route": route.id, "repetition": job.repetition, "scores": rec["scores"],
             "length_m": float(world.route.length), "status": rec.get("status"), "collisions": reports}
 
