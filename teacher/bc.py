@@ -282,7 +282,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
 
     expert = expert_factory()
     stats = {"episodes": 0, "expert_episodes": 0, "reasons": {}, "completion": [], "frames": 0, "ticks": 0,
-             "post_collision_ticks": 0, "conflict_frames": 0}
+             "post_collision_ticks": 0, "conflict_frames": 0, "blocked_hold": {}}
     steps = 0
     cap = n_steps + 2000  # the last episode may overrun n_steps by this much
     while steps < n_steps:
@@ -291,7 +291,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         expert.set_world(world)
         expert.set_global_plan(*global_plans(world))
         by_expert = bool(rng.random() < beta)
-        ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": [], "conflict": []}
+        ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": [], "conflict": [], "why": []}
         rewards: list[float] = []
         n_post = int(round(cfg.post_collision_s / float(world.dt)))
         fail_at: int | None = None  # frames up to the collision of a policy episode that drives on
@@ -303,7 +303,8 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
                 action = np.array(label, np.float32)
             else:
                 action, _ = policy.predict(obs, deterministic=cfg.policy_deterministic)
-            conflict = (getattr(expert, "debug", None) or {}).get("reason") in cfg.conflict_reasons
+            why = str((getattr(expert, "debug", None) or {}).get("reason"))
+            conflict = why in cfg.conflict_reasons
             stationary = float(world.ego.speed) < 0.1 and label[0] < 0
             share = cfg.conflict_keep if conflict and cfg.conflict_keep is not None else cfg.stationary_keep
             keep = (not stationary) or rng.random() < share
@@ -313,6 +314,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
             ep["keep"].append(keep)
             ep["moving"].append(float(world.ego.speed) > 1.0)
             ep["conflict"].append(conflict)
+            ep["why"].append(why if label[0] <= 0.0 else "go")
             obs, r, te, tr, info_now = env.step(action)
             steps += 1
             if fail_at is not None:  # after the collision: drive on until the window or the route ends
@@ -353,6 +355,11 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         stats["frames"] += len(k)
         stats["conflict_frames"] += int(conflicts[k].sum())
         stats["post_collision_ticks"] += len(ep["bev"]) - n_pre
+        if reason == "blocked" and not by_expert:
+            # what the expert did while the policy stood until the cut ("go": it asked to drive on)
+            n_tail = int(round(cfg.blocked_s / float(world.dt)))
+            for why in ep["why"][-n_tail:]:
+                stats["blocked_hold"][why] = stats["blocked_hold"].get(why, 0) + 1
     stats["ticks"] = steps
     stats["completion"] = float(np.mean(stats["completion"])) if stats["completion"] else 0.0
     return stats
@@ -521,6 +528,7 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
             "reasons": stats["reasons"],
             "post_collision_ticks": stats["post_collision_ticks"],
             "conflict_frames": stats["conflict_frames"],
+            "blocked_hold": stats["blocked_hold"],
             "completion": round(stats["completion"], 3),
             **{key: round(float(np.mean(v[-100:])), 4) for key, v in agg.items()},
         }

@@ -96,8 +96,10 @@ def diagnose_cmd(
     route: Optional[list[str]] = typer.Option(None, "--route", help="only these route ids (repeatable)"),
     expert: Optional[str] = typer.Option(None, "--expert", help="the shadow autopilot's config as JSON (default: the recipe's DAgger expert)"),
     window_s: float = typer.Option(3.0, "--window-s", help="seconds of history kept before each collision"),
+    stall_s: float = typer.Option(10.0, "--stall-s", help="report standstills of the checkpoint at least this long"),
 ) -> None:
-    """Drive the checkpoint with the DAgger expert riding along; for each collision, what each of them did."""
+    """Drive the checkpoint with the DAgger expert riding along; for each collision and each long standstill,
+    what each of them did."""
     from teacher.diagnose import diagnose_suite
     from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
@@ -110,7 +112,7 @@ def diagnose_cmd(
     bench = _benchmarks_for(suite, benchmarks)
     doc = diagnose_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, expert_config=expert_config,
                          repetitions=repetitions, workers=workers, benchmarks_path=str(bench) if bench else None,
-                         window_s=window_s, route_ids=route)
+                         window_s=window_s, stall_s=stall_s, route_ids=route)
     if out is not None:
         atomic_write_bytes(out, json.dumps(doc, indent=1).encode())
 
@@ -123,6 +125,11 @@ def diagnose_cmd(
                        f"v={c['ego_speed']:.1f} rel=({c['rel_xy'][0]:+.1f},{c['rel_xy'][1]:+.1f}) "
                        f"expert brake {lead(c['expert_brake_lead_s'])} ({c['expert_reason']}) agent brake "
                        f"{lead(c['agent_brake_lead_s'])} missed {c['missed_brake_s']:.1f}s")
+        for st in r["stalls"]:
+            held = ", ".join(f"{k} {v:.0f}s" for k, v in list(st["expert_hold_s"].items())[:3])
+            typer.echo(f"route {st['route']} rep {st['repetition']} t={st['t']:6.1f}      stall {st['duration_s']:5.1f}s "
+                       f"at ({st['xy'][0]:.0f},{st['xy'][1]:.0f}) off route {st['route_lat_m']:+.1f}m {st['class']}: expert asked to go "
+                       f"{st['expert_go_s']:.1f}s (first after {lead(st['expert_first_go_s'])}), held for {held or '-'}")
     typer.echo(json.dumps(doc["summary"], indent=1))
 
 

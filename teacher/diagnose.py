@@ -1,5 +1,6 @@
-"""Collision forensics: drive an agent on a suite with the DAgger expert riding along, and report,
-for each collision, where the other actor was and what the agent and the expert did before it.
+"""Collision and stall forensics: drive an agent on a suite with the DAgger expert riding along, and
+report, for each collision, where the other actor was and what the agent and the expert did before it,
+and for each long standstill of the agent, whether the expert would have driven on.
 
 Why this exists: a clone's driving score is decided by a few dozen collisions per suite, and the
 leaderboard record says only *that* they happened. The question DAgger tuning needs answered is
@@ -13,6 +14,14 @@ The agent drives; the expert only watches (its control is discarded), so the rec
 leaderboard run of the agent bit for bit. Each collided actor is reported once per record, at its
 first tick of contact, with ``counted``: whether the leaderboard's CollisionTest counted that contact
 (it drops a second actor hit within 3 m of a counted crash, so a pile-up counts once).
+
+Stalls: a clone that collides less may instead stand still until the leaderboard's 180 s
+``blocked`` rule ends the route (run v16: 23 of 30 town05_long records). Each standstill of the
+agent (speed < ``STALL_SPEED_MS``, the training env's blocked speed) of at least ``stall_s`` is
+reported with the seconds in it where the expert asked to go (acc > 0 at a planned speed of at least
+``MIN_GO_SPEED_MS``), the ego's largest offset from its route, and the expert's binding constraints
+while it held: ``agent_stuck`` (the expert asked to go for ≥ ``MIN_GO_S``: the clone
+did not follow) or ``both_waited`` (the expert held too: a red light, a queue, a deadlock).
 """
 
 from __future__ import annotations
@@ -26,12 +35,21 @@ import numpy as np
 
 from tt_agents.base import Agent, Control
 
-__all__ = ["ShadowedAgent", "diagnose_route", "diagnose_suite", "brake_lead_s", "summarize", "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S"]
+__all__ = ["ShadowedAgent", "diagnose_route", "diagnose_suite", "brake_lead_s", "stall_reports", "summarize",
+           "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S", "STALL_SPEED_MS", "MIN_GO_S",
+           "MIN_GO_SPEED_MS"]
 
 #: an acceleration command below this is "braking" (the expert's hazard brakes are -1)
 BRAKE_ACC = -0.5
 #: braking time (s) in a collision's window that counts as "the expert asked for a brake"
 MIN_BRAKE_S = 0.5
+#: the agent stands still below this speed (m/s): teacher.env.RewardConfig.blocked_speed_ms
+STALL_SPEED_MS = 0.1
+#: seconds of a standstill in which the expert asked to go that make it ``agent_stuck``
+MIN_GO_S = 1.0
+#: the expert "asks to go" with acc > 0 and a planned speed of at least this (m/s); below it, it is
+#: creeping up to a stop it holds (at a red light it inches the last decimetres to its line margin)
+MIN_GO_SPEED_MS = 1.5
 
 
 def recipe_expert() -> dict:
@@ -48,6 +66,9 @@ class _Tick:
     agent_acc: float
     expert_acc: float
     reason: str
+    xy: tuple[float, float]
+    expert_v_des: float  # the expert's planned speed (m/s): under MIN_GO_SPEED_MS it is holding, even if creeping
+    route_lat_m: float  # the ego's offset from its route's current point, in the route's frame (m, right > 0)
 
 
 class ShadowedAgent(Agent):
@@ -77,13 +98,17 @@ class ShadowedAgent(Agent):
 
     def run_step(self, input_data, timestamp) -> Control:
         from teacher.env import control_to_acc
+        from tt_envs.geometry import world_to_ego
 
         c = self.agent(input_data, timestamp)
-        e = self.expert.run_step({}, float(self.world.time))
-        self.ticks.append(_Tick(float(self.world.time), float(self.world.ego.speed),
-                                control_to_acc(c.throttle, c.steer, c.brake)[0],
-                                control_to_acc(e.throttle, e.steer, e.brake)[0],
-                                str((getattr(self.expert, "debug", None) or {}).get("reason"))))
+        w = self.world
+        e = self.expert.run_step({}, float(w.time))
+        debug = getattr(self.expert, "debug", None) or {}
+        i = min(int(w.route_index), len(w.route.xy) - 1)
+        lat = world_to_ego(np.array([w.ego.x, w.ego.y]), w.route.xy[i], float(w.route.yaw[i]))[1]
+        self.ticks.append(_Tick(float(w.time), float(w.ego.speed), control_to_acc(c.throttle, c.steer, c.brake)[0],
+                                control_to_acc(e.throttle, e.steer, e.brake)[0], str(debug.get("reason")),
+                                (float(w.ego.x), float(w.ego.y)), float(debug.get("v_des", np.nan)), float(lat)))
         return c
 
     def destroy(self) -> None:
@@ -145,9 +170,42 @@ def _collision_report(world, col, ticks: list[_Tick], window_s: float) -> dict:
     return rep
 
 
+def stall_reports(ticks: list[_Tick], dt: float, stall_s: float) -> list[dict]:
+    """Every maximal run of ticks with the agent below ``STALL_SPEED_MS`` lasting ≥ ``stall_s``."""
+    slow = np.array([k.speed < STALL_SPEED_MS for k in ticks], bool)
+    if not slow.any():
+        return []
+    edges = np.diff(np.r_[0, slow.astype(np.int8), 0])
+    out = []
+    for i0, i1 in zip(np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]):
+        if (i1 - i0) * dt < stall_s - 1e-9:
+            continue
+        run = ticks[i0:i1]
+        e = np.array([k.expert_acc for k in run])
+        a = np.array([k.agent_acc for k in run])
+        go = (e > 0.0) & (np.array([k.expert_v_des for k in run]) >= MIN_GO_SPEED_MS)
+        lat = np.array([k.route_lat_m for k in run])
+        reasons: dict[str, float] = {}  # seconds
+        for k, g in zip(run, go):
+            if not g:  # what held the expert (its binding constraint on the ticks it did not ask to go)
+                reasons[k.reason] = round(reasons.get(k.reason, 0.0) + dt, 3)
+        expert_go_s = float(go.sum() * dt)
+        out.append({
+            "t": run[0].t, "duration_s": float(len(run) * dt), "xy": list(run[0].xy),
+            "ended": "moved" if i1 < len(ticks) else "route_end",
+            "expert_go_s": expert_go_s,
+            "expert_first_go_s": float(np.argmax(go) * dt) if go.any() else None,
+            "agent_go_s": float((a > 0.0).sum() * dt),
+            "route_lat_m": float(lat[np.argmax(np.abs(lat))]),  # the largest offset from the route (right > 0)
+            "expert_hold_s": dict(sorted(reasons.items(), key=lambda kv: -kv[1])),
+            "class": "agent_stuck" if expert_go_s >= MIN_GO_S - 1e-9 else "both_waited",
+        })
+    return out
+
+
 def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config: dict | None = None,
-                   window_s: float = 3.0) -> dict:
-    """One (route, repetition): the LB record's scores and a report per collided actor."""
+                   window_s: float = 3.0, stall_s: float = 10.0) -> dict:
+    """One (route, repetition): the LB record's scores, a report per collided actor and per stall."""
     from tt_agents.registry import load_agent
     from tt_envs.leaderboard.runner import _world_for, drive_record
     from tt_envs.leaderboard.scoring import _KIND_KEY
@@ -178,22 +236,29 @@ def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config
         r.update(route=route.id, repetition=job.repetition, counted=any(
             abs(p[2] - r["t"]) < 1e-6 and abs(p[3] - r["xy"][0]) < 1e-6 and abs(p[4] - r["xy"][1]) < 1e-6
             for p in counted.get(_KIND_KEY[r["kind"]], [])))
+    stalls = stall_reports(holder["a"].ticks, float(world.dt), stall_s)
+    for st in stalls:
+        st.update(route=route.id, repetition=job.repetition)
     return {"route": route.id, "repetition": job.repetition, "scores": rec["scores"],
-            "length_m": float(world.route.length), "status": rec.get("status"), "collisions": reports}
+            "length_m": float(world.route.length), "status": rec.get("status"), "collisions": reports,
+            "stalls": stalls}
 
 
 def _diagnose_job(args: tuple) -> dict:
-    agent_name, agent_config, bench_path, suite_name, job, expert_config, window_s = args
+    agent_name, agent_config, bench_path, suite_name, job, expert_config, window_s, stall_s = args
     from tt_envs.leaderboard.benchmarks import load_benchmarks
 
     return diagnose_route(agent_name, agent_config, load_benchmarks(bench_path).suite(suite_name), job,
-                          expert_config, window_s)
+                          expert_config, window_s, stall_s)
 
 
 def summarize(routes: list[dict]) -> dict:
     """Counts per kind, split by whose error each collision looks like: ``missed`` (the expert braked
     for ≥ ``MIN_BRAKE_S`` of the window while the agent did not: imitation), ``expert_late``
-    (the expert braked for less than that: the label itself came late), and the rest (both braked)."""
+    (the expert braked for less than that: the label itself came late), and the rest (both braked);
+    stalls by class, with their standing time and the part of it the expert would have driven."""
+    from tt_envs.leaderboard.scoring import FAIL_BLOCKED
+
     cols = [c for r in routes for c in r["collisions"]]
     out: dict[str, Any] = {"routes": len(routes), "km": round(sum(r["length_m"] for r in routes) / 1000.0, 3)}
     for kind in ("vehicle", "pedestrian", "layout"):
@@ -208,18 +273,29 @@ def summarize(routes: list[dict]) -> dict:
             "both_braked": len(ks) - len(late) - len(missed),
             "median_ego_speed": float(np.median([c["ego_speed"] for c in ks])) if ks else None,
         }
+    stalls = [s for r in routes for s in r["stalls"]]
+    out["stalls"] = {
+        "stalls": len(stalls),
+        "agent_stuck": sum(1 for s in stalls if s["class"] == "agent_stuck"),
+        "both_waited": sum(1 for s in stalls if s["class"] == "both_waited"),
+        "standing_s": round(sum(s["duration_s"] for s in stalls), 1),
+        "expert_go_s": round(sum(s["expert_go_s"] for s in stalls), 1),
+        "records_blocked": sum(1 for r in routes if r.get("status") == "Failed - " + FAIL_BLOCKED),
+    }
     return out
 
 
 def diagnose_suite(agent_name: str, suite_name: str, *, agent_config: Any = None, expert_config: dict | None = None,
                    repetitions: int | None = 1, workers: int = 1, benchmarks_path: str | Path | None = None,
-                   window_s: float = 3.0, route_ids: list[str] | None = None) -> dict:
+                   window_s: float = 3.0, stall_s: float = 10.0, route_ids: list[str] | None = None) -> dict:
     """:func:`diagnose_route` over a suite's records (optionally only ``route_ids``), in parallel."""
     from tt_envs.leaderboard.benchmarks import load_benchmarks
     from tt_envs.leaderboard.runner import suite_jobs
 
     if window_s <= 0 or not np.isfinite(window_s):
         raise ValueError(f"window_s must be a positive number of seconds, got {window_s!r}")
+    if not (stall_s > 0 and np.isfinite(stall_s)):
+        raise ValueError(f"stall_s must be a positive number of seconds, got {stall_s!r}")
     expert_config = recipe_expert() if expert_config is None else dict(expert_config)
     bench = load_benchmarks(benchmarks_path)
     suite = bench.suite(suite_name)
@@ -231,12 +307,12 @@ def diagnose_suite(agent_name: str, suite_name: str, *, agent_config: Any = None
             raise ValueError(f"route_ids: {unknown} not in suite {suite_name!r}")
         jobs = [j for j in jobs if j.route_id in want]
     if workers <= 1 or len(jobs) <= 1:
-        routes = [diagnose_route(agent_name, agent_config, suite, j, expert_config, window_s) for j in jobs]
+        routes = [diagnose_route(agent_name, agent_config, suite, j, expert_config, window_s, stall_s) for j in jobs]
     else:
         path = str(bench.path) if bench.path is not None else None
         with mp.get_context("spawn").Pool(min(workers, len(jobs))) as pool:
-            routes = pool.map(_diagnose_job, [(agent_name, agent_config, path, suite_name, j, expert_config, window_s)
-                                              for j in jobs], chunksize=1)
+            routes = pool.map(_diagnose_job, [(agent_name, agent_config, path, suite_name, j, expert_config, window_s,
+                                               stall_s) for j in jobs], chunksize=1)
     return {"suite": suite_name, "agent": agent_name, "agent_config": agent_config,
-            "expert_config": expert_config, "window_s": window_s,
+            "expert_config": expert_config, "window_s": window_s, "stall_s": stall_s,
             "summary": summarize(routes), "routes": routes}

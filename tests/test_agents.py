@@ -18,7 +18,7 @@ from tt_agents.sensor_interface import SensorInterface, global_plans
 from tt_envs.geometry import world_to_ego
 from tt_envs.route.planning import random_route, route_keypoints
 from tt_envs.towns import get_town
-from tt_envs.traffic.signals import GREEN, RED
+from tt_envs.traffic.signals import GREEN, RED, YELLOW
 from tt_envs.world import World, WorldConfig
 
 
@@ -307,3 +307,26 @@ def test_autopilot_with_a_perception_box_brakes_only_for_actors_inside_it():
             named[why] += 1
         w.step(c.throttle, c.steer, c.brake)
     assert named["obstacle_vehicle"] > 0 and named["conflict_vehicle"] > 0, f"too few actors met to test: {named}"
+
+
+def test_autopilot_drops_a_yellow_go_it_did_not_drive():
+    """The expert decided "go" on a yellow with its front just past the line, but the DAgger student at
+    the wheel braked to a stop with the rear still before the line: at red its label is a stop, not
+    "drive through the red" on a stale decision."""
+    w, agent, s_line, forced, front_past_line = _forced_light_run(GREEN, {"max_speed": 3.0})
+    w.signals.time_to_change = lambda t: np.full(len(w.cmap.approach_control), 10.0)  # a long yellow: go
+    for _ in range(int(60.0 / w.dt)):
+        if front_past_line() >= 0.1:
+            break
+        c = agent({}, w.time)
+        w.step(c.throttle, c.steer, c.brake)
+    forced["state"] = YELLOW
+    c = agent({}, w.time)
+    assert c.brake == 0.0 and agent.debug["reason"] != "yellow_light", "goes on at a yellow it cannot stop for"
+    for _ in range(int(3.0 / w.dt)):  # the student brakes; the expert only labels
+        agent({}, w.time)
+        w.step(0.0, 0.0, 1.0)
+    assert w.ego.speed < 0.1 and 0.3 < front_past_line() < w.ego.params.length - 1.0
+    forced["state"] = RED
+    c = agent({}, w.time)
+    assert agent.debug["reason"] == "red_light" and c.throttle == 0.0 and c.brake > 0.0

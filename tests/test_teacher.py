@@ -578,8 +578,8 @@ class _ScriptedEnv:
     """A route of ``n`` ticks whose Roach wrapper reports a collision terminal at tick ``hit`` (and
     every tick after it, as an ongoing contact would); the base env ends the route at tick ``n``."""
 
-    def __init__(self, hit: int, n: int) -> None:
-        self.hit, self.n, self.t = hit, n, 0
+    def __init__(self, hit: int, n: int, terminal: str = "collision") -> None:
+        self.hit, self.n, self.t, self.terminal = hit, n, 0, terminal
         self.world = SimpleNamespace(dt=0.1, time=0.0, ego=SimpleNamespace(speed=2.0))
 
     def _obs(self):
@@ -593,7 +593,7 @@ class _ScriptedEnv:
         self.t += 1
         done = self.t >= self.n
         ev = SimpleNamespace(route_completed=done)
-        reason = "collision" if self.t >= self.hit else ("route_completed" if done else None)
+        reason = self.terminal if self.t >= self.hit else ("route_completed" if done else None)
         info = {"events": ev, "reason": reason, "route_completion": self.t / self.n}
         return self._obs(), 1.0, reason is not None, False, info
 
@@ -635,6 +635,34 @@ def test_policy_episodes_drive_on_after_a_collision(monkeypatch, post_s, n_frame
     assert len(store2) == 5
     with pytest.raises(ValueError, match="bc.post_collision_s"):
         BCConfig(post_collision_s=-1.0)
+
+
+class _RedThenGoExpert:
+    """Brakes for a red light on its first 4 labels, then asks to go."""
+
+    def set_world(self, w): ...
+    def set_global_plan(self, *a): ...
+    def run_step(self, _data, _t):
+        self.n = getattr(self, "n", 0) + 1
+        self.debug = {"reason": "red_light" if self.n <= 4 else "speed_limit"}
+        return SimpleNamespace(throttle=0.0 if self.n <= 4 else 0.6, steer=0.0, brake=1.0 if self.n <= 4 else 0.0)
+
+
+def test_collection_reports_what_the_expert_did_while_a_policy_episode_stood_blocked(monkeypatch):
+    import tt_agents.sensor_interface as si
+    from teacher.bc import BCConfig, FrameStore, collect
+
+    monkeypatch.setattr(si, "global_plans", lambda _w: ((), ()))
+    cfg = BCConfig(blocked_s=0.6)  # the last 6 ticks of a blocked episode
+    stats = collect(_ScriptedEnv(hit=9, n=20, terminal="blocked"), _ThrottlePolicy(), _RedThenGoExpert, 1, 0.0, cfg,
+                    np.random.default_rng(0), FrameStore((1, 2, 2)))
+    # ticks 4-9 of the 9: one red-light hold, then five "go"
+    assert stats["reasons"] == {"blocked": 1} and stats["blocked_hold"] == {"red_light": 1, "go": 5}
+    # expert-driven and non-blocked episodes add nothing
+    for beta, terminal in ((1.0, "blocked"), (0.0, "collision")):
+        stats = collect(_ScriptedEnv(hit=9, n=20, terminal=terminal), _ThrottlePolicy(), _RedThenGoExpert, 1, beta,
+                        cfg, np.random.default_rng(0), FrameStore((1, 2, 2)))
+        assert stats["blocked_hold"] == {}
 
 
 class _ConflictExpert:

@@ -86,6 +86,7 @@ class AutopilotConfig:
     red_rear_margin_m: float = 0.5  # past the line at red: committed once the rear is this close to it
     yellow_comfort_decel: float = 3.0
     yellow_max_decel: float = 7.0
+    yellow_go_min_speed_ms: float = 0.5  # a "go" on yellow is dropped once the ego stands below this
     stop_sign_centre_m: float = 3.0  # centre this far before the stop line at a stop sign
     stop_sign_dwell_s: float = 0.5
     # obstacles / forecasts
@@ -300,8 +301,14 @@ class Autopilot(Agent):
                 if d_line < -0.3:
                     # the front is past the line: committed once the rear point (the one the red-light
                     # rule tracks) is within red_rear_margin_m of it, or after a "go" on this yellow;
-                    # else (a late stop overshot the line, a queue stopped across it) stop where it is
-                    if d_line < c.red_rear_margin_m - p.length or self._yellow.get(ks) == "go":
+                    # else (a late stop overshot the line, a queue stopped across it) stop where it is.
+                    # A "go" the ego did not drive (it stands: a DAgger student at the wheel braked)
+                    # is stale: kept, it would label "drive through the red" with the rear before the line
+                    go = self._yellow.get(ks) == "go"
+                    if go and v < c.yellow_go_min_speed_ms:
+                        self._yellow.pop(ks)
+                        go = False
+                    if d_line < c.red_rear_margin_m - p.length or go:
                         continue
                 d_stop = d_line - c.stop_line_margin_m  # front bumper to its stop point
                 if st == RED:
