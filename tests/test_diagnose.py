@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from teacher.diagnose import BRAKE_ACC, brake_lead_s, diagnose_suite
+from teacher.diagnose import BRAKE_ACC, MIN_GO_SPEED_MS, _Tick, brake_lead_s, diagnose_suite, stall_reports
 
 #: an autopilot whose perception box holds no other actor's centre: it drives into whatever is there,
 #: while still keeping its lane, lights and speed limits
@@ -23,6 +23,39 @@ def test_brake_lead_counts_the_last_unbroken_braking_run():
     assert brake_lead_s(t, acc, 0.35) == pytest.approx(0.35 - 0.2)
     # a light brake is not a brake
     assert brake_lead_s(t, np.full(12, BRAKE_ACC + 0.01), 1.2) is None
+
+
+def _ticks(spec: list[tuple[int, float, float, float, str, float]]) -> list:
+    """Ticks at 10 Hz from runs of (n, speed, agent_acc, expert_acc, expert_reason, expert_v_des)."""
+    out = []
+    for n, v, a, e, why, vdes in spec:
+        for _ in range(n):
+            out.append(_Tick(round(len(out) * 0.1, 1), v, a, e, why, (1.0, 2.0), vdes, 0.25))
+    return out
+
+
+def test_stalls_are_the_long_standstills_split_by_whether_the_expert_asked_to_go():
+    ticks = _ticks([
+        (5, 3.0, 0.5, 0.5, "speed_limit", 6.0),
+        (50, 0.0, -1.0, -1.0, "red_light", 0.0),  # 5 s: too short
+        (5, 2.0, 0.5, 0.5, "speed_limit", 6.0),
+        (80, 0.0, -1.0, -1.0, "red_light", 0.0),  # 12 s: 8 held at red, 1 creeping to the line, 3 asked to go
+        (10, 0.0, -1.0, 0.3, "red_light", MIN_GO_SPEED_MS - 0.8),
+        (30, 0.0, -0.2, 0.6, "speed_limit", 6.0),
+        (5, 2.0, 0.5, 0.5, "speed_limit", 6.0),
+        (110, 0.0, -1.0, -1.0, "obstacle_vehicle", 0.0),  # 11 s up to the route's end, the expert held
+    ])
+    st = stall_reports(ticks, 0.1, 10.0)
+    assert len(st) == 2
+    a, b = st
+    assert a["t"] == pytest.approx(6.0) and a["duration_s"] == pytest.approx(12.0) and a["ended"] == "moved"
+    assert a["expert_go_s"] == pytest.approx(3.0) and a["expert_first_go_s"] == pytest.approx(9.0)
+    assert a["class"] == "agent_stuck" and a["agent_go_s"] == 0.0 and a["route_lat_m"] == pytest.approx(0.25)
+    assert a["expert_hold_s"] == pytest.approx({"red_light": 9.0})  # the creep is a hold
+    assert b["ended"] == "route_end" and b["class"] == "both_waited" and b["expert_first_go_s"] is None
+    assert b["expert_hold_s"] == pytest.approx({"obstacle_vehicle": 11.0})
+    assert stall_reports(ticks, 0.1, 4.0)[0]["duration_s"] == pytest.approx(5.0)
+    assert stall_reports(ticks[:5], 0.1, 1.0) == []
 
 
 @pytest.fixture(scope="module")
@@ -79,6 +112,8 @@ def test_bad_inputs_name_the_field():
         diagnose_suite("autopilot", "smoke", route_ids=["no-such-route"])
     with pytest.raises(ValueError, match="window_s"):
         diagnose_suite("autopilot", "smoke", window_s=0.0)
+    with pytest.raises(ValueError, match="stall_s"):
+        diagnose_suite("autopilot", "smoke", stall_s=float("nan"))
     res = CliRunner().invoke(teacher_app, ["diagnose", "x.zip", "--suite", "smoke", "--expert", "{max_speed: 4"])
     assert res.exit_code != 0 and "--expert" in res.output
 
@@ -100,4 +135,8 @@ def test_cli_diagnoses_the_shipped_teacher_on_one_route(tmp_path):
     assert doc["agent"] == "roach" and doc["expert_config"]["max_speed"] == 6.0
     n = sum(len(r["collisions"]) for r in doc["routes"])
     assert sum(doc["summary"][k]["collisions"] for k in ("vehicle", "pedestrian", "layout")) == n
-    assert res.output.count("route 0 rep 0") == n
+    stalls = [st for r in doc["routes"] for st in r["stalls"]]
+    assert doc["summary"]["stalls"]["stalls"] == len(stalls) and doc["stall_s"] == 10.0
+    for st in stalls:
+        assert st["duration_s"] >= 10.0 and 0.0 <= st["expert_go_s"] <= st["duration_s"]
+    assert res.output.count("route 0 rep 0") == n + len(stalls)
