@@ -96,6 +96,9 @@ from teacher.env import FAILURE_REASONS, control_to_acc
 from tt_agents.autopilot import CONFLICT_REASONS
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
+#: below this speed (m/s) a frame whose label is "go" is a start (``BCConfig.start_weight``)
+START_SPEED_MS = 0.5
+
 __all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "ema_update", "lead_brakes", "median_labels"]
 
 
@@ -128,6 +131,7 @@ class BCConfig:
     failure_weight: float = 1.0  # frames of a policy-driven episode within failure_window_s of its failure
     failure_window_s: float = 3.0
     conflict_weight: float = 1.0  # frames whose binding constraint is a forecast conflict (expert.debug reason)
+    start_weight: float = 1.0  # frames where the ego stands (< START_SPEED_MS) and the label is "go" (acc > 0)
     conflict_keep: float | None = None  # share of stationary conflict frames kept (None: stationary_keep)
     conflict_reasons: tuple[str, ...] = CONFLICT_REASONS  # which conflict reasons count (a subset of them)
     brake_lead_s: float = 0.0  # acc label = min of the expert's labels over the next brake_lead_s (0: as labelled)
@@ -152,9 +156,10 @@ class BCConfig:
             v = getattr(self, name)
             if v is not None and not (isinstance(v, (int, float)) and 0.0 <= v <= 1.0):
                 raise ValueError(f"bc.{name}: expected a share in [0, 1], got {v!r}")
-        if not (isinstance(self.conflict_weight, (int, float)) and np.isfinite(self.conflict_weight)
-                and self.conflict_weight > 0.0):
-            raise ValueError(f"bc.conflict_weight: expected a finite number > 0, got {self.conflict_weight!r}")
+        for name in ("conflict_weight", "start_weight"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) and v > 0.0):
+                raise ValueError(f"bc.{name}: expected a finite number > 0, got {v!r}")
         reasons = self.conflict_reasons
         if not isinstance(reasons, (list, tuple)) or not all(r in CONFLICT_REASONS for r in reasons):
             raise ValueError(f"bc.conflict_reasons: expected a list of {', '.join(CONFLICT_REASONS)}, got {reasons!r}")
@@ -291,7 +296,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         expert.set_world(world)
         expert.set_global_plan(*global_plans(world))
         by_expert = bool(rng.random() < beta)
-        ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": [], "conflict": [], "why": []}
+        ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": [], "standing": [], "conflict": [], "why": []}
         rewards: list[float] = []
         n_post = int(round(cfg.post_collision_s / float(world.dt)))
         fail_at: int | None = None  # frames up to the collision of a policy episode that drives on
@@ -313,6 +318,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
             ep["label"].append(label)
             ep["keep"].append(keep)
             ep["moving"].append(float(world.ego.speed) > 1.0)
+            ep["standing"].append(float(world.ego.speed) < START_SPEED_MS)
             ep["conflict"].append(conflict)
             ep["why"].append(why if label[0] <= 0.0 else "go")
             obs, r, te, tr, info_now = env.step(action)
@@ -342,6 +348,8 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         weights = np.where(brake, float(cfg.brake_weight), 1.0)
         conflicts = np.asarray(ep["conflict"], bool)
         weights[conflicts] = np.maximum(weights[conflicts], float(cfg.conflict_weight))
+        start = (labels[:, 0] > 0.0) & np.asarray(ep["standing"], bool)
+        weights[start] = np.maximum(weights[start], float(cfg.start_weight))
         reason = info.get("reason") or "cut"
         if not by_expert and (fail_at is not None or (te and reason in FAILURE_REASONS)):
             n_win = int(round(cfg.failure_window_s / float(world.dt)))

@@ -665,6 +665,24 @@ def test_collection_reports_what_the_expert_did_while_a_policy_episode_stood_blo
         assert stats["blocked_hold"] == {}
 
 
+@pytest.mark.parametrize("speed, n_start", [(0.0, 5), (0.4, 5), (2.0, 0)])
+def test_standing_frames_labelled_go_weigh_start_weight(monkeypatch, speed, n_start):
+    import tt_agents.sensor_interface as si
+    from teacher.bc import BCConfig, FrameStore, collect
+
+    monkeypatch.setattr(si, "global_plans", lambda _w: ((), ()))
+    env = _ScriptedEnv(hit=9, n=20, terminal="route_completed")
+    env.world.ego.speed = speed
+    store = FrameStore((1, 2, 2))
+    collect(env, _ThrottlePolicy(), _RedThenGoExpert, 1, 1.0, BCConfig(start_weight=5.0, stationary_keep=1.0),
+            np.random.default_rng(0), store)
+    # 4 red-light brakes, then 5 "go" labels: starts while the ego stands (< 0.5 m/s), cruising above
+    assert np.asarray(store.weights).tolist() == [1.0] * 4 + [5.0] * n_start + [1.0] * (5 - n_start)
+    for bad in (0.0, -1.0, float("inf"), True):
+        with pytest.raises(ValueError, match="bc.start_weight"):
+            BCConfig(start_weight=bad)
+
+
 class _ConflictExpert:
     """Brakes every tick; per tick it sets the ego speed and names its binding constraint like the
     autopilot's ``debug["reason"]``: moving for a speed limit (2 ticks), moving for a conflict (2),
