@@ -332,42 +332,40 @@ def test_autopilot_drops_a_yellow_go_it_did_not_drive():
     assert agent.debug["reason"] == "red_light" and c.throttle == 0.0 and c.brake > 0.0
 
 
-def _next_lane_lead(w, agent) -> tuple[int, float] | None:
-    """A vehicle 6-14 m ahead in the lane beside the ego's (same heading), with the ego on a straight
-    stretch of its route: (fleet index, its ego-frame lateral offset), else None."""
-    r, i = w.route, min(int(agent._idx), len(w.route.xy) - 30)
-    if abs(math.remainder(float(r.yaw[i + 25] - r.yaw[i]), 2 * math.pi)) > 0.05:
-        return None
+def _next_lane_lead(w) -> tuple[int, float] | None:
+    """A vehicle 5-10 m ahead in a lane beside the ego's, going its way: (fleet index, its ego-frame
+    lateral offset), else None."""
     rel = world_to_ego(w.fleet.xy, (w.ego.x, w.ego.y), w.ego.yaw)
     same = np.cos(w.fleet.yaw - w.ego.yaw) > 0.99
     lane = float(w.cmap.lane_width[0])
-    k = np.nonzero(same & (rel[:, 0] > 6.0) & (rel[:, 0] < 14.0) & (np.abs(np.abs(rel[:, 1]) - lane) < 0.3))[0]
+    k = np.nonzero(same & (rel[:, 0] > 5.0) & (rel[:, 0] < 10.0) & (np.abs(np.abs(rel[:, 1]) - lane) < 0.3))[0]
     return (int(k[0]), float(rel[k[0], 1])) if len(k) else None
 
 
-@pytest.mark.parametrize("off_route_m", [1.0, 100.0])
+@pytest.mark.parametrize("off_route_m", [1.0, 1000.0])
 def test_autopilot_off_its_route_brakes_for_the_car_ahead_in_its_own_lane(off_route_m):
     """A DAgger student may leave the expert's route (stay in the wrong lane of a multi-lane road): the
-    expert's actor corridor then starts at the ego, so the lead in the ego's own lane is its obstacle.
-    With the shift off (off_route_m 100) the corridor is the route's and the lead is ignored."""
-    w = World(WorldConfig(town="town03", vehicles=150, pedestrians=0, route_length=(600.0, 800.0)))
-    w.reset(4)  # meets a car driving in the next lane, 6-14 m ahead, after ~40 s
+    expert's actor corridor then starts at the ego, so a car standing 5 m ahead in the ego's own lane is
+    its obstacle. With the shift off (off_route_m 1000) the corridor is the route's and that car is ignored."""
+    w = World(WorldConfig(town="town04", vehicles=150, pedestrians=0, route_length=(600.0, 800.0)))
+    w.reset(0)  # a car in the next lane 5 m ahead after ~45 s
     agent = load_agent("autopilot", {"off_route_m": off_route_m})
     agent.set_world(w)
     agent.set_global_plan(*global_plans(w))
-    for _ in range(1500):
+    for _ in range(1000):
         c = agent({}, w.time)
-        found = _next_lane_lead(w, agent) if w.ego.speed > 2.0 else None
+        found = _next_lane_lead(w) if w.ego.speed > 2.0 else None
         if found is not None:
             break
         w.step(c.throttle, c.steer, c.brake)
-    assert found is not None, "no vehicle met in the next lane on a straight"
+    assert found is not None, "no vehicle met in the next lane"
     k, lat = found
     e = w.ego
     right = np.array([-math.sin(e.yaw), math.cos(e.yaw)])  # the ego frame's +y
     e.x, e.y = (np.array([e.x, e.y]) + right * lat).tolist()  # now straight behind it, a lane off the route
-    agent({}, w.time)
+    w.fleet.v[k] = 0.0  # and it stands (as a queue does)
+    c = agent({}, w.time)
     if off_route_m < 10.0:
-        assert agent.debug["reason"] == "obstacle_vehicle" and agent.debug["actor"] == k
+        assert agent.debug["reason"] == "obstacle_vehicle" and agent.debug["actor"] == k and c.brake > 0.0
     else:
         assert agent.debug["actor"] != k

@@ -111,11 +111,12 @@ class AutopilotConfig:
     yield_hold_s: float = 1.0  # extra time buffer for an actor we are already yielding to
     debug: bool = False  # keep the conflict arrays of the last tick in self.debug_conflicts
     deadlock_s: float = 8.0  # stopped this long by a stopped actor: stop predicting it to start
-    # off the route by more than off_route_m, the actor corridor is shifted to the ego and merges back
-    # into the route over max(off_route_merge_m, off_route_merge_per_m * excess offset) metres
+    # off the route by more than off_route_m (fully at twice it), the actor corridor starts at the ego and
+    # merges back into the route over max(off_route_merge_m, off_route_merge_per_m * offset) metres
+    # (the route planner's lane change: 15 m per 3.5 m lane)
     off_route_m: float = 1.0
     off_route_merge_m: float = 10.0
-    off_route_merge_per_m: float = 4.0
+    off_route_merge_per_m: float = 4.3
     #: (ahead_m, behind_m, half_width_m) of an ego-frame box: only vehicles and pedestrians whose centre
     #: is inside it are obstacles or forecast; None: all within the radii. A DAgger expert that sees
     #: what its student's BEV shows (teacher.bc ``expert_sees_bev``) brakes only for visible actors.
@@ -426,14 +427,15 @@ class Autopilot(Agent):
         if len(P) < 2:
             return []
         # off the route (a DAgger student left it, e.g. stayed in the wrong lane of a multi-lane road):
-        # actors are searched in a corridor that starts at the ego's offset (less off_route_m) and merges
-        # into the route ahead, the path the lateral controller drives back on; on the route the route's
-        # corridor is used as is. Without it the labels say "go" behind a queue in the ego's own lane.
+        # actors are searched in a corridor that starts at the ego and merges into the route ahead, the
+        # way the lateral controller drives back (over about a planned lane change per lane width); on
+        # the route, the route's corridor is used as is, with a ramp in between (off_route_m to twice it).
+        # Without it the labels say "go" behind a queue in the ego's own lane.
         lat_e = float((np.array([e.x, e.y]) - r.xy[idx]) @ self._nrm[idx])
-        excess = math.copysign(max(abs(lat_e) - c.off_route_m, 0.0), lat_e)
-        if excess != 0.0:
-            merge = max(c.off_route_merge_m, c.off_route_merge_per_m * abs(excess))
-            P = P + N_ * (excess * np.clip(1.0 - S / merge, 0.0, 1.0))[:, None]
+        ramp = min(max(abs(lat_e) / c.off_route_m - 1.0, 0.0), 1.0)
+        if ramp > 0.0:
+            merge = max(c.off_route_merge_m, c.off_route_merge_per_m * abs(lat_e))
+            P = P + N_ * (ramp * lat_e * np.clip(1.0 - S / merge, 0.0, 1.0))[:, None]
         taus = np.arange(0.0, c.horizon_s + 1e-9, c.horizon_step_s)
         # --- ego go plan: arc of the centre at each tau
         vl = self._v_lim[lo:hi]
