@@ -60,6 +60,14 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   on town05_long (0.47 -> 0.74), DS 39.62 there against run v9's 49.42 (longest6 44.93 vs 36.14).
   Vehicle conflicts alone, with an expert yielding to pedestrians earlier (run v12), did worse: DS
   34.71 on town05_long, 31.71 on longest6;
+* frames where the ego stands (< ``START_SPEED_MS``) and the label is "go" weigh ``start_weight``: in
+  expert driving a stop is ~10-20 s of braking labels (kept at ``stationary_keep``) and 1-3 ticks of
+  moving off, so a clone learns "brake while standing" whatever the scene shows (the inertia problem
+  of behaviour cloning, Codevilla et al. 2019). With the expert at 4.5 m/s and 24000 ticks per
+  iteration (run v17), the iteration-0 clone stood at red lights through the green on 6 of the 8
+  teacher_val routes (``teacher diagnose``: 9 stalls, all ``agent_stuck``; teacher_val DS 5.2), and in
+  iteration 1's collection 24 of the 34 episodes ended blocked with the expert asking to go on 3595
+  of their last-20-s ticks (``blocked_hold`` in the iteration record);
 * with ``ema_decay`` > 0 the policy an iteration saves, evaluates and drives next is an exponential
   moving average of the weights over the updates (Polyak averaging), while Adam keeps stepping the raw
   weights (saved as ``OUT/bc/raw_k.pt`` for a resume). Fine-tuning run v9's averaged checkpoint for
@@ -282,7 +290,9 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
             seed: int | None = None) -> dict:
     """Drive ``n_steps`` ticks (episodes by the expert with probability ``beta``), label with the expert.
 
-    ``seed`` seeds the env's first reset (its later resets draw from the env's own RNG)."""
+    ``seed`` seeds the env's first reset (its later resets draw from the env's own RNG). The returned
+    ``blocked_hold`` counts, over the last ``blocked_s`` of each policy episode that ended blocked, the
+    expert's ticks by what it did: ``"go"`` (it asked to drive on) or the binding reason of its hold."""
     from tt_agents.sensor_interface import global_plans
 
     expert = expert_factory()
