@@ -132,7 +132,7 @@ def test_cli_diagnoses_the_shipped_teacher_on_one_route(tmp_path):
     assert res.exit_code == 0, res.output
     doc = json.loads(out.read_text())
     assert [r["route"] for r in doc["routes"]] == ["0"] and doc["window_s"] == 2.0
-    assert doc["agent"] == "roach" and doc["expert_config"]["max_speed"] == 6.0
+    assert doc["agent"] == "roach" and doc["expert_config"]["max_speed"] == 4.5
     n = sum(len(r["collisions"]) for r in doc["routes"])
     assert sum(doc["summary"][k]["collisions"] for k in ("vehicle", "pedestrian", "layout")) == n
     stalls = [st for r in doc["routes"] for st in r["stalls"]]

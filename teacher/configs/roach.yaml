@@ -8,11 +8,11 @@
 #   * first conv k5 s2 -> 46^2 then a k2 s1 conv (16 ch) -> 45^2, then Roach's convs 3-6, so maps
 #     3-6 (the ThinkTwice distillation targets 32x21^2, 64x10^2, 128x4^2, 256x2^2) keep Roach's
 #     shapes; forward+backward ~4x cheaper than Roach's stack at 192 px.
-#   * behaviour-cloning warm start (DAgger from the autopilot at 6 m/s, Roach's v_max) before PPO:
+#   * behaviour-cloning warm start (DAgger from the autopilot at 4.5 m/s; Roach's v_max is 6) before PPO:
 #     Roach's ~10M PPO steps from scratch are ~100x our budget.
 #   * DAgger minibatches are weighted (bc.brake_weight / failure_weight): uniform draws rarely visit
 #     the hazard frames that decide the driving score; updates use bf16 autocast on both cores.
-#   * one wall-clock budget (train.time_budget_s = 2 h) covers BC, PPO and the evaluations; the
+#   * one wall-clock budget (train.time_budget_s, at most the issue's 2 h) covers BC, PPO and the evaluations; the
 #     DAgger loop stops before an iteration that would overrun it.
 #   * the BC expert keeps a 4 m / 1.2 s gap to its lead (autopilot: 2 m / 0.8 s): the clone rear-ended
 #     stopped leads at 1-4 m/s, accelerating at gaps < 2 m where the expert brakes.
@@ -67,8 +67,7 @@ ThinkTwice-Roach-v0:
   bc:
     enabled: true
     iterations: 14
-    steps_per_iter: 12000        # run v16 (24000 with expert max_speed 4.5, else this recipe): town05_long DS 31.29,
-                                # vehicle collisions 0.38 / km (v9 1.02) but 23 of 30 records blocked
+    steps_per_iter: 24000        # collection is cheap (17-32 % of an iteration): twice run v9's 12000
     beta0: 1.0                   # expert-driven share of episodes: 1, .5, .25, ...
     beta_decay: 0.5
     updates_per_iter: 800
@@ -81,8 +80,10 @@ ThinkTwice-Roach-v0:
     stationary_keep: 0.4         # share of standstill braking frames kept (0.2 before run v8: the clone crept at red lights)
     blocked_s: 20.0              # cut stuck policy episodes early (less redundant data)
     expert: autopilot
-    expert_config: {max_speed: 6.0, gap_min_m: 4.0, headway_s: 1.2}   # a wider following gap than the
+    expert_config: {max_speed: 4.5, gap_min_m: 4.0, headway_s: 1.2, off_route_m: 1000.0}   # a wider following gap than the
                                 # autopilot's 2 m / 0.8 s: the clone's stopping errors of ~2 m stay short of the lead
+                                # max_speed 4.5 (run v16; 6.0 up to run v15): vehicle collisions on town05_long 1.02 -> 0.38 / km.
+                                # off_route_m 1000: without the autopilot's off-route corridor (its default), as run v18
     expert_sees_bev: false       # true: the expert reacts only to actors inside the BEV (perception_box). Off: run v14
                                 # (true, else this recipe) selected at teacher_val_long DS 33.39 (v9 45.95), town05_long 30.18 (49.42)
     brake_lead_s: 0.0            # > 0: acc label = hardest expert braking of the next brake_lead_s. Off: run v7
@@ -94,6 +95,9 @@ ThinkTwice-Roach-v0:
     brake_weight: 3.0            # sample expert-braking-while-moving frames 3x as often
     failure_weight: 4.0          # and the last 3 s before a policy episode's failure 4x
     failure_window_s: 3.0
+    start_weight: 5.0            # frames where the ego stands and the label is "go" (moving off): without it (runs
+                                # v16 / v17) the clone stood through green lights, 23 of 30 town05_long records blocked;
+                                # run v18: town05_long DS 60.60 (v16 31.29, v9 49.42), 5 of 30 blocked
     conflict_weight: 1.0         # > 1: weight of frames the expert drives for a forecast conflict (crossing actor),
     conflict_keep: null          # and the share of standing ones kept (null: stationary_keep). Off: run v11 (3.0 / 1.0,
                                 # else this recipe) cut vehicle collisions per km (town05_long 1.02 -> 0.77, longest6
@@ -118,4 +122,4 @@ ThinkTwice-Roach-v0:
     eval_benchmarks: teacher/configs/benchmarks_teacher.yaml
     eval_workers: 2              # training waits during an evaluation: both cores
     eval_after_bc_iterations: true
-    time_budget_s: 7200          # the issue's budget: 2 h of wall time for BC + PPO + evaluations
+    time_budget_s: 5000          # wall time for BC + PPO + evaluations (the issue allows 2 h): run v18 ran 8 iterations
