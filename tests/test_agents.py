@@ -365,6 +365,9 @@ def test_autopilot_off_its_route_brakes_for_the_car_ahead_in_its_own_lane(off_ro
     e.x, e.y = (np.array([e.x, e.y]) + right * lat).tolist()  # now straight behind it, a lane off the route
     w.fleet.v[k] = 0.0  # and it stands (as a queue does)
     c = agent({}, w.time)
+    for bad in (0.0, -1.0, float("nan"), "far"):
+        with pytest.raises(ValueError, match="off_route_m"):
+            load_agent("autopilot", {"off_route_m": bad})
     if off_route_m < 10.0:
         assert agent.debug["reason"] == "obstacle_vehicle" and agent.debug["actor"] == k and c.brake > 0.0
     else:

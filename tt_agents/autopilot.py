@@ -135,6 +135,10 @@ class AutopilotConfig:
         return cls(**config)
 
     def __post_init__(self) -> None:
+        for name in ("off_route_m", "off_route_merge_m", "off_route_merge_per_m", "yellow_go_min_speed_ms"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0.0):
+                raise ValueError(f"autopilot config: {name} must be a finite number > 0, got {v!r}")
         box = self.perception_box
         if box is not None:
             ok = isinstance(box, (list, tuple)) and len(box) == 3 and all(isinstance(x, (int, float)) for x in box)
