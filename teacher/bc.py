@@ -306,7 +306,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         expert.set_world(world)
         expert.set_global_plan(*global_plans(world))
         by_expert = bool(rng.random() < beta)
-        ep = {"bev": [], "state": [], "label": [], "keep": [], "moving": [], "standing": [], "conflict": [], "why": []}
+        ep = {"bev": [], "state": [], "label": [], "keep": [], "speed": [], "conflict": [], "why": []}
         rewards: list[float] = []
         n_post = int(round(cfg.post_collision_s / float(world.dt)))
         fail_at: int | None = None  # frames up to the collision of a policy episode that drives on
@@ -327,8 +327,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
             ep["state"].append(obs["state"])
             ep["label"].append(label)
             ep["keep"].append(keep)
-            ep["moving"].append(float(world.ego.speed) > 1.0)
-            ep["standing"].append(float(world.ego.speed) < START_SPEED_MS)
+            ep["speed"].append(float(world.ego.speed))
             ep["conflict"].append(conflict)
             ep["why"].append(why if label[0] <= 0.0 else "go")
             obs, r, te, tr, info_now = env.step(action)
@@ -354,11 +353,12 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         labels = np.asarray(ep["label"], np.float32).reshape(-1, 2)
         labels[:, 0] = median_labels(labels[:, 0], cfg.label_median_ticks)
         labels[:, 0] = lead_brakes(labels[:, 0], int(round(cfg.brake_lead_s / float(world.dt))))
-        brake = (labels[:, 0] < -0.2) & np.asarray(ep["moving"], bool)
+        speed = np.asarray(ep["speed"])
+        brake = (labels[:, 0] < -0.2) & (speed > 1.0)
         weights = np.where(brake, float(cfg.brake_weight), 1.0)
         conflicts = np.asarray(ep["conflict"], bool)
         weights[conflicts] = np.maximum(weights[conflicts], float(cfg.conflict_weight))
-        start = (labels[:, 0] > 0.0) & np.asarray(ep["standing"], bool)
+        start = (labels[:, 0] > 0.0) & (speed < START_SPEED_MS)
         weights[start] = np.maximum(weights[start], float(cfg.start_weight))
         reason = info.get("reason") or "cut"
         if not by_expert and (fail_at is not None or (te and reason in FAILURE_REASONS)):

@@ -17,7 +17,7 @@ first tick of contact, with ``counted``: whether the leaderboard's CollisionTest
 
 Stalls: a clone that collides less may instead stand still until the leaderboard's 180 s
 ``blocked`` rule ends the route (run v16: 23 of 30 town05_long records). Each standstill of the
-agent (speed < ``STALL_SPEED_MS``, the training env's blocked speed) of at least ``stall_s`` is
+agent (speed below the suite rules' ``blocked_speed_ms``, the blocked rule's) of at least ``stall_s`` is
 reported with the seconds in it where the expert asked to go (acc > 0 at a planned speed of at least
 ``MIN_GO_SPEED_MS``), the ego's largest offset from its route, and the expert's binding constraints
 while it held: ``agent_stuck`` (the expert asked to go for ≥ ``MIN_GO_S``: the clone
@@ -36,15 +36,12 @@ import numpy as np
 from tt_agents.base import Agent, Control
 
 __all__ = ["ShadowedAgent", "diagnose_route", "diagnose_suite", "brake_lead_s", "stall_reports", "summarize",
-           "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S", "STALL_SPEED_MS", "MIN_GO_S",
-           "MIN_GO_SPEED_MS"]
+           "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S", "MIN_GO_S", "MIN_GO_SPEED_MS"]
 
 #: an acceleration command below this is "braking" (the expert's hazard brakes are -1)
 BRAKE_ACC = -0.5
 #: braking time (s) in a collision's window that counts as "the expert asked for a brake"
 MIN_BRAKE_S = 0.5
-#: the agent stands still below this speed (m/s): teacher.env.RewardConfig.blocked_speed_ms
-STALL_SPEED_MS = 0.1
 #: seconds of a standstill in which the expert asked to go that make it ``agent_stuck``
 MIN_GO_S = 1.0
 #: the expert "asks to go" with acc > 0 and a planned speed of at least this (m/s); below it, it is
@@ -170,9 +167,10 @@ def _collision_report(world, col, ticks: list[_Tick], window_s: float) -> dict:
     return rep
 
 
-def stall_reports(ticks: list[_Tick], dt: float, stall_s: float) -> list[dict]:
-    """Every maximal run of ticks with the agent below ``STALL_SPEED_MS`` lasting ≥ ``stall_s``."""
-    slow = np.array([k.speed < STALL_SPEED_MS for k in ticks], bool)
+def stall_reports(ticks: list[_Tick], dt: float, stall_s: float, speed_ms: float) -> list[dict]:
+    """Every maximal run of ticks with the agent below ``speed_ms`` (the blocked rule's speed) lasting
+    ≥ ``stall_s``."""
+    slow = np.array([k.speed < speed_ms for k in ticks], bool)
     if not slow.any():
         return []
     edges = np.diff(np.r_[0, slow.astype(np.int8), 0])
@@ -229,14 +227,15 @@ def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config
                 seen.add(key)
                 reports.append(_collision_report(w, col, holder["a"].ticks, window_s))
 
-    rec = drive_record(world, make, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
+    rules = suite.rules_for()
+    rec = drive_record(world, make, rules, route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
     counted = rec.get("extras", {}).get("positions", {})
     for r in reports:
         # the leaderboard counts a contact once (CollisionTest's filters): was this first contact one it counted?
         r.update(route=route.id, repetition=job.repetition, counted=any(
             abs(p[2] - r["t"]) < 1e-6 and abs(p[3] - r["xy"][0]) < 1e-6 and abs(p[4] - r["xy"][1]) < 1e-6
             for p in counted.get(_KIND_KEY[r["kind"]], [])))
-    stalls = stall_reports(holder["a"].ticks, float(world.dt), stall_s)
+    stalls = stall_reports(holder["a"].ticks, float(world.dt), stall_s, rules.blocked_speed_ms)
     for st in stalls:
         st.update(route=route.id, repetition=job.repetition)
     return {"route": route.id, "repetition": job.repetition, "scores": rec["scores"],

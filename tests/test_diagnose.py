@@ -45,7 +45,7 @@ def test_stalls_are_the_long_standstills_split_by_whether_the_expert_asked_to_go
         (5, 2.0, 0.5, 0.5, "speed_limit", 6.0),
         (110, 0.0, -1.0, -1.0, "obstacle_vehicle", 0.0),  # 11 s up to the route's end, the expert held
     ])
-    st = stall_reports(ticks, 0.1, 10.0)
+    st = stall_reports(ticks, 0.1, 10.0, 0.1)
     assert len(st) == 2
     a, b = st
     assert a["t"] == pytest.approx(6.0) and a["duration_s"] == pytest.approx(12.0) and a["ended"] == "moved"
@@ -54,8 +54,8 @@ def test_stalls_are_the_long_standstills_split_by_whether_the_expert_asked_to_go
     assert a["expert_hold_s"] == pytest.approx({"red_light": 9.0})  # the creep is a hold
     assert b["ended"] == "route_end" and b["class"] == "both_waited" and b["expert_first_go_s"] is None
     assert b["expert_hold_s"] == pytest.approx({"obstacle_vehicle": 11.0})
-    assert stall_reports(ticks, 0.1, 4.0)[0]["duration_s"] == pytest.approx(5.0)
-    assert stall_reports(ticks[:5], 0.1, 1.0) == []
+    assert stall_reports(ticks, 0.1, 4.0, 0.1)[0]["duration_s"] == pytest.approx(5.0)
+    assert stall_reports(ticks[:5], 0.1, 1.0, 0.1) == []
 
 
 @pytest.fixture(scope="module")
