@@ -95,14 +95,12 @@ class ShadowedAgent(Agent):
 
     def run_step(self, input_data, timestamp) -> Control:
         from teacher.env import control_to_acc
-        from tt_envs.geometry import world_to_ego
 
         c = self.agent(input_data, timestamp)
         w = self.world
         e = self.expert.run_step({}, float(w.time))
         debug = getattr(self.expert, "debug", None) or {}
-        i = min(int(w.route_index), len(w.route.xy) - 1)
-        lat = world_to_ego(np.array([w.ego.x, w.ego.y]), w.route.xy[i], float(w.route.yaw[i]))[1]
+        lat, _ = w.route.offset(w.route_index, (w.ego.x, w.ego.y), w.ego.yaw)
         self.ticks.append(_Tick(float(w.time), float(w.ego.speed), control_to_acc(c.throttle, c.steer, c.brake)[0],
                                 control_to_acc(e.throttle, e.steer, e.brake)[0], str(debug.get("reason")),
                                 (float(w.ego.x), float(w.ego.y)), float(debug.get("v_des", np.nan)), float(lat)))

@@ -325,12 +325,8 @@ class RoachEnvWrapper(gym.Wrapper):
 
     def _route_errors(self) -> tuple[float, float]:
         w = self.world
-        r = w.route
-        i = min(int(w.route_index), len(r.xy) - 1)
-        yaw = float(r.yaw[i])
-        d = np.array([w.ego.x, w.ego.y]) - r.xy[i]
-        lat = abs(-math.sin(yaw) * d[0] + math.cos(yaw) * d[1])
-        return float(lat), math.remainder(float(w.ego.yaw) - yaw, 2 * math.pi)
+        lat, head = w.route.offset(w.route_index, (w.ego.x, w.ego.y), w.ego.yaw)
+        return abs(lat), head
 
     def hazards(self) -> dict[str, float | None]:
         """Distances (m) of the hazards that lower v_des now (None: none)."""

@@ -326,3 +326,18 @@ def test_ego_frame_target():
     np.testing.assert_allclose(ego_frame_target([10.0, 15.0], ego, yaw), [10.0, 0.0], atol=1e-12)
     np.testing.assert_allclose(ego_frame_target([0.0, 5.0], ego, yaw), [0.0, 10.0], atol=1e-12)  # right
     np.testing.assert_allclose(RoutePlanner.ego_frame_target([[13.0, 5.0]], ego, yaw), [[0.0, -3.0]], atol=1e-12)
+
+
+def test_dense_route_offset_is_signed_in_the_route_frame_and_clips_the_index():
+    # an L-shaped route: east along y = 0 for points 0-4, then north (yaw pi/2) along x = 4
+    xy = np.array([[0, 0], [1, 0], [2, 0], [3, 0], [4, 0], [4, 1], [4, 2]], float)
+    yaw = np.array([0, 0, 0, 0, math.pi / 2, math.pi / 2, math.pi / 2])
+    r = DenseRoute(xy, yaw, np.zeros(7, np.int64), np.zeros(7, np.int64), np.arange(7, dtype=float))
+    lat, head = r.offset(2, (2.5, 1.5), 0.3)
+    assert lat == pytest.approx(1.5) and head == pytest.approx(0.3)  # +y is the right of a yaw-0 route
+    lat, head = r.offset(5, (3.0, 1.0), 0.0)  # 1 m on the -x side of a northbound point
+    assert lat == pytest.approx(1.0) and head == pytest.approx(-math.pi / 2)
+    lat, _ = r.offset(5, (5.0, 1.0), 0.0)
+    assert lat == pytest.approx(-1.0)
+    assert r.offset(99, (4.0, 2.0), math.pi / 2 + 2 * math.pi) == pytest.approx((0.0, 0.0))  # clipped to the last
+    assert r.offset(-3, (0.0, -2.0), -0.1)[0] == pytest.approx(-2.0)  # clipped to the first

@@ -435,7 +435,7 @@ class Autopilot(Agent):
         # way the lateral controller drives back (over about a planned lane change per lane width); on
         # the route, the route's corridor is used as is, with a ramp in between (off_route_m to twice it).
         # Without it the labels say "go" behind a queue in the ego's own lane.
-        lat_e = float((np.array([e.x, e.y]) - r.xy[idx]) @ self._nrm[idx])
+        lat_e, _ = r.offset(idx, (e.x, e.y), e.yaw)
         ramp = min(max(abs(lat_e) / c.off_route_m - 1.0, 0.0), 1.0)
         if ramp > 0.0:
             merge = max(c.off_route_merge_m, c.off_route_merge_per_m * abs(lat_e))

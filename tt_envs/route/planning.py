@@ -120,6 +120,17 @@ class DenseRoute:
     def __len__(self) -> int:
         return len(self.xy)
 
+    def offset(self, index: int, xy: ArrayLike, yaw: float) -> tuple[float, float]:
+        """A pose's lateral offset (m, right > 0 as in :func:`world_to_ego`) from route point ``index``
+        (clipped to the route) and its heading error (rad, in [-pi, pi]) against that point's heading.
+
+        One definition for every consumer of "how far off its route is the ego": Roach's reward and
+        deviation terminal, the autopilot's off-route corridor and the diagnose stall reports.
+        """
+        i = min(max(int(index), 0), len(self.xy) - 1)
+        lat = float(world_to_ego(np.asarray(xy, np.float64), self.xy[i], float(self.yaw[i]))[1])
+        return lat, math.remainder(float(yaw) - float(self.yaw[i]), 2.0 * math.pi)
+
 
 # --------------------------------------------------------------------------------------------------
 # Lane graph (cached per map)
