@@ -83,7 +83,9 @@ ThinkTwice-Roach-v0:
     expert_config: {max_speed: 4.5, gap_min_m: 4.0, headway_s: 1.2, off_route_m: 1000.0}   # a wider following gap than the
                                 # autopilot's 2 m / 0.8 s: the clone's stopping errors of ~2 m stay short of the lead
                                 # max_speed 4.5 (run v16; 6.0 up to run v15): vehicle collisions on town05_long 1.02 -> 0.38 / km.
-                                # off_route_m 1000: without the autopilot's off-route corridor (its default), as run v18
+                                # off_route_m 1000: without the autopilot's off-route corridor (its default), as run v18.
+                                # Run v19 (corridor on, 6000 s, else this recipe; 12 iterations, teacher_val DS 100 at the
+                                # last) selected avg_8_11 at teacher_val_long 54.72 but scored town05_long DS 48.08 (v18 60.60)
     expert_sees_bev: false       # true: the expert reacts only to actors inside the BEV (perception_box). Off: run v14
                                 # (true, else this recipe) selected at teacher_val_long DS 33.39 (v9 45.95), town05_long 30.18 (49.42)
     brake_lead_s: 0.0            # > 0: acc label = hardest expert braking of the next brake_lead_s. Off: run v7
