@@ -372,3 +372,42 @@ def test_autopilot_off_its_route_brakes_for_the_car_ahead_in_its_own_lane(off_ro
         assert agent.debug["reason"] == "obstacle_vehicle" and agent.debug["actor"] == k and c.brake > 0.0
     else:
         assert agent.debug["actor"] != k
+
+
+def _standing_release(agent, lat_m: float, lon_m: float = 6.0, speed: float = 0.0, stopped_s: float = 10.0):
+    """Call the autopilot's deadlock breaker on a straight 40 m path along +x from the ego with one
+    vehicle (id 7, 4.5 x 1.8 m, facing the ego) ``lon_m`` ahead and ``lat_m`` beside the path."""
+    P = np.column_stack([np.arange(-5.0, 40.0), np.zeros(45)])
+    S = P[:, 0].copy()
+    xy = np.array([[lon_m, lat_m]])
+    agent._stopped_time = stopped_s
+    out: list = []
+    ob = agent._release_standing(np.array([True]), np.array([7]), xy, np.array([math.pi]), np.array([4.5]),
+                                 np.array([1.8]), np.array([speed]), P, np.zeros(45), S, np.array([lon_m + 2.25]), out)
+    return bool(ob[0]), out
+
+
+def test_autopilot_deadlock_breaker_creeps_past_a_standing_vehicle_its_footprint_clears():
+    """A left turn stuck in the box facing an oncoming car that waits for it (town05_long route 8):
+    after deadlock_s standing, a standing vehicle that the corridor test holds but that the ego's box
+    swept along its path clears by deadlock_clearance_m is released, with a creep cap; one that the
+    swept box touches, a moving one, or any before deadlock_s stays an obstacle. The release holds
+    once the ego rolls (no new deadlock_s wait) until the vehicle moves."""
+    w = World(WorldConfig(town="town01", vehicles=0, pedestrians=0))
+    w.reset(0)
+    agent = load_agent("autopilot")
+    agent.set_world(w)
+    agent.run_step({}, 0.0)
+    cfg = agent.cfg
+    ego_half_w, other_half_w = w.ego.params.width / 2.0, 0.9
+    clear_lat = ego_half_w + other_half_w + cfg.deadlock_clearance_m + 0.05  # 0.05 m more than the clearance
+    touch_lat = ego_half_w + other_half_w + cfg.deadlock_clearance_m - 0.05
+    assert _standing_release(agent, clear_lat, stopped_s=cfg.deadlock_s - 0.1) == (True, [])
+    ob, out = _standing_release(agent, clear_lat)
+    assert not ob and out == [(0.0, cfg.deadlock_creep_ms, cfg.deadlock_creep_ms, "creep_vehicle", 7)]
+    assert _standing_release(agent, clear_lat, stopped_s=0.0)[0] is False  # rolling: still released
+    assert _standing_release(agent, clear_lat, speed=1.0, stopped_s=0.0) == (True, [])  # it moves: obstacle
+    assert _standing_release(agent, clear_lat, stopped_s=0.0) == (True, [])  # and the release is gone
+    assert _standing_release(agent, touch_lat) == (True, [])
+    assert _standing_release(agent, 0.0, lon_m=20.0) == (True, [])  # a queue ahead in our lane
+    assert _standing_release(agent, clear_lat, speed=1.0) == (True, [])

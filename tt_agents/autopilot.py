@@ -56,7 +56,7 @@ from dataclasses import asdict, dataclass, fields
 import numpy as np
 
 from tt_agents.base import Agent, Control
-from tt_envs.geometry import points_in_boxes, world_to_ego
+from tt_envs.geometry import boxes_overlap_cross, points_in_boxes, world_to_ego
 from tt_envs.traffic.signals import GREEN, RED, YELLOW
 
 __all__ = ["Autopilot", "AutopilotConfig", "CONFLICT_REASONS", "HAZARD_REASONS"]
@@ -111,6 +111,11 @@ class AutopilotConfig:
     yield_hold_s: float = 1.0  # extra time buffer for an actor we are already yielding to
     debug: bool = False  # keep the conflict arrays of the last tick in self.debug_conflicts
     deadlock_s: float = 8.0  # stopped this long by a stopped actor: stop predicting it to start
+    # ... and a standing vehicle in the corridor that the ego's footprint swept along its path clears by
+    # this margin is no obstacle: the ego creeps past it at deadlock_creep_ms (a left turn stuck in
+    # the box facing an oncoming vehicle that waits for it)
+    deadlock_clearance_m: float = 0.25
+    deadlock_creep_ms: float = 2.0
     # off the route by more than off_route_m (fully at twice it), the actor corridor starts at the ego and
     # merges back into the route over max(off_route_merge_m, off_route_merge_per_m * offset) metres
     # (the route planner's lane change: 15 m per 3.5 m lane)
@@ -237,6 +242,7 @@ class Autopilot(Agent):
         self._idx = 0
         self._yellow: dict[int, str] = {}
         self._yield: dict[str, np.ndarray] = {}  # per kind: actors we are yielding to (hysteresis)
+        self._released: set[int] = set()  # standing vehicles the deadlock breaker lets us creep past
         self._stopped_time = 0.0
 
     # --- main step ------------------------------------------------------------------------------
@@ -538,6 +544,9 @@ class Autopilot(Agent):
             follow = now & same_dir & (s_lo[:, 0] > -half)  # leads (and bodies beside us going our way)
             # in front: its centre ahead of ours and its near edge not behind our front bumper by more than 1 m
             ob = now & (s_lo[:, 0] + mlon > -1.0) & (sc.reshape(K, Tn)[:, 0] > 0.0)
+            if kind == "vehicle":
+                ob = self._release_standing(ob, ids, xy[:, 0], yaw[:, 0], length, width, speed,
+                                            P, yawP, S, s_hi[:, 0], out)
             if ob.any():
                 gap_extra = max(c.gap_min_m - mlon, 0.0) if kind == "vehicle" else 0.5
                 lo0 = s_lo[ob, 0]
@@ -609,6 +618,41 @@ class Autopilot(Agent):
             kk = int(np.argmin(vd))
             out.append((float(dist[kk]), 0.0, float(vd[kk]), f"conflict_{kind}", int(ids[rows[ok][kk]])))
         return out
+
+    def _release_standing(self, ob, ids, xy, yaw, length, width, speed, P, yawP, S, s_hi, out) -> np.ndarray:
+        """Deadlock breaker for standing vehicles in the corridor: drop those the ego's path clears.
+
+        The corridor test (nearest path point, margins) is conservative; in a junction a left-turning
+        ego can stop facing an oncoming vehicle whose clearance the fleet granted and that now waits for
+        the ego while the ego waits for it. After ``deadlock_s`` standing, each standing obstacle is
+        tested exactly: the ego's box at every path pose up to the obstacle's far end against the
+        obstacle's box grown by ``deadlock_clearance_m``. Released ones stay released (no re-arming
+        of ``deadlock_s`` once the ego rolls) while they stand and stay clear; passing them is capped
+        at ``deadlock_creep_ms``.
+        """
+        c = self.cfg
+        standing = ob & (speed < 0.3)
+        released = np.array([int(i) in self._released for i in ids], bool) if self._released else np.zeros(len(ids), bool)
+        cand = standing & (released | (self._stopped_time > c.deadlock_s))
+        self._released = set()
+        if not cand.any():
+            return ob
+        p = self.world.ego.params
+        reach = S <= float(s_hi[cand].max()) + p.length / 2.0
+        reach &= S >= -0.5
+        ego = np.column_stack([P[reach], yawP[reach], np.full(int(reach.sum()), p.length), np.full(int(reach.sum()), p.width)])
+        k = np.nonzero(cand)[0]
+        m = 2.0 * c.deadlock_clearance_m
+        other = np.column_stack([xy[k], yaw[k], length[k] + m, width[k] + m])
+        clear = ~boxes_overlap_cross(ego, other).any(axis=0) if len(ego) else np.ones(len(k), bool)
+        if not clear.any():
+            return ob
+        free = k[clear]
+        self._released = {int(i) for i in ids[free]}
+        out.append((0.0, c.deadlock_creep_ms, c.deadlock_creep_ms, "creep_vehicle", int(ids[free[0]])))
+        ob = ob.copy()
+        ob[free] = False
+        return ob
 
     def _in_view(self, xy: np.ndarray) -> np.ndarray | bool:
         """Which of the (N, 2) centres ``xy`` lie in :attr:`AutopilotConfig.perception_box` (True: no box)."""

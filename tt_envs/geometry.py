@@ -33,6 +33,7 @@ __all__ = [
     "box_corners",
     "boxes_overlap",
     "boxes_overlap_pairs",
+    "boxes_overlap_cross",
     "pairwise_overlap_matrix",
     "points_in_boxes",
     "signed_side",
@@ -191,6 +192,13 @@ def boxes_overlap_pairs(boxes_a: ArrayLike, boxes_b: ArrayLike) -> BoolArray:
     if a.shape != b.shape:
         raise ValueError(f"boxes_overlap_pairs: shapes differ {a.shape} vs {b.shape}")
     return _sat_overlap(a, b)
+
+
+def boxes_overlap_cross(boxes_a: ArrayLike, boxes_b: ArrayLike) -> BoolArray:
+    """Every box of ``(N, 5)`` against every box of ``(M, 5)`` -> ``(N, M)`` bool."""
+    a = np.atleast_2d(_as_boxes(boxes_a))
+    b = np.atleast_2d(_as_boxes(boxes_b))
+    return _sat_overlap(a[:, None, :], b[None, :, :])
 
 
 def pairwise_overlap_matrix(boxes: ArrayLike) -> BoolArray:
