@@ -109,6 +109,7 @@ class AutopilotConfig:
     headway_s: float = 0.8
     start_accel: float = 2.0  # assumed acceleration of a stopped vehicle holding a clearance
     yield_hold_s: float = 1.0  # extra time buffer for an actor we are already yielding to
+    yield_until_clear: bool = True  # ... and keep yielding to it until its forecast leaves our corridor
     debug: bool = False  # keep the conflict arrays of the last tick in self.debug_conflicts
     deadlock_s: float = 8.0  # stopped this long by a stopped actor: stop predicting it to start
     # ... and a standing vehicle in the corridor that the ego's footprint swept along its path clears by
@@ -580,6 +581,12 @@ class Autopilot(Agent):
             e_lo = ego_arc(tt + tbk)  # ego centre arc at tau +- buffer
             e_hi = ego_arc(np.maximum(tt - tbk, 0.0))
             hit = fut & (e_lo >= s_lo[:, 1:]) & (e_hi <= s_hi[:, 1:])
+            if c.yield_until_clear:
+                # an actor we already yield to is yielded to until its forecast leaves our corridor ahead
+                # (within horizon_s), whatever the timing: braking for it makes our go plan later, which
+                # alone would turn the conflict off, and the stop / go flicker that follows creeps the
+                # ego into its path (it then stops for our nose and both stand)
+                hit |= fut & held[:, None] & (s_hi[:, 1:] > 0.0) & (tt <= c.horizon_s)
             anyhit = hit.any(axis=1)
             rows = np.nonzero(anyhit)[0]
             if len(rows) == 0:

@@ -19,6 +19,9 @@ whole tick budget. Here every rule is an array operation over all vehicles:
   when no cleared vehicle on a conflicting connector is still inside the conflict zone, and when no
   conflicting request has priority (straight/right before left at signals, first stopped first at
   stop signs, then the nearest). Clearance is held until the vehicle's tail leaves the junction.
+  A vehicle first in its queue that has waited STARVATION_S for cleared conflicting traffic alone
+  reserves the junction (no new conflicting clearance until it enters): a left turner is not starved
+  by a steady oncoming stream.
 """
 
 from __future__ import annotations
@@ -56,6 +59,11 @@ REQUEST_DISTANCE_M = 30.0
 STOP_SIGN_DISTANCE_M = 4.0
 #: Free space needed on the exit lane beyond the vehicle's own length (m).
 EXIT_ROOM_M = 3.0
+#: seconds a vehicle first in its queue may wait at its line, its light green (or its stop done) and
+#: its exit free, only for vehicles cleared on conflicting connectors, before it reserves the junction:
+#: then no new clearance is given on a connector conflicting with its own until it has entered. Without
+#: it a left turner facing a steady oncoming stream waits for ever (and so does the queue behind it).
+STARVATION_S = 10.0
 #: Geometric look-ahead: path sample distances ahead of the front bumper (m).
 LOOKAHEAD_SAMPLES_M = np.array([1.0, 3.0, 5.5, 8.5, 12.0, 17.0, 24.0])  # 24 m: ~comfortable stop from 50 km/h
 PED_CLEARANCE_M = 0.8
@@ -145,6 +153,7 @@ class VehicleFleet:
         self.stop_done = np.zeros(n, dtype=bool)
         self.stop_time = np.full(n, np.inf)
         self.stopped_for = np.zeros(n)  # seconds below STOPPED_SPEED_MS (gridlock metric)
+        self.starve_s = np.zeros(n)  # seconds at the head of the queue held only by cleared conflicting traffic
         # scenario hooks (see spawn / set_speed_override): inactive for background vehicles
         self.ignore_signals = np.zeros(n, dtype=bool)
         self.speed_override = np.full(n, np.nan)
@@ -227,7 +236,7 @@ class VehicleFleet:
         append = {
             "lane": lane, "s": float(s), "v": max(float(v), 0.0), "kind": int(kind), "length": length,
             "width": width, "speed_factor": 1.0, "prev_lane": -1, "grant": grant, "stop_done": False,
-            "stop_time": np.inf, "stopped_for": 0.0, "accel": 0.0, "ignore_signals": bool(ignore_signals),
+            "stop_time": np.inf, "stopped_for": 0.0, "starve_s": 0.0, "accel": 0.0, "ignore_signals": bool(ignore_signals),
             "speed_override": np.nan, "override_decel": IDM_COMFORT_DECEL,
         }
         for name, value in append.items():
@@ -311,7 +320,7 @@ class VehicleFleet:
         gap_geo, dv_geo = self._geometric_gaps(look, obstacles, obstacle_speed, pedestrians)
 
         # ---- 3. junction entry
-        gap_stop = self._junction_gaps(off, approach_state, gap_path)
+        gap_stop = self._junction_gaps(off, approach_state, gap_path, dt)
 
         # ---- 4. speed limits of this and the next lanes
         v0 = cm.lane_speed[path[:, 0]] * self.speed_factor
@@ -443,7 +452,7 @@ class VehicleFleet:
         dv[ii_ok[order]] = self.v[ii_ok[order]] - np.maximum(along[order], 0.0)
         return gap, dv
 
-    def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray) -> np.ndarray:
+    def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray, dt: float) -> np.ndarray:
         """Distance to the stop line for vehicles not cleared to enter their next junction."""
         cm = self.cmap
         n = self.n
@@ -466,7 +475,9 @@ class VehicleFleet:
         self.grant[tail_out | lost] = -1
 
         ask = has & (dist < REQUEST_DISTANCE_M) & (self.grant < 0)
+        head = np.zeros(n, dtype=bool)  # first in the queue, near the line (where starvation is counted)
         if not ask.any():
+            self.starve_s[:] = 0.0
             return gap
         cand = np.nonzero(ask)[0]
         c_lane = conn[cand]
@@ -491,10 +502,12 @@ class VehicleFleet:
         # must be first in the queue (no body between us and the line) and close to the line
         ready &= gap_path[cand] > c_dist
         near = c_dist < np.maximum(self.v[cand] ** 2 / (2.0 * IDM_COMFORT_DECEL) + 6.0, 8.0)
+        head[cand] = (gap_path[cand] > c_dist) & near
         ready &= near if ig is None else (near | ig)
         # exit room
         exit_lane = np.where(k[cand] + 1 < PATH_SLOTS, path[cand, np.minimum(k[cand] + 1, PATH_SLOTS - 1)], -1)
         ready &= self._exit_room(exit_lane, self.length[cand])
+        allowed = ready.copy()  # everything but the traffic cleared inside
         # conflicts with vehicles holding a clearance
         holders = np.nonzero(self.grant >= 0)[0]
         if len(holders):
@@ -506,6 +519,15 @@ class VehicleFleet:
             tail = s_h - self.length[holders] / 2.0
             blocked = self.conf.conflict[c_lane[:, None], h_lane[None, :]] & (tail[None, :] < self.conf.clear_s[c_lane[:, None], h_lane[None, :]])
             ready &= ~blocked.any(axis=1)
+        # starvation: a head vehicle held only by cleared traffic long enough reserves the junction
+        self.starve_s = np.where(head, self.starve_s, 0.0)
+        waiting = cand[allowed & ~ready]
+        self.starve_s[waiting] += dt
+        starved = allowed & (self.starve_s[cand] >= STARVATION_S)
+        if starved.any():
+            sl = c_lane[starved]
+            cf = self.conf.conflict[c_lane[:, None], sl[None, :]] | self.conf.conflict[sl[:, None], c_lane[None, :]].T
+            ready &= starved | ~cf.any(axis=1)
         # priority among ready conflicting candidates
         r_idx = np.nonzero(ready)[0]
         if len(r_idx) > 1:
@@ -513,6 +535,7 @@ class VehicleFleet:
             move_rank = (cm.lane_movement[rl] == int(RoadOption.LEFT)).astype(float)
             key = np.where(c_ctrl[r_idx] == 2, self.stop_time[cand[r_idx]] * 1e3, move_rank * 1e6 + c_dist[r_idx])
             key = key + cand[r_idx] * 1e-6
+            key = np.where(starved[r_idx], key - 1e9, key)  # a starved vehicle goes first
             if ig is not None:  # vehicles ignoring signals take priority over every other request
                 key = np.where(ig[r_idx], -1e12 + key, key)
             cf = self.conf.conflict[rl[:, None], rl[None, :]] | self.conf.conflict[rl[None, :], rl[:, None]]
@@ -523,6 +546,7 @@ class VehicleFleet:
             beaten = (cf & (key[None, :] < key[:, None])).any(axis=1)
             ready[r_idx[beaten]] = False
         go = cand[ready]
+        self.starve_s[go] = 0.0
         self.grant[go] = c_lane[ready]
         self.stop_done[go] = False
         self.stop_time[go] = np.inf
