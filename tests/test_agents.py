@@ -411,3 +411,34 @@ def test_autopilot_deadlock_breaker_creeps_past_a_standing_vehicle_its_footprint
     assert _standing_release(agent, touch_lat) == (True, [])
     assert _standing_release(agent, 0.0, lon_m=20.0) == (True, [])  # a queue ahead in our lane
     assert _standing_release(agent, clear_lat, speed=1.0) == (True, [])
+
+
+@pytest.mark.parametrize("until_clear", [True, False])
+def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridlock(until_clear):
+    """teacher_val_long route 7 at ~340 s, driven by the DAgger expert (roach.yaml's expert_config): a
+    car turns left across the ego's lane at a junction. Yielding by timing alone flickers stop / go as
+    the ego's own braking makes its go plan later; the ego creeps into the turner's way, the turner
+    stops for its nose and both stand for good (the route ends blocked, as it did before yield_until_clear).
+    Yielding until the turner's forecast has left the corridor gets through the junction by 380 s."""
+    from teacher.diagnose import recipe_expert
+    from tt_envs.leaderboard.benchmarks import load_benchmarks
+    from tt_envs.leaderboard.runner import _scenario_kwargs, _world_for, suite_jobs
+
+    from pathlib import Path
+
+    bench = Path(__file__).resolve().parent.parent / "teacher" / "configs" / "benchmarks_teacher.yaml"
+    suite = load_benchmarks(bench).suite("teacher_val_long")
+    job = next(j for j in suite_jobs(suite, 1) if j.route_id == "7")
+    route = suite.route("7")
+    w = _world_for(suite, route.town)
+    w.reset(job.seed, route_keypoints=route.keypoints,
+            **_scenario_kwargs(w, [s.as_json() for s in suite.scenario_defs.get(route.id, [])]))
+    agent = load_agent("autopilot", {**recipe_expert(), "yield_until_clear": until_clear})
+    agent.set_world(w)
+    agent.set_global_plan(*global_plans(w))
+    while w.time < 380.0:
+        c = agent({}, w.time)
+        w.step(c.throttle, c.steer, c.brake)
+    s = float(w.route.s_along[w.route_index])
+    junction_s = 1345.0  # the route's arc just past the junction (the ego stood at 1323.6 before)
+    assert (s > junction_s) == until_clear, s

@@ -17,7 +17,8 @@ from tt_envs.ego_dynamics import EgoParams
 from tt_envs.geometry import boxes_overlap, pairwise_overlap_matrix
 from tt_envs.towns import get_town, town_names
 from tt_envs.traffic.signals import GREEN, RED, SignalController
-from tt_envs.traffic.vehicles import VehicleFleet
+from tt_envs.constants import RoadOption
+from tt_envs.traffic.vehicles import STARVATION_S, VehicleFleet
 from tt_envs.world import World, WorldConfig
 
 DT = 0.1
@@ -228,6 +229,60 @@ def test_pedestrian_on_neighbour_lane_does_not_stop_the_car(town06_lane):
     assert not hit
     assert gap < -10.0  # drove past it
     assert vmin > 0.5 * cmap.lane_speed[lane]
+
+
+def _left_turn_against_a_stream(seconds: float):
+    """Town05: a car waits at the line of lane 6 to turn left (connector 298) on green while a steady
+    oncoming stream goes straight on lanes 0 and 1 (connectors 303 / 304, both conflicting with 298):
+    a new car enters each of them every 1.5 s at 8 m/s. Returns the time the turner was cleared
+    (None if never), the oncoming cars that stood at their line meanwhile, and any box overlaps."""
+    cmap = get_town("town05")
+    assert cmap.lane_movement[298] == int(RoadOption.LEFT) and list(cmap.predecessors(298)) == [6]
+    fleet = VehicleFleet(cmap)
+    assert fleet.conf.conflict[298, 303] or fleet.conf.conflict[303, 298]
+    assert fleet.conf.conflict[298, 304] or fleet.conf.conflict[304, 298]
+    _place(fleet, [6], [cmap.lane_length[6] - 4.0], [0.0])
+    fleet.routes[0] = [6, 298]
+    fleet._refill(0)
+    for lane, conn in ((0, 303), (1, 304)):  # the stream is already there (straight goes before left)
+        for s0 in np.arange(cmap.lane_length[lane] - 8.0, 3.0, -12.0):
+            fleet.spawn(lane, float(s0), 8.0, path_lanes=[conn])
+    green = np.zeros(len(cmap.approach_control), np.int64)
+    granted, stood, overlaps = None, set(), 0
+    for k in range(int(round(seconds / DT))):
+        t = k * DT
+        if k % 15 == 14:
+            for lane, conn in ((0, 303), (1, 304)):
+                on = fleet.lane == lane
+                if not on.any() or (fleet.s[on] - fleet.length[on] / 2.0).min() > 8.0:  # its entry is free
+                    fleet.spawn(lane, 3.0, 8.0, path_lanes=[conn])
+        _step_fleet(fleet, t, green)
+        if granted is None and fleet.grant[0] == 298:
+            granted = t
+        front = _front_gap_to_line(cmap, fleet)
+        on_app = np.isin(fleet.lane, [0, 1])
+        stood |= set(np.flatnonzero(on_app & (fleet.v < STOPPED) & (front < 3.0)).tolist())
+        overlaps += int(np.triu(pairwise_overlap_matrix(fleet.boxes())).sum())
+    return granted, stood, overlaps
+
+
+def test_a_left_turner_facing_a_steady_oncoming_stream_is_not_starved():
+    """After STARVATION_S at its line held only by cleared oncoming cars, the left turner reserves the
+    junction: the oncoming cars arriving next stop at their line until it is cleared."""
+    granted, stood, overlaps = _left_turn_against_a_stream(40.0)
+    assert granted is not None and STARVATION_S <= granted < STARVATION_S + 10.0, granted
+    assert stood, "no oncoming car stopped for the reservation"
+    assert overlaps == 0
+
+
+def test_without_the_reservation_the_left_turner_waits_for_ever(monkeypatch):
+    """The same junction with the reservation off: the stream never leaves a gap (the test above is
+    not passing for want of traffic)."""
+    import tt_envs.traffic.vehicles as vehicles
+
+    monkeypatch.setattr(vehicles, "STARVATION_S", math.inf)
+    granted, _stood, _ = _left_turn_against_a_stream(40.0)
+    assert granted is None
 
 
 # --- 4. traffic safety over long runs -----------------------------------------------------------
