@@ -341,3 +341,8 @@ def test_dense_route_offset_is_signed_in_the_route_frame_and_clips_the_index():
     assert lat == pytest.approx(-1.0)
     assert r.offset(99, (4.0, 2.0), math.pi / 2 + 2 * math.pi) == pytest.approx((0.0, 0.0))  # clipped to the last
     assert r.offset(-3, (0.0, -2.0), -0.1)[0] == pytest.approx(-2.0)  # clipped to the first
+    # along: the point's projection on the route point's heading, from that point's route distance
+    assert r.along(2, (2.5, 1.5)) == pytest.approx(2.5)
+    assert r.along(5, (3.0, 1.7)) == pytest.approx(5.7)  # northbound point 5 (s 5) at (4, 1)
+    assert r.along(99, (4.0, 3.0)) == pytest.approx(7.0)  # clipped to the last (s 6), 1 m past it
+    assert r.along(-3, (-1.0, 0.4)) == pytest.approx(-1.0)  # clipped to the first

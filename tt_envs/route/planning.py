@@ -131,6 +131,14 @@ class DenseRoute:
         lat = float(world_to_ego(np.asarray(xy, np.float64), self.xy[i], float(self.yaw[i]))[1])
         return lat, math.remainder(float(yaw) - float(self.yaw[i]), 2.0 * math.pi)
 
+    def along(self, index: int, xy: ArrayLike) -> float:
+        """A point's distance along the route (m): route point ``index`` (clipped to the route) plus the
+        point's offset along that point's heading. The along-route twin of :meth:`offset`."""
+        i = min(max(int(index), 0), len(self.xy) - 1)
+        x, y = (float(v) for v in np.asarray(xy, np.float64))
+        yaw = float(self.yaw[i])
+        return float(self.s_along[i] + (x - self.xy[i, 0]) * math.cos(yaw) + (y - self.xy[i, 1]) * math.sin(yaw))
+
 
 # --------------------------------------------------------------------------------------------------
 # Lane graph (cached per map)

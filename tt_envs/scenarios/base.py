@@ -65,11 +65,7 @@ def param(params: Mapping[str, Any], keys: str | Sequence[str], default: float, 
 
 def ego_route_s(world) -> float:
     """The ego's distance along the dense route: its route index plus its offset along that point."""
-    r = world.route
-    i = int(min(world.route_index, len(r.xy) - 1))
-    e = world.ego
-    yaw = float(r.yaw[i])
-    return float(r.s_along[i] + (e.x - r.xy[i, 0]) * math.cos(yaw) + (e.y - r.xy[i, 1]) * math.sin(yaw))
+    return world.route.along(world.route_index, (world.ego.x, world.ego.y))
 
 
 def index_at_s(route, s: float) -> int:
