@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import collections
 import math
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -423,8 +424,6 @@ def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridloc
     from teacher.diagnose import recipe_expert
     from tt_envs.leaderboard.benchmarks import load_benchmarks
     from tt_envs.leaderboard.runner import _scenario_kwargs, _world_for, suite_jobs
-
-    from pathlib import Path
 
     bench = Path(__file__).resolve().parent.parent / "teacher" / "configs" / "benchmarks_teacher.yaml"
     suite = load_benchmarks(bench).suite("teacher_val_long")

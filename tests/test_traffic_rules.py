@@ -13,11 +13,11 @@ from functools import lru_cache
 import numpy as np
 import pytest
 
+from tt_envs.constants import RoadOption
 from tt_envs.ego_dynamics import EgoParams
 from tt_envs.geometry import boxes_overlap, pairwise_overlap_matrix
 from tt_envs.towns import get_town, town_names
 from tt_envs.traffic.signals import GREEN, RED, SignalController
-from tt_envs.constants import RoadOption
 from tt_envs.traffic.vehicles import STARVATION_S, VehicleFleet
 from tt_envs.world import World, WorldConfig
 

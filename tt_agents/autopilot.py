@@ -639,7 +639,7 @@ class Autopilot(Agent):
         """
         c = self.cfg
         standing = ob & (speed < 0.3)
-        released = np.array([int(i) in self._released for i in ids], bool) if self._released else np.zeros(len(ids), bool)
+        released = np.isin(ids, list(self._released))
         cand = standing & (released | (self._stopped_time > c.deadlock_s))
         self._released = set()
         if not cand.any():
@@ -647,11 +647,12 @@ class Autopilot(Agent):
         p = self.world.ego.params
         reach = S <= float(s_hi[cand].max()) + p.length / 2.0
         reach &= S >= -0.5
-        ego = np.column_stack([P[reach], yawP[reach], np.full(int(reach.sum()), p.length), np.full(int(reach.sum()), p.width)])
+        nr = int(reach.sum())
+        ego = np.column_stack([P[reach], yawP[reach], np.full(nr, p.length), np.full(nr, p.width)])
         k = np.nonzero(cand)[0]
         m = 2.0 * c.deadlock_clearance_m
         other = np.column_stack([xy[k], yaw[k], length[k] + m, width[k] + m])
-        clear = ~boxes_overlap_cross(ego, other).any(axis=0) if len(ego) else np.ones(len(k), bool)
+        clear = ~boxes_overlap_cross(ego, other).any(axis=0) if nr else np.ones(len(k), bool)
         if not clear.any():
             return ob
         free = k[clear]

@@ -120,6 +120,9 @@ class DenseRoute:
     def __len__(self) -> int:
         return len(self.xy)
 
+    def _clip(self, index: int) -> int:
+        return min(max(int(index), 0), len(self.xy) - 1)
+
     def offset(self, index: int, xy: ArrayLike, yaw: float) -> tuple[float, float]:
         """A pose's lateral offset (m, right > 0 as in :func:`world_to_ego`) from route point ``index``
         (clipped to the route) and its heading error (rad, in [-pi, pi]) against that point's heading.
@@ -127,14 +130,14 @@ class DenseRoute:
         One definition for every consumer of "how far off its route is the ego": Roach's reward and
         deviation terminal, the autopilot's off-route corridor and the diagnose stall reports.
         """
-        i = min(max(int(index), 0), len(self.xy) - 1)
+        i = self._clip(index)
         lat = float(world_to_ego(np.asarray(xy, np.float64), self.xy[i], float(self.yaw[i]))[1])
         return lat, math.remainder(float(yaw) - float(self.yaw[i]), 2.0 * math.pi)
 
     def along(self, index: int, xy: ArrayLike) -> float:
         """A point's distance along the route (m): route point ``index`` (clipped to the route) plus the
         point's offset along that point's heading. The along-route twin of :meth:`offset`."""
-        i = min(max(int(index), 0), len(self.xy) - 1)
+        i = self._clip(index)
         x, y = (float(v) for v in np.asarray(xy, np.float64))
         yaw = float(self.yaw[i])
         return float(self.s_along[i] + (x - self.xy[i, 0]) * math.cos(yaw) + (y - self.xy[i, 1]) * math.sin(yaw))

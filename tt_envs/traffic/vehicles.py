@@ -500,9 +500,10 @@ class VehicleFleet:
         if ig is not None:  # scenario hook: lights and stop signs do not apply to these vehicles
             ready |= ig
         # must be first in the queue (no body between us and the line) and close to the line
-        ready &= gap_path[cand] > c_dist
+        first = gap_path[cand] > c_dist
+        ready &= first
         near = c_dist < np.maximum(self.v[cand] ** 2 / (2.0 * IDM_COMFORT_DECEL) + 6.0, 8.0)
-        head[cand] = (gap_path[cand] > c_dist) & near
+        head[cand] = first & near
         ready &= near if ig is None else (near | ig)
         # exit room
         exit_lane = np.where(k[cand] + 1 < PATH_SLOTS, path[cand, np.minimum(k[cand] + 1, PATH_SLOTS - 1)], -1)
