@@ -68,6 +68,11 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   teacher_val routes (``teacher diagnose``: 9 stalls, all ``agent_stuck``; teacher_val DS 5.2), and in
   iteration 1's collection 24 of the 34 episodes ended blocked with the expert asking to go on 3595
   of their last-20-s ticks (``blocked_hold`` in the iteration record);
+* frames whose steer label is at least ``turn_steer`` in magnitude weigh ``turn_weight``: in run v21's
+  aggregate 4.0 % of the frames steer >= 0.3 and 0.8 % >= 0.5, and replaying run v18 on town05_long
+  route 8 the clone under-steered a sharp right turn (0.2-0.6 where the expert steered 0.6-1.0),
+  ended 8 m off its route on a road beside it and stood there until blocked (route 7 misses a right
+  turn the same way);
 * with ``ema_decay`` > 0 the policy an iteration saves, evaluates and drives next is an exponential
   moving average of the weights over the updates (Polyak averaging), while Adam keeps stepping the raw
   weights (saved as ``OUT/bc/raw_k.pt`` for a resume). Fine-tuning run v9's averaged checkpoint for
@@ -140,6 +145,8 @@ class BCConfig:
     failure_window_s: float = 3.0
     conflict_weight: float = 1.0  # frames whose binding constraint is a forecast conflict (expert.debug reason)
     start_weight: float = 1.0  # frames where the ego stands (< START_SPEED_MS) and the label is "go" (acc > 0)
+    turn_weight: float = 1.0  # frames whose steer label is at least turn_steer in magnitude (turning)
+    turn_steer: float = 0.3
     conflict_keep: float | None = None  # share of stationary conflict frames kept (None: stationary_keep)
     conflict_reasons: tuple[str, ...] = CONFLICT_REASONS  # which conflict reasons count (a subset of them)
     brake_lead_s: float = 0.0  # acc label = min of the expert's labels over the next brake_lead_s (0: as labelled)
@@ -164,7 +171,7 @@ class BCConfig:
             v = getattr(self, name)
             if v is not None and not (isinstance(v, (int, float)) and 0.0 <= v <= 1.0):
                 raise ValueError(f"bc.{name}: expected a share in [0, 1], got {v!r}")
-        for name in ("conflict_weight", "start_weight"):
+        for name in ("conflict_weight", "start_weight", "turn_weight"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) and v > 0.0):
                 raise ValueError(f"bc.{name}: expected a finite number > 0, got {v!r}")
@@ -175,6 +182,9 @@ class BCConfig:
         d = self.ema_decay
         if not (isinstance(d, (int, float)) and not isinstance(d, bool) and 0.0 <= d < 1.0):
             raise ValueError(f"bc.ema_decay: expected a number in [0, 1) (0: off), got {d!r}")
+        t = self.turn_steer
+        if not (isinstance(t, (int, float)) and not isinstance(t, bool) and 0.0 < t <= 1.0):
+            raise ValueError(f"bc.turn_steer: expected a steer magnitude in (0, 1], got {t!r}")
         m = self.label_median_ticks
         if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1 and m % 2 == 1):
             raise ValueError(f"bc.label_median_ticks: expected an odd integer >= 1 (ticks), got {m!r}")
@@ -360,6 +370,8 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         weights[conflicts] = np.maximum(weights[conflicts], float(cfg.conflict_weight))
         start = (labels[:, 0] > 0.0) & (speed < START_SPEED_MS)
         weights[start] = np.maximum(weights[start], float(cfg.start_weight))
+        turn = np.abs(labels[:, 1]) >= float(cfg.turn_steer)
+        weights[turn] = np.maximum(weights[turn], float(cfg.turn_weight))
         reason = info.get("reason") or "cut"
         if not by_expert and (fail_at is not None or (te and reason in FAILURE_REASONS)):
             n_win = int(round(cfg.failure_window_s / float(world.dt)))

@@ -683,6 +683,42 @@ def test_standing_frames_labelled_go_weigh_start_weight(monkeypatch, speed, n_st
             BCConfig(start_weight=bad)
 
 
+class _TurningExpert:
+    """Cruises with the steer labels 0, 0.1, 0.29, 0.3, -0.3, -0.8, 1.0, 0.2, then 0."""
+
+    STEERS = (0.0, 0.1, 0.29, 0.3, -0.3, -0.8, 1.0, 0.2)
+
+    def set_world(self, w): ...
+    def set_global_plan(self, *a): ...
+    def run_step(self, _data, _t):
+        self.n = getattr(self, "n", 0) + 1
+        self.debug = {"reason": "speed_limit"}
+        return SimpleNamespace(throttle=0.3, steer=self.STEERS[self.n - 1] if self.n <= 8 else 0.0, brake=0.0)
+
+
+def test_frames_steering_at_least_turn_steer_weigh_turn_weight(monkeypatch):
+    import tt_agents.sensor_interface as si
+    from teacher.bc import BCConfig, FrameStore, collect
+
+    monkeypatch.setattr(si, "global_plans", lambda _w: ((), ()))
+    env = _ScriptedEnv(hit=9, n=10, terminal="route_completed")
+    env.world.ego.speed = 3.0
+    store = FrameStore((1, 2, 2))
+    collect(env, _ThrottlePolicy(), _TurningExpert, 1, 1.0, BCConfig(turn_weight=4.0, turn_steer=0.3),
+            np.random.default_rng(0), store)
+    assert np.asarray(store.labels)[:8, 1].tolist() == pytest.approx(list(_TurningExpert.STEERS))
+    # |steer| >= 0.3 (either side) weighs 4; 0.29 and below stay 1
+    assert np.asarray(store.weights)[:8].tolist() == [1.0, 1.0, 1.0, 4.0, 4.0, 4.0, 4.0, 1.0]
+    store = FrameStore((1, 2, 2))
+    collect(_ScriptedEnv(hit=9, n=10, terminal="route_completed"), _ThrottlePolicy(), _TurningExpert, 1, 1.0,
+            BCConfig(), np.random.default_rng(0), store)
+    assert set(store.weights) == {1.0}  # off by default
+    for name, bad in (("turn_weight", 0.0), ("turn_weight", float("nan")), ("turn_steer", 0.0), ("turn_steer", 1.5),
+                      ("turn_steer", True)):
+        with pytest.raises(ValueError, match=f"bc.{name}"):
+            BCConfig(**{name: bad})
+
+
 class _ConflictExpert:
     """Brakes every tick; per tick it sets the ego speed and names its binding constraint like the
     autopilot's ``debug["reason"]``: moving for a speed limit (2 ticks), moving for a conflict (2),

@@ -102,6 +102,8 @@ ThinkTwice-Roach-v0:
     start_weight: 5.0            # frames where the ego stands and the label is "go" (moving off): without it (runs
                                 # v16 / v17) the clone stood through green lights, 23 of 30 town05_long records blocked;
                                 # run v18: town05_long DS 60.60 (v16 31.29, v9 49.42), 5 of 30 blocked
+    turn_weight: 4.0             # frames steering >= turn_steer (either side): 4 % of run v21's frames; run v18 under-
+    turn_steer: 0.3              # steered sharp right turns on town05_long routes 7 / 8 and stood off route, blocked
     conflict_weight: 1.0         # > 1: weight of frames the expert drives for a forecast conflict (crossing actor),
     conflict_keep: null          # and the share of standing ones kept (null: stationary_keep). Off: run v11 (3.0 / 1.0,
                                 # else this recipe) cut vehicle collisions per km (town05_long 1.02 -> 0.77, longest6
