@@ -103,7 +103,9 @@ ThinkTwice-Roach-v0:
                                 # v16 / v17) the clone stood through green lights, 23 of 30 town05_long records blocked;
                                 # run v18: town05_long DS 60.60 (v16 31.29, v9 49.42), 5 of 30 blocked
     turn_weight: 4.0             # frames steering >= turn_steer (either side): 4 % of run v21's frames; run v18 under-
-    turn_steer: 0.3              # steered sharp right turns on town05_long routes 7 / 8 and stood off route, blocked
+    turn_steer: 0.3              # steered sharp right turns on town05_long routes 7 / 8 and stood off route, blocked.
+                                # Run v22 (this recipe, 6000 s) selected bc_11 (teacher_val_long 43.79): town05_long
+                                # DS 59.35, RC 98.17 (v21 49.04 / 94.07; v18 60.63 / 88.39), no layout or off-lane infractions
     conflict_weight: 1.0         # > 1: weight of frames the expert drives for a forecast conflict (crossing actor),
     conflict_keep: null          # and the share of standing ones kept (null: stationary_keep). Off: run v11 (3.0 / 1.0,
                                 # else this recipe) cut vehicle collisions per km (town05_long 1.02 -> 0.77, longest6
@@ -128,4 +130,5 @@ ThinkTwice-Roach-v0:
     eval_benchmarks: teacher/configs/benchmarks_teacher.yaml
     eval_workers: 2              # training waits during an evaluation: both cores
     eval_after_bc_iterations: true
-    time_budget_s: 5000          # wall time for BC + PPO + evaluations (the issue allows 2 h): run v18 ran 8 iterations
+    time_budget_s: 6000          # wall time for BC + PPO + evaluations (the issue allows 2 h): run v22 ran 13 iterations
+                                # in 5729 s (run v18, at 5000, 8)
