@@ -72,7 +72,8 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
   aggregate 4.0 % of the frames steer >= 0.3 and 0.8 % >= 0.5, and replaying run v18 on town05_long
   route 8 the clone under-steered a sharp right turn (0.2-0.6 where the expert steered 0.6-1.0),
   ended 8 m off its route on a road beside it and stood there until blocked (route 7 misses a right
-  turn the same way);
+  turn at the same junction). Run v22 (4.0 / 0.3) passed that junction in all 3 repetitions of
+  route 8: town05_long RC 98.17 (run v21 94.07), no layout or outside-lane infraction, DS 59.35;
 * with ``ema_decay`` > 0 the policy an iteration saves, evaluates and drives next is an exponential
   moving average of the weights over the updates (Polyak averaging), while Adam keeps stepping the raw
   weights (saved as ``OUT/bc/raw_k.pt`` for a resume). Fine-tuning run v9's averaged checkpoint for
