@@ -368,11 +368,10 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
         brake = (labels[:, 0] < -0.2) & (speed > 1.0)
         weights = np.where(brake, float(cfg.brake_weight), 1.0)
         conflicts = np.asarray(ep["conflict"], bool)
-        weights[conflicts] = np.maximum(weights[conflicts], float(cfg.conflict_weight))
         start = (labels[:, 0] > 0.0) & (speed < START_SPEED_MS)
-        weights[start] = np.maximum(weights[start], float(cfg.start_weight))
         turn = np.abs(labels[:, 1]) >= float(cfg.turn_steer)
-        weights[turn] = np.maximum(weights[turn], float(cfg.turn_weight))
+        for mask, w in ((conflicts, cfg.conflict_weight), (start, cfg.start_weight), (turn, cfg.turn_weight)):
+            weights[mask] = np.maximum(weights[mask], float(w))  # the larger weight, not the product
         reason = info.get("reason") or "cut"
         if not by_expert and (fail_at is not None or (te and reason in FAILURE_REASONS)):
             n_win = int(round(cfg.failure_window_s / float(world.dt)))
