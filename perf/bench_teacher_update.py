@@ -28,7 +28,7 @@ def main() -> None:
 
     import torch as th
 
-    from teacher.bc import BCConfig, bc_update
+    from teacher.bc import BCConfig, bc_update, cpu_has_native_bf16
     from teacher.env import MultiTownEnv
     from teacher.train import _spaces_env, build_model, load_config
 
@@ -44,7 +44,8 @@ def main() -> None:
     label = rng.uniform(-0.9, 0.9, (a.batch, 2)).astype(np.float32)
     ret = rng.normal(size=a.batch).astype(np.float32)
     opt = th.optim.Adam(model.policy.parameters(), lr=1e-5)
-    print(f"raster {shape}, batch {a.batch}, {a.threads} thread(s), torch {th.__version__}")
+    print(f"raster {shape}, batch {a.batch}, {a.threads} thread(s), torch {th.__version__}, "
+          f"native bf16: {cpu_has_native_bf16()} (bc.autocast_bf16 'auto' picks {'bf16' if cpu_has_native_bf16() else 'fp32'})")
     for bf16 in (False, True):
         bc = BCConfig(autocast_bf16=bf16)
         for _ in range(2):  # warm-up

@@ -116,6 +116,15 @@ START_SPEED_MS = 0.5
 __all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "ema_update", "lead_brakes", "median_labels"]
 
 
+def cpu_has_native_bf16() -> bool:
+    """True where the CPU computes bf16 natively (AVX-512 BF16 or AMX tiles), as torch's CPU probes say.
+
+    The probes are private torch helpers; a torch without them counts as no native bf16 (float32 is
+    never the slow choice)."""
+    probes = ("_is_avx512_bf16_supported", "_is_amx_tile_supported")
+    return any(bool(getattr(th.cpu, name, lambda: False)()) for name in probes)
+
+
 @dataclass
 class BCConfig:
     enabled: bool = True
@@ -155,9 +164,11 @@ class BCConfig:
     post_collision_s: float = 0.0  # policy episodes drive on this long after a collision (expert-labelled; 0: stop)
     ema_decay: float = 0.0  # > 0: the policy each iteration saves and drives is this EMA of the updates' weights (0: off)
     # compute: threads for the updates (0: leave torch's setting) and bf16 autocast of the network
-    # (CPU AMX / AVX-512 BF16 make it ~1.5x faster; the loss and the Beta head stay float32)
+    # (the loss and the Beta head stay float32). CPUs with AMX / AVX-512 BF16 run it ~1.5x faster than
+    # float32; without them torch emulates bf16 and an update is ~9x slower (AVX2-only EPYC: 8.8 s vs
+    # 0.93 s, perf/bench_teacher_update.py), so "auto" turns it on only where the CPU has them
     torch_threads: int = 0
-    autocast_bf16: bool = False
+    autocast_bf16: bool | str = False  # True / False / "auto"
 
     @classmethod
     def from_dict(cls, d: dict | None) -> "BCConfig":
@@ -189,6 +200,14 @@ class BCConfig:
         m = self.label_median_ticks
         if not (isinstance(m, int) and not isinstance(m, bool) and m >= 1 and m % 2 == 1):
             raise ValueError(f"bc.label_median_ticks: expected an odd integer >= 1 (ticks), got {m!r}")
+        if self.autocast_bf16 not in (True, False, "auto"):
+            raise ValueError(f"bc.autocast_bf16: expected true, false or \"auto\", got {self.autocast_bf16!r}")
+
+    def use_bf16(self) -> bool:
+        """Whether the updates run under bf16 autocast (``"auto"``: the CPU has native bf16 arithmetic)."""
+        if self.autocast_bf16 == "auto":
+            return cpu_has_native_bf16()
+        return bool(self.autocast_bf16)
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -400,7 +419,7 @@ def bc_update(policy, optimizer, bev: np.ndarray, state: np.ndarray, label: np.n
     """One Adam step of Beta NLL (+ value MSE on detached features)."""
     policy.set_training_mode(True)
     obs = {"bev": th.as_tensor(bev), "state": th.as_tensor(state)}
-    with th.autocast("cpu", dtype=th.bfloat16, enabled=bool(cfg.autocast_bf16)):
+    with th.autocast("cpu", dtype=th.bfloat16, enabled=cfg.use_bf16()):
         features = policy.extract_features(obs)
         latent_pi = policy.mlp_extractor.forward_actor(features)
         latent_vf = policy.mlp_extractor.forward_critic(features.detach())
@@ -505,6 +524,8 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
     expert_config = expert_config_of(cfg, env)
     expert_factory = lambda: load_agent(cfg.expert, dict(expert_config))  # noqa: E731
     last_s = float(state["history"][-1].get("wall_s", 0.0)) if state["history"] else 0.0
+    bf16 = cfg.use_bf16()
+    log(f"[bc] updates in {'bf16 autocast' if bf16 else 'float32'} (autocast_bf16={cfg.autocast_bf16!r})")
     for k in range(start, cfg.iterations):
         if out_of_time is not None and out_of_time(last_s):
             state["stopped"] = "time_budget"
@@ -553,6 +574,7 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
             "train_s": round(t2 - t1, 1),
             "ticks_per_s": round(stats["ticks"] / max(t1 - t0, 1e-9), 1),
             "updates": n_up,
+            "bf16": bf16,
             "episodes": stats["episodes"],
             "expert_episodes": stats["expert_episodes"],
             "reasons": stats["reasons"],

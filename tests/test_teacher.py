@@ -719,6 +719,22 @@ def test_frames_steering_at_least_turn_steer_weigh_turn_weight(monkeypatch):
             BCConfig(**{name: bad})
 
 
+
+def test_autocast_bf16_auto_follows_the_cpu_and_bad_values_name_the_field(monkeypatch):
+    import teacher.bc as bcmod
+
+    for native in (True, False):
+        monkeypatch.setattr(bcmod, "cpu_has_native_bf16", lambda native=native: native)
+        assert bcmod.BCConfig(autocast_bf16="auto").use_bf16() is native
+        assert bcmod.BCConfig(autocast_bf16=True).use_bf16() is True  # explicit values are kept
+        assert bcmod.BCConfig(autocast_bf16=False).use_bf16() is False
+    monkeypatch.undo()
+    probes = [getattr(th.cpu, n, lambda: False)() for n in ("_is_avx512_bf16_supported", "_is_amx_tile_supported")]
+    assert bcmod.cpu_has_native_bf16() is any(probes)
+    for bad in ("yes", 1.5, None):
+        with pytest.raises(ValueError, match="bc.autocast_bf16"):
+            bcmod.BCConfig(autocast_bf16=bad)
+
 class _ConflictExpert:
     """Brakes every tick; per tick it sets the ego speed and names its binding constraint like the
     autopilot's ``debug["reason"]``: moving for a speed limit (2 ticks), moving for a conflict (2),

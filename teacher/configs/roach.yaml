@@ -11,7 +11,7 @@
 #   * behaviour-cloning warm start (DAgger from the autopilot at 4.5 m/s; Roach's v_max is 6) before PPO:
 #     Roach's ~10M PPO steps from scratch are ~100x our budget.
 #   * DAgger minibatches are weighted (bc.brake_weight / failure_weight): uniform draws rarely visit
-#     the hazard frames that decide the driving score; updates use bf16 autocast on both cores.
+#     the hazard frames that decide the driving score; updates run on both cores (bf16 where the CPU has it).
 #   * one wall-clock budget (train.time_budget_s, at most the issue's 2 h) covers BC, PPO and the evaluations; the
 #     DAgger loop stops before an iteration that would overrun it.
 #   * the BC expert keeps a 4 m / 1.2 s gap to its lead (autopilot: 2 m / 0.8 s): the clone rear-ended
@@ -117,7 +117,7 @@ ThinkTwice-Roach-v0:
     ema_decay: 0.0               # > 0: save and drive an EMA of the update weights. Off: run v13 (0.995, else this
                                 # recipe) scored town05_long DS 43.73 (v9 49.42; teacher_val_long 48.22)
     torch_threads: 2             # the env is idle during the updates: both cores
-    autocast_bf16: true          # ~1.5x faster updates on CPUs with AMX / AVX-512 BF16
+    autocast_bf16: auto          # bf16 where the CPU has AMX / AVX-512 BF16 (~1.5x faster updates), else float32
 
   train:
     seed: 0
