@@ -163,6 +163,13 @@ _CONTROL_NAMES = {0: "none", 1: "signal", 2: "stop"}
 # --------------------------------------------------------------------------------------------------
 # Records
 # --------------------------------------------------------------------------------------------------
+def _yaw_4(yaw: float) -> float:
+    """Yaw rounded to 4 decimals, with -pi written as +pi: the two are one heading, and which sign a
+    wrap gives at pi depends on the numpy build, which must not change the packaged bytes."""
+    r = round(float(yaw), 4)
+    return 3.1416 if r == -3.1416 else r
+
+
 @dataclass
 class RouteDef:
     """One benchmark route: sparse keypoints ``(K, 2)`` in world metres, its town and conditions."""
@@ -209,7 +216,7 @@ class ScenarioDef:
     def as_json(self) -> dict:
         return {
             "type": self.type,
-            "trigger": {"x": round(float(self.x), 3), "y": round(float(self.y), 3), "yaw": round(float(self.yaw), 4)},
+            "trigger": {"x": round(float(self.x), 3), "y": round(float(self.y), 3), "yaw": _yaw_4(self.yaw)},
             "route_index": self.route_index,
             "params": self.params,
         }
