@@ -44,8 +44,9 @@ def main() -> None:
     label = rng.uniform(-0.9, 0.9, (a.batch, 2)).astype(np.float32)
     ret = rng.normal(size=a.batch).astype(np.float32)
     opt = th.optim.Adam(model.policy.parameters(), lr=1e-5)
+    native = cpu_has_native_bf16()
     print(f"raster {shape}, batch {a.batch}, {a.threads} thread(s), torch {th.__version__}, "
-          f"native bf16: {cpu_has_native_bf16()} (bc.autocast_bf16 'auto' picks {'bf16' if cpu_has_native_bf16() else 'fp32'})")
+          f"native bf16: {native} (bc.autocast_bf16 'auto' picks {'bf16' if native else 'fp32'})")
     for bf16 in (False, True):
         bc = BCConfig(autocast_bf16=bf16)
         for _ in range(2):  # warm-up

@@ -116,13 +116,16 @@ START_SPEED_MS = 0.5
 __all__ = ["BCConfig", "FrameStore", "run_dagger", "bc_update", "ema_update", "lead_brakes", "median_labels"]
 
 
+#: torch.cpu probes of native bf16 arithmetic (AVX-512 BF16, AMX tiles)
+NATIVE_BF16_PROBES = ("_is_avx512_bf16_supported", "_is_amx_tile_supported")
+
+
 def cpu_has_native_bf16() -> bool:
     """True where the CPU computes bf16 natively (AVX-512 BF16 or AMX tiles), as torch's CPU probes say.
 
     The probes are private torch helpers; a torch without them counts as no native bf16 (float32 is
     never the slow choice)."""
-    probes = ("_is_avx512_bf16_supported", "_is_amx_tile_supported")
-    return any(bool(getattr(th.cpu, name, lambda: False)()) for name in probes)
+    return any(bool(getattr(th.cpu, name, lambda: False)()) for name in NATIVE_BF16_PROBES)
 
 
 @dataclass

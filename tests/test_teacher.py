@@ -719,7 +719,6 @@ def test_frames_steering_at_least_turn_steer_weigh_turn_weight(monkeypatch):
             BCConfig(**{name: bad})
 
 
-
 def test_autocast_bf16_auto_follows_the_cpu_and_bad_values_name_the_field(monkeypatch):
     import teacher.bc as bcmod
 
@@ -729,11 +728,12 @@ def test_autocast_bf16_auto_follows_the_cpu_and_bad_values_name_the_field(monkey
         assert bcmod.BCConfig(autocast_bf16=True).use_bf16() is True  # explicit values are kept
         assert bcmod.BCConfig(autocast_bf16=False).use_bf16() is False
     monkeypatch.undo()
-    probes = [getattr(th.cpu, n, lambda: False)() for n in ("_is_avx512_bf16_supported", "_is_amx_tile_supported")]
+    probes = [getattr(th.cpu, n, lambda: False)() for n in bcmod.NATIVE_BF16_PROBES]
     assert bcmod.cpu_has_native_bf16() is any(probes)
     for bad in ("yes", 1.5, None):
         with pytest.raises(ValueError, match="bc.autocast_bf16"):
             bcmod.BCConfig(autocast_bf16=bad)
+
 
 class _ConflictExpert:
     """Brakes every tick; per tick it sets the ego speed and names its binding constraint like the
