@@ -164,9 +164,10 @@ _CONTROL_NAMES = {0: "none", 1: "signal", 2: "stop"}
 # Records
 # --------------------------------------------------------------------------------------------------
 def _yaw_4(yaw: float) -> float:
-    """Yaw rounded to 4 decimals, with -pi written as +pi: the two are one heading, and which sign a
-    wrap gives at pi depends on the numpy build, which must not change the packaged bytes."""
-    r = round(float(yaw), 4)
+    """Yaw rounded to 4 decimals, with -pi written as +pi and -0.0 as 0.0: each pair is one heading,
+    and which sign a wrap gives at pi or 0 depends on the numpy build (2.4.6 flipped both), which must
+    not change the packaged bytes."""
+    r = round(float(yaw), 4) + 0.0  # + 0.0 turns -0.0 into 0.0
     return 3.1416 if r == -3.1416 else r
 
 
