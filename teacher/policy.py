@@ -38,12 +38,31 @@ __all__ = [
     "export_features",
     "conv_output_shapes",
     "default_convs",
+    "CHANNELS_LAST_MIN_BATCH",
+    "to_conv_layout",
 ]
 
 #: Roach's conv stack for 192×192 (maps 94², 45², 21², 10², 4², 2²).
 ROACH_CONVS: list[tuple[int, int, int]] = [(8, 5, 2), (16, 5, 2), (32, 5, 2), (64, 3, 2), (128, 3, 2), (256, 3, 1)]
 #: The CPU stack for 96×96 (maps 46², 45², 21², 10², 4², 2²: maps 3–6 identical to Roach's).
 CPU_CONVS_96: list[tuple[int, int, int]] = [(8, 5, 2), (16, 2, 1), (32, 5, 2), (64, 3, 2), (128, 3, 2), (256, 3, 1)]
+
+
+#: Batches of at least this many BEVs reach the convs in channels-last (NHWC) memory. On the 2-core CPU,
+#: oneDNN's conv forward + backward at batch 256 ran ~1.8x faster on NHWC than on NCHW tensors (a BC update
+#: 1.20 -> ~0.7 s, ``perf/bench_teacher_update.py``), but a batch of 1-2 (the rollouts') ran ~1 ms slower,
+#: so small batches stay NCHW. The values are the same either way, up to float rounding.
+CHANNELS_LAST_MIN_BATCH = 16
+
+
+def to_conv_layout(bev: th.Tensor) -> th.Tensor:
+    """``bev`` (N, C, H, W) in channels-last memory when N ≥ :data:`CHANNELS_LAST_MIN_BATCH`, else as given.
+
+    Meant for the uint8 frames, before the /255: that copy is 4x smaller than the float one, and
+    ``.float()`` and the division keep the layout."""
+    if bev.dim() == 4 and bev.shape[0] >= CHANNELS_LAST_MIN_BATCH:
+        return bev.contiguous(memory_format=th.channels_last)
+    return bev
 
 
 def conv_output_shapes(in_channels: int, size: int, convs: Sequence[Sequence[int]]) -> list[tuple[int, int, int]]:
@@ -205,6 +224,13 @@ class RoachPolicy(ActorCriticPolicy):
         self.action_net.reset_bias()
         self.optimizer = self.optimizer_class(self.parameters(), lr=lr_schedule(1), **self.optimizer_kwargs)
 
+    def extract_features(self, obs, features_extractor: BaseFeaturesExtractor | None = None):  # type: ignore[override]
+        """SB3's preprocessing (/255) and features, with large BEV batches in channels-last memory first."""
+        key = getattr(self.features_extractor, "bev_key", "bev")
+        if isinstance(obs, dict) and key in obs:
+            obs = {**obs, key: to_conv_layout(obs[key])}
+        return super().extract_features(obs, features_extractor)
+
     def _get_action_dist_from_latent(self, latent_pi: th.Tensor) -> BetaDistribution:
         alpha, beta = self.action_net(latent_pi)
         return self.action_dist.proba_distribution(alpha, beta)
@@ -275,14 +301,14 @@ def export_features(
     dev = pol.device
     chunks: list[dict[str, Any]] = []
     for i in range(0, len(bev_t), batch_size):
-        b = bev_t[i : i + batch_size].to(dev).float() / 255.0
+        b = to_conv_layout(bev_t[i : i + batch_size].to(dev)).float() / 255.0
         s = st_t[i : i + batch_size].to(dev)
         chunks.append(pol.forward_all(b, s, deterministic=deterministic))
     pol.set_training_mode(was_training)
     out: dict[str, Any] = {}
     for k in chunks[0]:
         if k == "maps":
-            out[k] = [th.cat([c[k][j] for c in chunks]) for j in range(len(chunks[0][k]))]
+            out[k] = [th.cat([c[k][j] for c in chunks]).contiguous() for j in range(len(chunks[0][k]))]
         else:
             out[k] = th.cat([c[k] for c in chunks])
     if as_numpy:
