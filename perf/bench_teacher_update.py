@@ -3,6 +3,7 @@
 A fresh :class:`teacher.policy.RoachPolicy` on the default 96 px raster, random uint8 BEVs and labels,
 minibatch 256 (the config's); prints seconds per update and samples/s for fp32 and bf16 autocast at
 the given thread count. The BC stage of ``thinktwice teacher train`` spends most of its time here.
+The batch reaches the convs in channels-last memory (``teacher.policy.CHANNELS_LAST_MIN_BATCH``).
 
 Run: ``python perf/bench_teacher_update.py [--threads 2] [--updates 8] [--batch 256]``.
 """

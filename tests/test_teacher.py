@@ -313,6 +313,37 @@ def test_feature_export_matches_forward(tiny_model):
     assert one["maps"][5].shape == (256, 2, 2)
 
 
+def test_large_batches_reach_the_convs_channels_last_with_the_same_values(tiny_model):
+    from teacher.policy import CHANNELS_LAST_MIN_BATCH, to_conv_layout
+
+    model, _venv, _path, _ = tiny_model
+    pol = model.policy
+    rng = np.random.default_rng(1)
+    n = CHANNELS_LAST_MIN_BATCH
+    bev = th.as_tensor(rng.integers(0, 256, (n, 15, 48, 48), dtype=np.uint8))
+    state = th.as_tensor(rng.normal(size=(n, 6)).astype(np.float32))
+    big = to_conv_layout(bev)
+    assert big.is_contiguous(memory_format=th.channels_last) and not bev.is_contiguous(memory_format=th.channels_last)
+    assert th.equal(big, bev)
+    small = to_conv_layout(bev[: n - 1])
+    assert small.is_contiguous() and not small.is_contiguous(memory_format=th.channels_last)
+    seen: list[th.Tensor] = []
+    hook = pol.features_extractor.convs[0].register_forward_pre_hook(lambda _m, args: seen.append(args[0]))
+    try:
+        with th.no_grad():
+            feat = pol.extract_features({"bev": bev, "state": state})  # one batch of n: channels-last
+            per_frame = th.cat([pol.extract_features({"bev": bev[i : i + 1], "state": state[i : i + 1]})
+                                for i in range(n)])  # batches of 1: NCHW
+    finally:
+        hook.remove()
+    assert seen[0].is_contiguous(memory_format=th.channels_last) and seen[0].dtype == th.float32
+    assert all(not s.is_contiguous(memory_format=th.channels_last) for s in seen[1:])
+    np.testing.assert_allclose(feat.numpy(), per_frame.numpy(), atol=1e-5)
+    out = export_features(model, bev.numpy(), state.numpy(), batch_size=n)
+    assert all(m.flags["C_CONTIGUOUS"] for m in out["maps"])
+    np.testing.assert_allclose(out["feature"], per_frame.numpy(), atol=1e-5)
+
+
 def _drive_roach(agent, vehicles: int, ticks: int):
     """Drive ``agent`` for ``ticks`` on town01 (seed 0, no pedestrians); the world and the controls."""
     from tt_agents.sensor_interface import SensorInterface, global_plans
