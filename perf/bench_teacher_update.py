@@ -4,8 +4,6 @@ A fresh :class:`teacher.policy.RoachPolicy` on the default 96 px raster, random 
 minibatch 256 (the config's); prints seconds per update and samples/s for fp32 and bf16 autocast at
 the given thread count. The BC stage of ``thinktwice teacher train`` spends most of its time here.
 The batch reaches the convs in channels-last memory (``teacher.policy.CHANNELS_LAST_MIN_BATCH``).
-Then the training loop's path: minibatches decoded from a :class:`teacher.bc.FrameStore`, serially
-and with :func:`teacher.bc.prefetched_batches` (decode in a worker thread during the update).
 
 Run: ``python perf/bench_teacher_update.py [--threads 2] [--updates 8] [--batch 256]``.
 """
@@ -31,7 +29,7 @@ def main() -> None:
 
     import torch as th
 
-    from teacher.bc import BCConfig, FrameStore, bc_update, cpu_has_native_bf16, prefetched_batches
+    from teacher.bc import BCConfig, bc_update, cpu_has_native_bf16
     from teacher.env import MultiTownEnv
     from teacher.train import _spaces_env, build_model, load_config
 
@@ -59,25 +57,6 @@ def main() -> None:
             bc_update(model.policy, opt, bev, state, label, ret, bc)
         dt = (time.perf_counter() - t0) / a.updates
         print(f"  {'bf16 autocast' if bf16 else 'fp32':>13}: {dt:.3f} s/update, {a.batch / dt:6.0f} samples/s")
-
-    # the training loop's path: minibatches drawn from a FrameStore of zlib frames (sparse like a BEV)
-    frames = np.zeros((512, *shape), np.uint8)
-    frames[:, :, shape[1] // 3 : 2 * shape[1] // 3] = rng.integers(0, 2, (512, shape[0], shape[1] // 3, shape[2]),
-                                                                    dtype=np.uint8) * 255
-    store = FrameStore(shape)
-    store.add(frames, state[:1].repeat(512, 0), label[:1].repeat(512, 0), np.zeros(512), False)
-    bc = BCConfig(autocast_bf16=native)
-    for name in ("serial decode", "prefetched"):
-        draw = store.sampler(np.random.default_rng(0))
-        t0 = time.perf_counter()
-        if name == "prefetched":
-            for batch in prefetched_batches(store, draw, a.batch, a.updates):
-                bc_update(model.policy, opt, *batch, bc)
-        else:
-            for _ in range(a.updates):
-                bc_update(model.policy, opt, *store.batch(draw(a.batch)), bc)
-        dt = (time.perf_counter() - t0) / a.updates
-        print(f"  from a FrameStore, {name:>13}: {dt:.3f} s/update")
 
 
 if __name__ == "__main__":

@@ -98,8 +98,6 @@ from __future__ import annotations
 import json
 import time
 import zlib
-from collections.abc import Iterator
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -109,7 +107,6 @@ import torch as th
 
 from teacher.config_keys import checked_fields
 from teacher.env import FAILURE_REASONS, control_to_acc
-from teacher.policy import to_conv_layout
 from tt_agents.autopilot import CONFLICT_REASONS
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
@@ -420,32 +417,7 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
     return stats
 
 
-def prefetched_batches(store: FrameStore, draw: Callable[[int], np.ndarray], batch_size: int, n: int,
-                       ) -> Iterator[tuple[th.Tensor, np.ndarray, np.ndarray, np.ndarray]]:
-    """``n`` minibatches of ``store``, each decoded in a worker thread while the previous update runs.
-
-    Inflating 256 zlib frames and laying them out for the convs (:func:`teacher.policy.to_conv_layout`)
-    took ~0.2 s of a ~0.9 s update on the 2-core CPU; zlib and torch's copy release the GIL, so the
-    decode overlaps the update's own work. Indices are drawn here, in the calling thread and in order,
-    so the minibatches are exactly those of a serial ``store.batch(draw(batch_size))`` loop.
-    """
-
-    def load(idx: np.ndarray):
-        bev, st, lab, ret = store.batch(idx)
-        return to_conv_layout(th.from_numpy(bev)), st, lab, ret
-
-    if n <= 0:
-        return
-    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="bc-batch") as pool:
-        nxt = pool.submit(load, draw(batch_size))
-        for u in range(n):
-            cur = nxt.result()
-            if u + 1 < n:
-                nxt = pool.submit(load, draw(batch_size))
-            yield cur
-
-
-def bc_update(policy, optimizer, bev: np.ndarray | th.Tensor, state: np.ndarray, label: np.ndarray, ret: np.ndarray,
+def bc_update(policy, optimizer, bev: np.ndarray, state: np.ndarray, label: np.ndarray, ret: np.ndarray,
               cfg: BCConfig) -> dict[str, float]:
     """One Adam step of Beta NLL (+ value MSE on detached features)."""
     policy.set_training_mode(True)
@@ -584,8 +556,9 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         threads = th.get_num_threads()
         if cfg.torch_threads:
             th.set_num_threads(int(cfg.torch_threads))
-        for u, batch in enumerate(prefetched_batches(store, draw, cfg.batch_size, n_up)):
-            m = bc_update(policy, optimizer, *batch, cfg)
+        for u in range(n_up):
+            idx = draw(cfg.batch_size)
+            m = bc_update(policy, optimizer, *store.batch(idx), cfg)
             if cfg.ema_decay > 0.0:
                 ema_update(ema, policy.state_dict(), cfg.ema_decay)
             for key, v in m.items():

@@ -450,29 +450,6 @@ def test_frame_store_weights_sampling_and_round_trip(tmp_path):
     assert FrameStore.load(tmp_path / "old.npz").weights == [1.0] * 10
 
 
-def test_prefetched_batches_are_the_serial_loops_minibatches_in_conv_layout():
-    from teacher.bc import FrameStore, prefetched_batches
-    from teacher.policy import CHANNELS_LAST_MIN_BATCH
-
-    n_frames, bs = 40, CHANNELS_LAST_MIN_BATCH
-    rng = np.random.default_rng(3)
-    fs = FrameStore((15, 8, 8))
-    fs.add(rng.integers(0, 256, (n_frames, 15, 8, 8), dtype=np.uint8), rng.normal(size=(n_frames, 6)),
-           rng.normal(size=(n_frames, 2)), rng.normal(size=n_frames), by_expert=False,
-           weights=rng.uniform(0.5, 4.0, n_frames))
-    serial_draw = fs.sampler(np.random.default_rng(7))
-    serial = [fs.batch(serial_draw(bs)) for _ in range(5)]
-    got = list(prefetched_batches(fs, fs.sampler(np.random.default_rng(7)), bs, 5))
-    assert len(got) == 5
-    for (bev, st, lab, ret), (bev0, st0, lab0, ret0) in zip(got, serial):
-        assert isinstance(bev, th.Tensor) and bev.is_contiguous(memory_format=th.channels_last)
-        np.testing.assert_array_equal(bev.numpy(), bev0)
-        np.testing.assert_array_equal(st, st0)
-        np.testing.assert_array_equal(lab, lab0)
-        np.testing.assert_array_equal(ret, ret0)
-    assert list(prefetched_batches(fs, serial_draw, bs, 0)) == []
-
-
 def test_dagger_iteration_with_weights_and_bf16(tmp_path):
     from teacher.bc import BCConfig, FrameStore, run_dagger
     from teacher.train import _spaces_env, build_model, load_config
