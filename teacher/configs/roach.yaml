@@ -88,6 +88,8 @@ ThinkTwice-Roach-v0:
                                 # last) selected avg_8_11 at teacher_val_long 54.72 but scored town05_long DS 48.08 (v18 60.60)
                                 # Run v21 (this recipe after the expert's deadlock breaker / yield-until-clear and the traffic's
                                 # left-turn reservation, 5400 s) selected bc_10 (teacher_val_long 38.21): town05_long DS 49.04 (v18 60.63)
+                                # Run v24 (comfort_decel 1.5, the expert brakes earlier and softer; 5400 s, 5 iterations on a slower
+                                # CPU) selected bc_4 (teacher_val_long 29.51): town05_long DS 34.95, pedestrian collisions 0.72 / km
     expert_sees_bev: false       # true: the expert reacts only to actors inside the BEV (perception_box). Off: run v14
                                 # (true, else this recipe) selected at teacher_val_long DS 33.39 (v9 45.95), town05_long 30.18 (49.42)
     brake_lead_s: 0.0            # > 0: acc label = hardest expert braking of the next brake_lead_s. Off: run v7
