@@ -166,6 +166,10 @@ class BCConfig:
     label_median_ticks: int = 1  # running median of the acc labels over this many ticks (odd; 1: as labelled)
     post_collision_s: float = 0.0  # policy episodes drive on this long after a collision (expert-labelled; 0: stop)
     ema_decay: float = 0.0  # > 0: the policy each iteration saves and drives is this EMA of the updates' weights (0: off)
+    # consolidation after the last iteration: this many updates on the final aggregate, no collection, at a
+    # rate falling (cosine) from the last iteration's to anneal_lr_final; saved as bc/anneal.zip (0: off)
+    anneal_updates: int = 0
+    anneal_lr_final: float = 1e-5
     # compute: threads for the updates (0: leave torch's setting) and bf16 autocast of the network
     # (the loss and the Beta head stay float32). CPUs with AMX / AVX-512 BF16 run it ~1.5x faster than
     # float32; without them torch emulates bf16 and an update is ~9x slower (AVX2-only EPYC: 8.8 s vs
@@ -194,6 +198,15 @@ class BCConfig:
         if not isinstance(reasons, (list, tuple)) or not all(r in CONFLICT_REASONS for r in reasons):
             raise ValueError(f"bc.conflict_reasons: expected a list of {', '.join(CONFLICT_REASONS)}, got {reasons!r}")
         self.conflict_reasons = tuple(reasons)
+        n = self.anneal_updates
+        if not (isinstance(n, int) and not isinstance(n, bool) and n >= 0):
+            raise ValueError(f"bc.anneal_updates: expected an integer >= 0 (0: off), got {n!r}")
+        a = self.anneal_lr_final
+        if not (isinstance(a, (int, float)) and not isinstance(a, bool) and np.isfinite(a) and a > 0.0):
+            raise ValueError(f"bc.anneal_lr_final: expected a finite learning rate > 0, got {a!r}")
+        if n > 0 and self.ema_decay > 0.0:
+            raise ValueError(f"bc.anneal_updates: {n} with bc.ema_decay {self.ema_decay!r}: the anneal steps the "
+                             "policy's own weights, so it does not combine with an EMA; turn one of them off")
         d = self.ema_decay
         if not (isinstance(d, (int, float)) and not isinstance(d, bool) and 0.0 <= d < 1.0):
             raise ValueError(f"bc.ema_decay: expected a number in [0, 1) (0: off), got {d!r}")
@@ -491,11 +504,14 @@ def iteration_lr(cfg: BCConfig, k: int) -> float:
 
 def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[[str], None] = print,
                after_iteration: Callable[[int, Any], None] | None = None,
-               out_of_time: Callable[[float], bool] | None = None) -> dict:
+               out_of_time: Callable[[float], bool] | None = None,
+               after_anneal: Callable[[Path, Any], dict] | None = None) -> dict:
     """DAgger warm start of ``model.policy`` (see the module docstring); resumable from ``OUT/bc``.
 
-    ``out_of_time(estimate_s)`` is asked before each iteration with the previous iteration's wall time;
-    when it answers True the warm start stops there (``state["stopped"] = "time_budget"``).
+    ``out_of_time(estimate_s)`` is asked before each iteration with the previous iteration's wall time
+    plus the anneal's estimate (:func:`anneal_estimate_s`); when it answers True the iterations stop there
+    (``state["stopped"] = "time_budget"``). Then, with ``bc.anneal_updates``, the anneal runs (once, unless
+    its own estimate overruns) and writes ``OUT/bc/anneal.zip``; ``after_anneal(path, model)`` adds to its record.
     """
     from tt_agents.registry import load_agent
 
@@ -516,21 +532,21 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
     else:
         store = FrameStore(env.observation_space["bev"].shape)
     if start >= cfg.iterations:
-        return state
+        return _anneal(model, store, optimizer_of(policy, cfg), cfg, state, out, log, after_anneal, out_of_time)
     # with ema_decay the policy holds the EMA between iterations (it is saved and drives); ``raw`` holds the
     # weights Adam steps (a resumed run reads them from raw_k.pt; without one it goes on from the EMA)
     raw_path = out / f"raw_{start - 1}.pt"
     raw = None
     if cfg.ema_decay > 0.0:
         raw = th.load(raw_path, weights_only=True) if start > 0 and raw_path.exists() else _copy_state(policy)
-    optimizer = th.optim.Adam(policy.parameters(), lr=cfg.lr)
+    optimizer = optimizer_of(policy, cfg)
     expert_config = expert_config_of(cfg, env)
     expert_factory = lambda: load_agent(cfg.expert, dict(expert_config))  # noqa: E731
     last_s = float(state["history"][-1].get("wall_s", 0.0)) if state["history"] else 0.0
     bf16 = cfg.use_bf16()
     log(f"[bc] updates in {'bf16 autocast' if bf16 else 'float32'} (autocast_bf16={cfg.autocast_bf16!r})")
     for k in range(start, cfg.iterations):
-        if out_of_time is not None and out_of_time(last_s):
+        if out_of_time is not None and out_of_time(last_s + anneal_estimate_s(cfg, state["history"])):
             state["stopped"] = "time_budget"
             log(f"[bc] time budget: stopping before iteration {k} (the last one took {last_s:.0f} s)")
             break
@@ -551,22 +567,8 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         store.trim(cfg.max_frames)
         t1 = time.perf_counter()
         n_up = cfg.first_updates if (k == 0 and cfg.first_updates) else cfg.updates_per_iter
-        agg: dict[str, list[float]] = {}
-        draw = store.sampler(rng)
-        threads = th.get_num_threads()
-        if cfg.torch_threads:
-            th.set_num_threads(int(cfg.torch_threads))
-        for u in range(n_up):
-            idx = draw(cfg.batch_size)
-            m = bc_update(policy, optimizer, *store.batch(idx), cfg)
-            if cfg.ema_decay > 0.0:
-                ema_update(ema, policy.state_dict(), cfg.ema_decay)
-            for key, v in m.items():
-                agg.setdefault(key, []).append(v)
-            if (u + 1) % 100 == 0:
-                log(f"[bc] iter {k} update {u + 1}/{n_up} " + " ".join(f"{a}={np.mean(b[-100:]):.3f}" for a, b in agg.items()))
-        th.set_num_threads(threads)
-        policy.set_training_mode(False)
+        on_step = (lambda: ema_update(ema, policy.state_dict(), cfg.ema_decay)) if cfg.ema_decay > 0.0 else None
+        agg = _updates(policy, optimizer, store, cfg, rng, n_up, log=log, tag=f"iter {k}", on_step=on_step)
         t2 = time.perf_counter()
         rec = {
             "iteration": k,
@@ -598,9 +600,94 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
         rec["wall_s"] = last_s = round(time.perf_counter() - t0, 1)
         state["done_iterations"] = k + 1
         state["history"].append(rec)
+        state.pop("anneal", None)  # a resumed run that iterates on anneals again after its new last iteration
         atomic_write_bytes(state_path, json.dumps(state, indent=1).encode())
         for prev in (out / f"data_{k - 1}.npz", out / f"raw_{k - 1}.pt"):  # only once the state points past them
             if prev.exists():
                 prev.unlink()
         log(f"[bc] iteration {k}: " + json.dumps(rec))
+    return _anneal(model, store, optimizer, cfg, state, out, log, after_anneal, out_of_time)
+
+
+def optimizer_of(policy, cfg: BCConfig) -> th.optim.Optimizer:
+    """The DAgger updates' Adam (a resumed run starts a fresh one)."""
+    return th.optim.Adam(policy.parameters(), lr=cfg.lr)
+
+
+def _updates(policy, optimizer, store: FrameStore, cfg: BCConfig, rng: np.random.Generator, n_up: int, *,
+             log: Callable[[str], None], tag: str, lr_of: Callable[[int], float] | None = None,
+             on_step: Callable[[], None] | None = None) -> dict[str, list[float]]:
+    """``n_up`` weighted-minibatch updates on ``store`` (``lr_of(u)``: the rate of update ``u``; None: as set)."""
+    agg: dict[str, list[float]] = {}
+    draw = store.sampler(rng)
+    threads = th.get_num_threads()
+    if cfg.torch_threads:
+        th.set_num_threads(int(cfg.torch_threads))
+    for u in range(n_up):
+        if lr_of is not None:
+            for group in optimizer.param_groups:
+                group["lr"] = lr_of(u)
+        m = bc_update(policy, optimizer, *store.batch(draw(cfg.batch_size)), cfg)
+        if on_step is not None:
+            on_step()
+        for key, v in m.items():
+            agg.setdefault(key, []).append(v)
+        if (u + 1) % 100 == 0:
+            log(f"[bc] {tag} update {u + 1}/{n_up} " + " ".join(f"{a}={np.mean(b[-100:]):.3f}" for a, b in agg.items()))
+    th.set_num_threads(threads)
+    policy.set_training_mode(False)
+    return agg
+
+
+def anneal_lr(lr_start: float, lr_end: float, n: int, u: int) -> float:
+    """The anneal's rate at update ``u`` of ``n``: a half cosine from ``lr_start`` (u = 0) to ``lr_end`` (u = n − 1)."""
+    frac = u / (n - 1) if n > 1 else 1.0
+    return float(lr_end + 0.5 * (lr_start - lr_end) * (1.0 + np.cos(np.pi * frac)))
+
+
+def anneal_estimate_s(cfg: BCConfig, history: list[dict]) -> float:
+    """Seconds to keep for the anneal, judged by the last iteration in ``history``: its updates at that
+    iteration's pace, plus what it spent beyond collecting and updating (saving, the evaluation)."""
+    if cfg.anneal_updates <= 0 or not history:
+        return 0.0
+    rec = history[-1]
+    per_update = float(rec["train_s"]) / max(int(rec["updates"]), 1)
+    overhead = max(float(rec.get("wall_s", 0.0)) - float(rec["collect_s"]) - float(rec["train_s"]), 0.0)
+    return cfg.anneal_updates * per_update + overhead
+
+
+def _anneal(model, store: FrameStore, optimizer, cfg: BCConfig, state: dict, out: Path, log: Callable[[str], None],
+            after_anneal: Callable[[Path, Any], dict] | None, out_of_time: Callable[[float], bool] | None) -> dict:
+    """The consolidation updates after the last iteration (``bc.anneal_updates``); ``state["anneal"]`` records them.
+
+    Why: the iterations' rate decays over ``bc.iterations``, but the time budget stops the loop earlier on
+    a slow CPU (run v25: 7 of 14, the last at lr 1.3e-4), so the final iterate still carries the noise of
+    its last large steps (teacher_val DS swung 41-73 between iterations). Annealing on the whole aggregate
+    settles it on the aggregate's fit, the policy DAgger's guarantee is about.
+    """
+    n = int(cfg.anneal_updates)
+    done = int(state["done_iterations"])
+    if n <= 0 or done == 0 or "anneal" in state:
+        return state
+    if out_of_time is not None and out_of_time(anneal_estimate_s(cfg, state["history"])):
+        log(f"[bc] time budget: no anneal ({n} updates) after iteration {done - 1}")
+        return state
+    policy = model.policy
+    lr_start, lr_end = float(state["history"][-1]["lr"]), float(cfg.anneal_lr_final)
+    t0 = time.perf_counter()
+    rng = np.random.default_rng([cfg.seed, done, 1])  # not an iteration's stream ([seed, k])
+    agg = _updates(policy, optimizer, store, cfg, rng, n, log=log, tag="anneal",
+                   lr_of=lambda u: anneal_lr(lr_start, lr_end, n, u))
+    t1 = time.perf_counter()
+    path = out / "anneal.zip"
+    model.save(path)
+    rec: dict[str, Any] = {"from_iteration": done - 1, "updates": n, "lr_start": lr_start, "lr_end": lr_end,
+                           "frames": len(store), "train_s": round(t1 - t0, 1),
+                           **{key: round(float(np.mean(v[-100:])), 4) for key, v in agg.items()}}
+    if after_anneal is not None:
+        rec.update(after_anneal(path, model) or {})
+    rec["wall_s"] = round(time.perf_counter() - t0, 1)
+    state["anneal"] = rec
+    atomic_write_bytes(out / "state.json", json.dumps(state, indent=1).encode())
+    log("[bc] anneal: " + json.dumps(rec))
     return state

@@ -3,7 +3,7 @@
 ``train(config, out)`` runs, in ``OUT``:
 
 1. the behaviour-cloning warm start (:mod:`teacher.bc`, when ``bc.enabled``), evaluated after every
-   DAgger iteration;
+   DAgger iteration and after the anneal (``bc.anneal_updates``), whose ``bc/anneal.zip`` then goes on;
 2. SB3 PPO with :class:`~teacher.policy.RoachPolicy` on ``n_envs`` :class:`~teacher.env.MultiTownEnv`
    workers (``SubprocVecEnv``; ``DummyVecEnv`` with ``train.vec_env: dummy``), logging to
    ``OUT/logs`` (TensorBoard when installed, SB3's CSV logger + stdout always), checkpoints every
@@ -435,11 +435,21 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
                 f" (run wall {clock.save():.0f} s)")
             return {"ds": res["ds"], "rc": res["rc"], "is": res["is"]}
 
-        bc_state = run_dagger(model, env, bc_cfg, out, log=say, after_iteration=after, out_of_time=out_of_time)
+        def after_anneal(path: Path, m) -> dict:
+            if not t["eval_after_bc_iterations"]:
+                return {}
+            res = evaluate_checkpoint(path, cfg, out / "evals" / "bc_anneal")
+            best = book.record("bc_anneal", path, res, timesteps=0)
+            say(f"[eval] bc anneal: DS {res['ds']:.1f} RC {res['rc']:.1f} IS {res['is']:.3f}{' (best)' if best else ''}"
+                f" (run wall {clock.save():.0f} s)")
+            return {"ds": res["ds"], "rc": res["rc"], "is": res["is"]}
+
+        bc_state = run_dagger(model, env, bc_cfg, out, log=say, after_iteration=after, out_of_time=out_of_time,
+                              after_anneal=after_anneal)
         env.close()
         if int(bc_state["done_iterations"]) == 0:
             raise ValueError(f"train.time_budget_s: {budget:g} s was spent before the first DAgger iteration")
-        bc_final = out / "bc" / f"iter_{int(bc_state['done_iterations']) - 1}.zip"
+        bc_final = out / "bc" / ("anneal.zip" if "anneal" in bc_state else f"iter_{int(bc_state['done_iterations']) - 1}.zip")
         if n_total <= 0 or out_of_time(0.0):
             atomic_write_bytes(out / "final.zip", bc_final.read_bytes())
             why = "n_timesteps is 0" if n_total <= 0 else f"the time budget of {budget:.0f} s is spent"

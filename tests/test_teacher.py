@@ -851,7 +851,8 @@ def test_zero_ppo_timesteps_ships_the_last_dagger_iteration_as_final(tmp_path):
     from teacher.train import load_config, train
 
     over = {"bev": TINY_BEV, "env": TINY_ENV, "n_envs": 1, "n_steps": 32, "batch_size": 32, "n_timesteps": 0,
-            "bc": {"iterations": 2, "steps_per_iter": 30, "updates_per_iter": 1, "batch_size": 8},
+            "bc": {"iterations": 2, "steps_per_iter": 30, "updates_per_iter": 1, "batch_size": 8,
+                   "anneal_updates": 0},
             "train": {"vec_env": "dummy", "eval_after_bc_iterations": False, "verbose": 0}}
     lines: list[str] = []
     train(load_config(overrides=over), tmp_path / "run", log=lines.append)
@@ -1049,3 +1050,72 @@ def test_expert_sees_bev_gives_the_expert_the_rasters_field_of_view():
     assert base == {"max_speed": 6.0}  # the config is not modified
     with pytest.raises(ValueError, match="expert_sees_bev"):
         expert_config_of(BCConfig(expert_config={"perception_box": [1, 1, 1]}, expert_sees_bev=True), _Env())
+
+
+def test_anneal_lr_is_a_half_cosine_between_the_rates():
+    from teacher.bc import anneal_lr
+
+    lrs = [anneal_lr(1e-3, 1e-5, 5, u) for u in range(5)]
+    assert lrs[0] == pytest.approx(1e-3) and lrs[-1] == pytest.approx(1e-5)
+    assert lrs[2] == pytest.approx(0.5 * (1e-3 + 1e-5))  # the midpoint of a half cosine is the mean
+    assert all(a > b for a, b in zip(lrs, lrs[1:]))
+    assert anneal_lr(1e-3, 1e-5, 1, 0) == pytest.approx(1e-5)
+
+
+def test_dagger_anneal_reserves_its_time_runs_once_and_feeds_final(tmp_path, monkeypatch):
+    import teacher.bc as bcmod
+    from teacher.bc import BCConfig, anneal_estimate_s, run_dagger
+    from teacher.train import _spaces_env, build_model, load_config
+
+    for bad in ({"anneal_updates": -1}, {"anneal_updates": 2.5}, {"anneal_lr_final": 0.0},
+                {"anneal_updates": 3, "ema_decay": 0.5}):
+        with pytest.raises(ValueError, match=f"bc.{next(iter(bad))}"):
+            BCConfig(**bad)
+    rec = {"train_s": 10.0, "updates": 5, "collect_s": 4.0, "wall_s": 17.0}
+    assert anneal_estimate_s(BCConfig(anneal_updates=20), [rec]) == pytest.approx(20 * 2.0 + 3.0)
+    assert anneal_estimate_s(BCConfig(), [rec]) == 0.0 and anneal_estimate_s(BCConfig(anneal_updates=20), []) == 0.0
+
+    lrs: list[float] = []
+    update = bcmod.bc_update
+
+    def recording_update(policy, optimizer, *a, **kw):
+        lrs.append(optimizer.param_groups[0]["lr"])
+        return update(policy, optimizer, *a, **kw)
+
+    monkeypatch.setattr(bcmod, "bc_update", recording_update)
+    cfg = load_config(overrides={"bev": TINY_BEV, "env": TINY_ENV, "n_steps": 64, "batch_size": 32})
+    env = MultiTownEnv(TINY_ENV, {"blocked_s": 5.0}, TINY_BEV, vehicles=4, pedestrians=0)
+    model = build_model(cfg, _spaces_env(env), verbose=0)
+    bc = BCConfig(iterations=3, steps_per_iter=30, updates_per_iter=2, batch_size=8, lr=1e-3, lr_final=1e-4,
+                  anneal_updates=3, anneal_lr_final=1e-6, torch_threads=1)
+    asked: list[float] = []
+    seen: list[Path] = []
+    state = run_dagger(model, env, bc, tmp_path, log=lambda _m: None,
+                       out_of_time=lambda est: asked.append(est) or len(asked) == 3,
+                       after_anneal=lambda p, m: seen.append(p) or {"ds": 1.0})
+    h = state["history"]
+    assert state["done_iterations"] == 2 and state["stopped"] == "time_budget"
+    # the question before iteration 1 carried iteration 0's wall time plus the anneal's estimate
+    assert asked[1] == pytest.approx(h[0]["wall_s"] + anneal_estimate_s(bc, h[:1]))
+    assert asked[3] == pytest.approx(anneal_estimate_s(bc, h))  # then the anneal's own question
+    a = state["anneal"]
+    assert a["from_iteration"] == 1 and a["updates"] == 3 and a["ds"] == 1.0
+    assert lrs[-3:] == pytest.approx([h[1]["lr"], 0.5 * (h[1]["lr"] + 1e-6), 1e-6])
+    assert seen == [tmp_path / "bc" / "anneal.zip"] and seen[0].is_file()
+    n_updates = len(lrs)
+    # a resume with the budget spent neither iterates nor anneals again
+    state2 = run_dagger(model, env, bc, tmp_path, log=lambda _m: None, out_of_time=lambda est: True)
+    env.close()
+    assert state2["anneal"] == a and len(lrs) == n_updates
+
+
+def test_train_ships_the_anneal_as_final(tmp_path):
+    from teacher.train import load_config, train
+
+    over = {"bev": TINY_BEV, "env": TINY_ENV, "n_envs": 1, "n_steps": 32, "batch_size": 32, "n_timesteps": 0,
+            "bc": {"iterations": 1, "steps_per_iter": 30, "updates_per_iter": 1, "batch_size": 8, "anneal_updates": 2},
+            "train": {"vec_env": "dummy", "eval_after_bc_iterations": False, "verbose": 0}}
+    train(load_config(overrides=over), tmp_path / "run", log=lambda _m: None)
+    run = tmp_path / "run"
+    assert (run / "final.zip").read_bytes() == (run / "bc" / "anneal.zip").read_bytes()
+    assert (run / "final.zip").read_bytes() != (run / "bc" / "iter_0.zip").read_bytes()
