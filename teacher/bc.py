@@ -645,15 +645,21 @@ def anneal_lr(lr_start: float, lr_end: float, n: int, u: int) -> float:
     return float(lr_end + 0.5 * (lr_start - lr_end) * (1.0 + np.cos(np.pi * frac)))
 
 
+#: headroom on the anneal's time estimate: resuming run v25 to anneal, its updates took 0.74 s each (the
+#: last iteration's 0.57 s) and its evaluation 117 s (83 s): 1008 s against an estimate of 767 s
+ANNEAL_TIME_MARGIN = 1.3
+
+
 def anneal_estimate_s(cfg: BCConfig, history: list[dict]) -> float:
     """Seconds to keep for the anneal, judged by the last iteration in ``history``: its updates at that
-    iteration's pace, plus what it spent beyond collecting and updating (saving, the evaluation)."""
+    iteration's pace, plus what it spent beyond collecting and updating (saving, the evaluation), times
+    :data:`ANNEAL_TIME_MARGIN`."""
     if cfg.anneal_updates <= 0 or not history:
         return 0.0
     rec = history[-1]
     per_update = float(rec["train_s"]) / max(int(rec["updates"]), 1)
     overhead = max(float(rec.get("wall_s", 0.0)) - float(rec["collect_s"]) - float(rec["train_s"]), 0.0)
-    return cfg.anneal_updates * per_update + overhead
+    return ANNEAL_TIME_MARGIN * (cfg.anneal_updates * per_update + overhead)
 
 
 def _anneal(model, store: FrameStore, optimizer, cfg: BCConfig, state: dict, out: Path, log: Callable[[str], None],

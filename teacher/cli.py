@@ -66,12 +66,20 @@ def eval_cmd(
     """Score a checkpoint with the leaderboard runner (agent ``roach``)."""
     from tt_envs.leaderboard.runner import run_suite
 
+    _check_checkpoint(checkpoint)
     bench = _benchmarks_for(suite, benchmarks)
     res = run_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, workers=workers, repetitions=repetitions,
                     out=str(out) if out else None, benchmarks_path=str(bench) if bench else None)
     sc = res["global_record"]["scores"]
     typer.echo(json.dumps({"suite": suite, "ds": sc["score_composed"], "rc": sc["score_route"], "is": sc["score_penalty"],
                            "infractions": res["global_record"]["meta"].get("infraction_counts")}, indent=1))
+
+
+def _check_checkpoint(checkpoint: Path) -> None:
+    """A missing checkpoint is a usage error here: the leaderboard runner would score every route as
+    "Failed - Agent couldn't be set up" (CARLA's semantics) and report DS 0 with exit status 0."""
+    if not checkpoint.is_file():
+        raise typer.BadParameter(f"checkpoint: {checkpoint} is not a file", param_hint="CHECKPOINT")
 
 
 def _benchmarks_for(suite: str, benchmarks: Optional[Path]) -> Optional[Path]:
@@ -109,6 +117,7 @@ def diagnose_cmd(
         raise typer.BadParameter(f"--expert: not JSON ({e}): {expert!r}") from e
     if expert_config is not None and not isinstance(expert_config, dict):
         raise typer.BadParameter(f"--expert: expected a JSON object of autopilot options, got {expert!r}")
+    _check_checkpoint(checkpoint)
     bench = _benchmarks_for(suite, benchmarks)
     doc = diagnose_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, expert_config=expert_config,
                          repetitions=repetitions, workers=workers, benchmarks_path=str(bench) if bench else None,

@@ -7,6 +7,10 @@ decides long routes, so before shipping, :func:`select_checkpoint` re-scores the
 of ``OUT/evals.csv`` on ``teacher_val_long`` (training towns, 1-2 km routes, :mod:`teacher.val_suites`)
 and picks the best there. Still training towns only: the held-out town05 never takes part in a choice.
 
+The anneal (``bc.anneal_updates``: ``OUT/bc/anneal.zip``, the run's final policy) is a candidate
+whether or not its teacher_val DS is among the ``top``: it is the policy the recipe trains toward, and
+one noisy 8-route score should not drop it (run v23: its teacher_val DS 50.7 was fourth of six).
+
 ``average_last=k`` adds one more candidate: the uniform average of the weights of the last ``k`` DAgger
 iterations (:func:`average_checkpoints`, stochastic weight averaging over iterates). With a decaying
 learning rate the late iterates sit close together and differ mostly by the noise of their last
@@ -27,7 +31,10 @@ from typing import Any
 from teacher.val_suites import LONG_SUITE, TEACHER_BENCHMARKS
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
-__all__ = ["average_checkpoints", "select_checkpoint"]
+__all__ = ["average_checkpoints", "select_checkpoint", "ANNEAL_TAG"]
+
+#: the evals.csv tag of ``bc/anneal.zip`` (``bc.anneal_updates``), always a candidate when it exists
+ANNEAL_TAG = "bc_anneal"
 
 
 def average_checkpoints(paths: list[Path], out: str | Path) -> Path:
@@ -81,6 +88,10 @@ def select_checkpoint(run: str | Path, *, top: int = 3, suite: str = LONG_SUITE,
         its = list(range(done - average_last, done))
         avg = average_checkpoints([run / "bc" / f"iter_{k}.zip" for k in its], run / "bc" / f"avg_{its[0]}_{its[-1]}.zip")
         picked.append({"tag": f"bc_avg_{its[0]}_{its[-1]}", "checkpoint": str(avg), "ds": None})
+    anneal = run / "bc" / "anneal.zip"
+    if anneal.is_file() and all(r["tag"] != ANNEAL_TAG for r in picked):
+        ds = next((r["ds"] for r in rows if r["tag"] == ANNEAL_TAG), None)
+        picked.append({"tag": ANNEAL_TAG, "checkpoint": str(anneal), "ds": ds})
     t0 = time.perf_counter()
     candidates = []
     for r in picked:

@@ -36,6 +36,7 @@ import numpy as np
 import yaml
 
 from teacher.bc import BCConfig, run_dagger
+from teacher.select import ANNEAL_TAG
 from teacher.bev import TeacherBevSpec
 from teacher.env import EnvConfig, MultiTownEnv, RewardConfig, make_env_fn
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
@@ -438,8 +439,8 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
         def after_anneal(path: Path, m) -> dict:
             if not t["eval_after_bc_iterations"]:
                 return {}
-            res = evaluate_checkpoint(path, cfg, out / "evals" / "bc_anneal")
-            best = book.record("bc_anneal", path, res, timesteps=0)
+            res = evaluate_checkpoint(path, cfg, out / "evals" / ANNEAL_TAG)
+            best = book.record(ANNEAL_TAG, path, res, timesteps=0)
             say(f"[eval] bc anneal: DS {res['ds']:.1f} RC {res['rc']:.1f} IS {res['is']:.3f}{' (best)' if best else ''}"
                 f" (run wall {clock.save():.0f} s)")
             return {"ds": res["ds"], "rc": res["rc"], "is": res["is"]}

@@ -116,6 +116,9 @@ def test_bad_inputs_name_the_field():
         diagnose_suite("autopilot", "smoke", stall_s=float("nan"))
     res = CliRunner().invoke(teacher_app, ["diagnose", "x.zip", "--suite", "smoke", "--expert", "{max_speed: 4"])
     assert res.exit_code != 0 and "--expert" in res.output
+    for cmd in (["diagnose", "no-such.zip", "--suite", "smoke"], ["eval", "no-such.zip", "--suite", "smoke"]):
+        res = CliRunner().invoke(teacher_app, cmd)  # not a DS 0 run with exit status 0
+        assert res.exit_code == 2 and "no-such.zip is not a file" in res.output
 
 
 def test_cli_diagnoses_the_shipped_teacher_on_one_route(tmp_path):

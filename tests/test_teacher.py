@@ -920,6 +920,12 @@ def test_select_rescores_the_top_checkpoints_and_ship_takes_the_winner(tiny_mode
     assert doc["candidates"][1]["val_ds"] is None and (run / "bc" / "avg_0_1.zip").is_file()
     with pytest.raises(ValueError, match="average_last"):
         select_checkpoint(run, average_last=3)
+    # the anneal is a candidate even below the top by validation DS
+    shutil.copyfile(path, run / "bc" / "anneal.zip")
+    long_ds["bc_anneal"] = 90.0
+    doc = select_checkpoint(run, top=1)
+    assert [c["tag"] for c in doc["candidates"]] == ["bc_1", "bc_anneal"] and doc["selected"] == "bc_anneal"
+    assert doc["checkpoint"] == str(run / "bc" / "anneal.zip") and doc["candidates"][1]["val_ds"] is None
 
 
 def test_average_checkpoints_is_the_mean_of_the_policy_weights(tiny_model, tmp_path):
@@ -1064,7 +1070,7 @@ def test_anneal_lr_is_a_half_cosine_between_the_rates():
 
 def test_dagger_anneal_reserves_its_time_runs_once_and_feeds_final(tmp_path, monkeypatch):
     import teacher.bc as bcmod
-    from teacher.bc import BCConfig, anneal_estimate_s, run_dagger
+    from teacher.bc import ANNEAL_TIME_MARGIN, BCConfig, anneal_estimate_s, run_dagger
     from teacher.train import _spaces_env, build_model, load_config
 
     for bad in ({"anneal_updates": -1}, {"anneal_updates": 2.5}, {"anneal_lr_final": 0.0},
@@ -1072,7 +1078,7 @@ def test_dagger_anneal_reserves_its_time_runs_once_and_feeds_final(tmp_path, mon
         with pytest.raises(ValueError, match=f"bc.{next(iter(bad))}"):
             BCConfig(**bad)
     rec = {"train_s": 10.0, "updates": 5, "collect_s": 4.0, "wall_s": 17.0}
-    assert anneal_estimate_s(BCConfig(anneal_updates=20), [rec]) == pytest.approx(20 * 2.0 + 3.0)
+    assert anneal_estimate_s(BCConfig(anneal_updates=20), [rec]) == pytest.approx(ANNEAL_TIME_MARGIN * (20 * 2.0 + 3.0))
     assert anneal_estimate_s(BCConfig(), [rec]) == 0.0 and anneal_estimate_s(BCConfig(anneal_updates=20), []) == 0.0
 
     lrs: list[float] = []

@@ -135,7 +135,8 @@ ThinkTwice-Roach-v0:
     eval_benchmarks: teacher/configs/benchmarks_teacher.yaml
     eval_workers: 2              # training waits during an evaluation: both cores
     eval_after_bc_iterations: true
-    time_budget_s: 6000          # wall time for BC + PPO + evaluations (the issue allows 2 h): run v22 ran 13 iterations
+    time_budget_s: 6900          # wall time for BC + PPO + evaluations (the issue allows 2 h; the anneal's time is kept
+                                # within it, with ANNEAL_TIME_MARGIN): 6000 up to run v25. Run v22 ran 13 iterations
                                 # in 5729 s (run v18, at 5000, 8). Run v25 (this recipe unchanged, 6600 s on a 2-core
                                 # AVX2 CPU without bf16: 7 iterations in 6157 s, teacher_val DS 28.9 63.0 68.4 41.3 57.3
                                 # 73.0 69.5) selected avg_3_6 (teacher_val_long 38.99): town05_long DS 41.71, RC 71.51,
