@@ -87,7 +87,11 @@ so the teacher's policy is first cloned from the rule-based expert, DAgger style
 * after each collection, ``updates_per_iter`` Adam steps on minibatches of the aggregate: Beta
   negative log-likelihood of the label (clipped ``label_clip`` inside the unit interval) plus
   ``vf_coef`` · MSE of the value head trained on *detached* features (so the return scale cannot
-  disturb the cloned features).
+  disturb the cloned features);
+* after the last iteration, with ``anneal_updates`` > 0, that many more steps on the final aggregate
+  (no collection) at a rate falling along a half cosine from the last iteration's to
+  ``anneal_lr_final``, saved as ``OUT/bc/anneal.zip`` (see :func:`_anneal`). Resumed runs v25 / v23
+  with 1200: town05_long DS 41.71 -> 57.69 and 37.12 -> 41.66.
 
 The aggregate is saved per iteration (``OUT/bc/data_k.npz``) and the policy after each iteration
 (``OUT/bc/iter_k.zip``), so an interrupted warm start resumes at the next iteration.
