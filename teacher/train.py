@@ -36,9 +36,9 @@ import numpy as np
 import yaml
 
 from teacher.bc import BCConfig, run_dagger
-from teacher.select import ANNEAL_TAG
 from teacher.bev import TeacherBevSpec
 from teacher.env import EnvConfig, MultiTownEnv, RewardConfig, make_env_fn
+from teacher.select import ANNEAL_TAG
 from tt_envs.leaderboard.routes_io import atomic_write_bytes
 
 __all__ = ["ENV_ID", "DEFAULT_CONFIG", "load_config", "build_model", "train", "latest_checkpoint", "evaluate_checkpoint"]
