@@ -426,24 +426,21 @@ def train(config: str | Path | dict | None = None, out: str | Path = "runs/roach
         env = make_single_env(cfg, {"blocked_s": bc_cfg.blocked_s})
         model = build_model(cfg, _spaces_env(env), verbose=0)
 
-        def after(k: int, m) -> dict:
-            if not t["eval_after_bc_iterations"] and k != bc_cfg.iterations - 1:
-                return {}
-            ckp = out / "bc" / f"iter_{k}.zip"
-            res = evaluate_checkpoint(ckp, cfg, out / "evals" / f"bc_{k}")
-            best = book.record(f"bc_{k}", ckp, res, timesteps=0)
-            say(f"[eval] bc iteration {k}: DS {res['ds']:.1f} RC {res['rc']:.1f} IS {res['is']:.3f}{' (best)' if best else ''}"
+        def scored(tag: str, ckp: Path, what: str) -> dict:
+            """Score a warm-start checkpoint on the eval suite, log it to evals.csv / best.zip and say so."""
+            res = evaluate_checkpoint(ckp, cfg, out / "evals" / tag)
+            best = book.record(tag, ckp, res, timesteps=0)
+            say(f"[eval] bc {what}: DS {res['ds']:.1f} RC {res['rc']:.1f} IS {res['is']:.3f}{' (best)' if best else ''}"
                 f" (run wall {clock.save():.0f} s)")
             return {"ds": res["ds"], "rc": res["rc"], "is": res["is"]}
 
-        def after_anneal(path: Path, m) -> dict:
-            if not t["eval_after_bc_iterations"]:
+        def after(k: int, m) -> dict:
+            if not t["eval_after_bc_iterations"] and k != bc_cfg.iterations - 1:
                 return {}
-            res = evaluate_checkpoint(path, cfg, out / "evals" / ANNEAL_TAG)
-            best = book.record(ANNEAL_TAG, path, res, timesteps=0)
-            say(f"[eval] bc anneal: DS {res['ds']:.1f} RC {res['rc']:.1f} IS {res['is']:.3f}{' (best)' if best else ''}"
-                f" (run wall {clock.save():.0f} s)")
-            return {"ds": res["ds"], "rc": res["rc"], "is": res["is"]}
+            return scored(f"bc_{k}", out / "bc" / f"iter_{k}.zip", f"iteration {k}")
+
+        def after_anneal(path: Path, m) -> dict:
+            return scored(ANNEAL_TAG, path, "anneal") if t["eval_after_bc_iterations"] else {}
 
         bc_state = run_dagger(model, env, bc_cfg, out, log=say, after_iteration=after, out_of_time=out_of_time,
                               after_anneal=after_anneal)
