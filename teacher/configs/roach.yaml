@@ -121,6 +121,7 @@ ThinkTwice-Roach-v0:
                                 # loop before lr_final on a slow CPU (run v25: 7 of 14 iterations, the last at 1.3e-4).
                                 # Runs resumed with it: v25 town05_long DS 41.71 (its selection) -> 57.69, 4 of 30 records
                                 # blocked (13); v23 37.12 (its last iteration) -> 41.66
+                                # Run v26 (this recipe, seeds 1/1): DS 42.13; 2250 updates filling its budget: 43.31
     ema_decay: 0.0               # > 0: save and drive an EMA of the update weights. Off: run v13 (0.995, else this
                                 # recipe) scored town05_long DS 43.73 (v9 49.42; teacher_val_long 48.22)
     torch_threads: 2             # the env is idle during the updates: both cores
