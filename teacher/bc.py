@@ -677,7 +677,16 @@ def _anneal(model, store: FrameStore, optimizer, cfg: BCConfig, state: dict, out
     """
     n = int(cfg.anneal_updates)
     done = int(state["done_iterations"])
-    if n <= 0 or done == 0 or "anneal" in state:
+    if "anneal" in state:
+        # a resume after the anneal: the policy holds the last iteration's weights (run_dagger loads
+        # iter_k), but the run's BC policy, the one PPO warm-starts from, is the anneal's
+        from stable_baselines3.common.save_util import load_from_zip_file
+
+        _d, params, _ = load_from_zip_file(str(out / "anneal.zip"), device="cpu", print_system_info=False)
+        model.policy.load_state_dict(params["policy"])
+        log(f"[bc] resumed after the anneal ({out / 'anneal.zip'})")
+        return state
+    if n <= 0 or done == 0:
         return state
     if out_of_time is not None and out_of_time(anneal_estimate_s(cfg, state["history"])):
         log(f"[bc] time budget: no anneal ({n} updates) after iteration {done - 1}")

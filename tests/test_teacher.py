@@ -1109,10 +1109,21 @@ def test_dagger_anneal_reserves_its_time_runs_once_and_feeds_final(tmp_path, mon
     assert lrs[-3:] == pytest.approx([h[1]["lr"], 0.5 * (h[1]["lr"] + 1e-6), 1e-6])
     assert seen == [tmp_path / "bc" / "anneal.zip"] and seen[0].is_file()
     n_updates = len(lrs)
-    # a resume with the budget spent neither iterates nor anneals again
+    # a resume with the budget spent neither iterates nor anneals again, and leaves the policy holding
+    # the anneal's weights (what PPO warm-starts from), not iteration 1's that the resume loads first
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    th.manual_seed(1)
+    for p in model.policy.parameters():
+        p.data.normal_()
     state2 = run_dagger(model, env, bc, tmp_path, log=lambda _m: None, out_of_time=lambda est: True)
     env.close()
     assert state2["anneal"] == a and len(lrs) == n_updates
+    annealed = load_from_zip_file(str(seen[0]), device="cpu", print_system_info=False)[1]["policy"]
+    last_iter = load_from_zip_file(str(tmp_path / "bc" / "iter_1.zip"), device="cpu", print_system_info=False)[1]["policy"]
+    now = model.policy.state_dict()
+    assert all(th.equal(now[k], annealed[k]) for k in annealed)
+    assert not all(th.equal(now[k], last_iter[k]) for k in last_iter)
 
 
 def test_train_ships_the_anneal_as_final(tmp_path):
