@@ -25,7 +25,8 @@
 ThinkTwice-Roach-v0:
   n_envs: 2
   n_timesteps: 0                # PPO fine-tuning off: in run v4 (9 DAgger iterations, then 182k PPO steps)
-                                # it took teacher_val DS from 64.5 to 17-47; --set n_timesteps=N turns it on
+                                # it took teacher_val DS from 64.5 to 17-47; --set n_timesteps=N turns it on.
+                                # Run v26 + 120k PPO steps in the 971 s its budget left: town05_long DS 42.13 -> 12.88
   policy: teacher.policy:RoachPolicy
   learning_rate: 2.0e-5
   n_steps: 1024
