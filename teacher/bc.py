@@ -682,6 +682,8 @@ def _anneal(model, store: FrameStore, optimizer, cfg: BCConfig, state: dict, out
         # iter_k), but the run's BC policy, the one PPO warm-starts from, is the anneal's
         from stable_baselines3.common.save_util import load_from_zip_file
 
+        if not (out / "anneal.zip").is_file():
+            raise FileNotFoundError(f"{out / 'state.json'}: records an anneal, but {out / 'anneal.zip'} is missing")
         _d, params, _ = load_from_zip_file(str(out / "anneal.zip"), device="cpu", print_system_info=False)
         model.policy.load_state_dict(params["policy"])
         log(f"[bc] resumed after the anneal ({out / 'anneal.zip'})")
