@@ -506,6 +506,16 @@ def iteration_lr(cfg: BCConfig, k: int) -> float:
     return float(cfg.lr) * (float(cfg.lr_final) / float(cfg.lr)) ** frac
 
 
+def _load_policy(policy, path: Path, state_path: Path) -> None:
+    """``policy`` ← the policy weights of the SB3 zip ``path``, which ``state_path`` says a resume needs."""
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    if not path.is_file():
+        raise FileNotFoundError(f"{state_path}: the resume needs {path}, which is missing")
+    _d, params, _ = load_from_zip_file(str(path), device="cpu", print_system_info=False)
+    policy.load_state_dict(params["policy"])
+
+
 def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[[str], None] = print,
                after_iteration: Callable[[int, Any], None] | None = None,
                out_of_time: Callable[[float], bool] | None = None,
@@ -516,6 +526,7 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
     plus the anneal's estimate (:func:`anneal_estimate_s`); when it answers True the iterations stop there
     (``state["stopped"] = "time_budget"``). Then, with ``bc.anneal_updates``, the anneal runs (once, unless
     its own estimate overruns) and writes ``OUT/bc/anneal.zip``; ``after_anneal(path, model)`` adds to its record.
+    A resume after the anneal loads ``anneal.zip`` into the policy and returns: the warm start is over.
     """
     from tt_agents.registry import load_agent
 
@@ -525,12 +536,14 @@ def run_dagger(model, env, cfg: BCConfig, out_dir: str | Path, *, log: Callable[
     state = json.loads(state_path.read_text()) if state_path.exists() else {"done_iterations": 0, "history": []}
     policy = model.policy
     start = int(state["done_iterations"])
+    if "anneal" in state:
+        # the warm start ended with its anneal: its policy is the run's BC policy (PPO warm-starts from it),
+        # and neither iterations nor the aggregate are needed again
+        _load_policy(policy, out / "anneal.zip", state_path)
+        log(f"[bc] resumed after the anneal ({out / 'anneal.zip'})")
+        return state
     if start > 0:
-        ck = out / f"iter_{start - 1}.zip"
-        from stable_baselines3.common.save_util import load_from_zip_file
-
-        _d, params, _ = load_from_zip_file(str(ck), device="cpu", print_system_info=False)
-        policy.load_state_dict(params["policy"])
+        _load_policy(policy, out / f"iter_{start - 1}.zip", state_path)
         store = FrameStore.load(out / f"data_{start - 1}.npz")
         log(f"[bc] resumed after iteration {start - 1} ({len(store)} frames)")
     else:
@@ -677,17 +690,6 @@ def _anneal(model, store: FrameStore, optimizer, cfg: BCConfig, state: dict, out
     """
     n = int(cfg.anneal_updates)
     done = int(state["done_iterations"])
-    if "anneal" in state:
-        # a resume after the anneal: the policy holds the last iteration's weights (run_dagger loads
-        # iter_k), but the run's BC policy, the one PPO warm-starts from, is the anneal's
-        from stable_baselines3.common.save_util import load_from_zip_file
-
-        if not (out / "anneal.zip").is_file():
-            raise FileNotFoundError(f"{out / 'state.json'}: records an anneal, but {out / 'anneal.zip'} is missing")
-        _d, params, _ = load_from_zip_file(str(out / "anneal.zip"), device="cpu", print_system_info=False)
-        model.policy.load_state_dict(params["policy"])
-        log(f"[bc] resumed after the anneal ({out / 'anneal.zip'})")
-        return state
     if n <= 0 or done == 0:
         return state
     if out_of_time is not None and out_of_time(anneal_estimate_s(cfg, state["history"])):

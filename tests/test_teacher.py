@@ -1117,13 +1117,16 @@ def test_dagger_anneal_reserves_its_time_runs_once_and_feeds_final(tmp_path, mon
     for p in model.policy.parameters():
         p.data.normal_()
     state2 = run_dagger(model, env, bc, tmp_path, log=lambda _m: None, out_of_time=lambda est: True)
-    env.close()
     assert state2["anneal"] == a and len(lrs) == n_updates
     annealed = load_from_zip_file(str(seen[0]), device="cpu", print_system_info=False)[1]["policy"]
     last_iter = load_from_zip_file(str(tmp_path / "bc" / "iter_1.zip"), device="cpu", print_system_info=False)[1]["policy"]
     now = model.policy.state_dict()
     assert all(th.equal(now[k], annealed[k]) for k in annealed)
     assert not all(th.equal(now[k], last_iter[k]) for k in last_iter)
+    # with budget left, too: the warm start ended with its anneal
+    state3 = run_dagger(model, env, bc, tmp_path, log=lambda _m: None, out_of_time=lambda est: False)
+    env.close()
+    assert state3["done_iterations"] == 2 and state3["anneal"] == a and len(lrs) == n_updates
 
 
 def test_train_ships_the_anneal_as_final(tmp_path):
