@@ -12,6 +12,7 @@ import argparse
 import tempfile
 import time
 
+from tt_agents.registry import agent_factory
 from tt_envs.leaderboard.runner import run_suite
 
 
@@ -24,7 +25,7 @@ def main() -> None:
     a = p.parse_args()
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
-        res = run_suite(a.agent, a.suite, repetitions=a.repetitions, workers=a.workers, out=out)
+        res = run_suite(agent_factory(a.agent), a.suite, repetitions=a.repetitions, workers=a.workers, out=out)
         wall = time.perf_counter() - t0
     recs = res["_checkpoint"]["records"]
     sim = sum(r["meta"]["duration_game"] for r in recs)

@@ -112,7 +112,7 @@ import torch as th
 from teacher.config_keys import checked_fields
 from teacher.env import FAILURE_REASONS, control_to_acc
 from tt_agents.autopilot import CONFLICT_REASONS
-from tt_envs.leaderboard.routes_io import atomic_write_bytes
+from tt_envs.fileio import atomic_write_bytes
 
 #: below this speed (m/s) a frame whose label is "go" is a start (``BCConfig.start_weight``)
 START_SPEED_MS = 0.5

@@ -64,11 +64,12 @@ def eval_cmd(
     repetitions: Optional[int] = typer.Option(None, "--repetitions", "-r", help="default: the suite's"),
 ) -> None:
     """Score a checkpoint with the leaderboard runner (agent ``roach``)."""
+    from tt_agents.registry import agent_factory
     from tt_envs.leaderboard.runner import run_suite
 
     _check_checkpoint(checkpoint)
     bench = _benchmarks_for(suite, benchmarks)
-    res = run_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, workers=workers, repetitions=repetitions,
+    res = run_suite(agent_factory("roach", {"checkpoint": str(checkpoint)}), suite, workers=workers, repetitions=repetitions,
                     out=str(out) if out else None, benchmarks_path=str(bench) if bench else None)
     sc = res["global_record"]["scores"]
     typer.echo(json.dumps({"suite": suite, "ds": sc["score_composed"], "rc": sc["score_route"], "is": sc["score_penalty"],
@@ -109,7 +110,7 @@ def diagnose_cmd(
     """Drive the checkpoint with the DAgger expert riding along; for each collision and each long standstill,
     what each of them did."""
     from teacher.diagnose import diagnose_suite
-    from tt_envs.leaderboard.routes_io import atomic_write_bytes
+    from tt_envs.fileio import atomic_write_bytes
 
     try:
         expert_config = None if expert is None else json.loads(expert)

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from teacher.val_suites import LONG_SUITE, TEACHER_BENCHMARKS
-from tt_envs.leaderboard.routes_io import atomic_write_bytes
+from tt_envs.fileio import atomic_write_bytes
 
 __all__ = ["average_checkpoints", "select_checkpoint", "ANNEAL_TAG"]
 
@@ -64,6 +64,7 @@ def select_checkpoint(run: str | Path, *, top: int = 3, suite: str = LONG_SUITE,
                       benchmarks: str | Path = TEACHER_BENCHMARKS, average_last: int = 0) -> dict[str, Any]:
     """Re-score the run's ``top`` checkpoints by validation DS (and, with ``average_last``, the average
     of the last DAgger iterations) on ``suite``; returns ``selection.json``."""
+    from tt_agents.registry import agent_factory
     from tt_envs.leaderboard.runner import run_suite
 
     run = Path(run)
@@ -95,7 +96,7 @@ def select_checkpoint(run: str | Path, *, top: int = 3, suite: str = LONG_SUITE,
     t0 = time.perf_counter()
     candidates = []
     for r in picked:
-        res = run_suite("roach", suite, agent_config={"checkpoint": r["checkpoint"]}, workers=workers,
+        res = run_suite(agent_factory("roach", {"checkpoint": r["checkpoint"]}), suite, workers=workers,
                         out=str(run / "selection" / r["tag"]), resume=True, benchmarks_path=str(benchmarks))
         sc = res["global_record"]["scores"]
         candidates.append({"tag": r["tag"], "checkpoint": r["checkpoint"], "val_ds": None if r["ds"] is None else float(r["ds"]),

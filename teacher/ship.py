@@ -22,7 +22,7 @@ from typing import Any
 
 import yaml
 
-from tt_envs.leaderboard.routes_io import atomic_write_bytes
+from tt_envs.fileio import atomic_write_bytes
 
 __all__ = ["PACKAGED_CHECKPOINT", "PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "sha256_of", "suite_result", "ship"]
 

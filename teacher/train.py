@@ -39,7 +39,7 @@ from teacher.bc import BCConfig, run_dagger
 from teacher.bev import TeacherBevSpec
 from teacher.env import EnvConfig, MultiTownEnv, RewardConfig, make_env_fn
 from teacher.select import ANNEAL_TAG
-from tt_envs.leaderboard.routes_io import atomic_write_bytes
+from tt_envs.fileio import atomic_write_bytes
 
 __all__ = ["ENV_ID", "DEFAULT_CONFIG", "load_config", "build_model", "train", "latest_checkpoint", "evaluate_checkpoint"]
 
@@ -189,6 +189,7 @@ def latest_checkpoint(out: str | Path) -> Path | None:
 
 def evaluate_checkpoint(path: str | Path, cfg: dict, out_dir: str | Path) -> dict:
     """DS / RC / IS of a checkpoint on ``train.eval_suite`` (LB 1.0 via run_suite, agent ``roach``)."""
+    from tt_agents.registry import agent_factory
     from tt_envs.leaderboard.runner import run_suite
 
     t = cfg["train"]
@@ -197,7 +198,7 @@ def evaluate_checkpoint(path: str | Path, cfg: dict, out_dir: str | Path) -> dic
         root = Path(__file__).resolve().parent.parent
         bench = str(root / bench)
     t0 = time.perf_counter()
-    res = run_suite("roach", t["eval_suite"], agent_config={"checkpoint": str(path)}, workers=int(t["eval_workers"]),
+    res = run_suite(agent_factory("roach", {"checkpoint": str(path)}), t["eval_suite"], workers=int(t["eval_workers"]),
                     out=str(out_dir), benchmarks_path=bench)
     sc = res["global_record"]["scores"]
     return {

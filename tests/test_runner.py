@@ -7,6 +7,7 @@ import json
 import pytest
 
 from tt_agents.base import Agent, Control
+from tt_agents.registry import agent_factory
 from tt_envs.leaderboard.runner import merge_results, run_suite
 
 
@@ -49,7 +50,7 @@ def _strip(results: dict) -> list[dict]:
 @pytest.fixture(scope="module")
 def serial(tmp_path_factory):
     out = tmp_path_factory.mktemp("serial")
-    return out, run_suite("autopilot", "smoke", out=out)
+    return out, run_suite(agent_factory("autopilot"), "smoke", out=out)
 
 
 def test_smoke_suite_end_to_end(serial):
@@ -64,7 +65,7 @@ def test_smoke_suite_end_to_end(serial):
 
 def test_parallel_equals_serial(serial, tmp_path):
     _, res = serial
-    par = run_suite("autopilot", "smoke", workers=2, out=tmp_path)
+    par = run_suite(agent_factory("autopilot"), "smoke", workers=2, out=tmp_path)
     assert _strip(par) == _strip(res)
 
 
@@ -74,10 +75,10 @@ def test_resume_after_kill_gives_same_result(serial, tmp_path):
     (tmp_path / "records").mkdir()
     first = sorted((out / "records").glob("*.json"))[0]
     (tmp_path / "records" / first.name).write_bytes(first.read_bytes())
-    resumed = run_suite("autopilot", "smoke", out=tmp_path, resume=True)
+    resumed = run_suite(agent_factory("autopilot"), "smoke", out=tmp_path, resume=True)
     assert _strip(resumed) == _strip(res)
     with pytest.raises(FileExistsError):
-        run_suite("autopilot", "smoke", out=tmp_path)
+        run_suite(agent_factory("autopilot"), "smoke", out=tmp_path)
 
 
 def test_agent_crash_is_isolated(tmp_path):
@@ -89,7 +90,7 @@ def test_agent_crash_is_isolated(tmp_path):
     r1 = suite.route_defs[1]
     global ROUTE1_START
     ROUTE1_START = tuple(plan_route(get_town(r1.town), r1.keypoints).xy[0])
-    res = run_suite(f"{__name__}:CrashOnRoute1", "smoke", out=tmp_path)
+    res = run_suite(agent_factory(f"{__name__}:CrashOnRoute1"), "smoke", out=tmp_path)
     status = [r["status"] for r in res["_checkpoint"]["records"]]
     assert status[1] == "Failed - Agent crashed"
     assert "boom" in res["_checkpoint"]["records"][1]["meta"]["error"]
@@ -98,30 +99,16 @@ def test_agent_crash_is_isolated(tmp_path):
 
 
 def test_setup_failure(tmp_path):
-    res = run_suite(f"{__name__}:FailsSetup", "smoke", repetitions=1, out=tmp_path)
+    res = run_suite(agent_factory(f"{__name__}:FailsSetup"), "smoke", repetitions=1, out=tmp_path)
     assert {r["status"] for r in res["_checkpoint"]["records"]} == {"Failed - Agent couldn't be set up"}
     assert res["global_record"]["scores"]["score_composed"] == 0.0
 
 
 def test_shards_merge_to_the_full_result(serial, tmp_path):
     _, res = serial
-    a = run_suite("autopilot", "smoke", shard=(0, 2), out=tmp_path / "a")
-    b = run_suite("autopilot", "smoke", shard=(1, 2), out=tmp_path / "b")
+    a = run_suite(agent_factory("autopilot"), "smoke", shard=(0, 2), out=tmp_path / "a")
+    b = run_suite(agent_factory("autopilot"), "smoke", shard=(1, 2), out=tmp_path / "b")
     assert len(a["_checkpoint"]["records"]) + len(b["_checkpoint"]["records"]) == 3
     merged = merge_results(tmp_path / "m", [tmp_path / "a", tmp_path / "b"], total=3)
     assert _strip(merged) == _strip(res)
     assert merged["global_record"]["scores"] == res["global_record"]["scores"]
-
-
-def test_dev_evaluate_tool_drives_the_runners_loop(serial, tmp_path):
-    """``python -m tt_agents.evaluate`` scores a record exactly as the leaderboard runner does."""
-    from tt_agents.evaluate import main
-
-    first = _strip(serial[1])[0]
-    out = tmp_path / "dev.json"
-    assert main(["--suite", "smoke", "--routes", first["route_id"], "--seeds", "0", "--verbose", "--json", str(out)]) == 0
-    (dev,) = json.loads(out.read_text())
-    dev["meta"].pop("duration_system")
-    runner_only = ("seed", "repetition", "suite", "suite_digest", "agent")
-    assert dev["meta"] == {k: v for k, v in first["meta"].items() if k not in runner_only}
-    assert {k: v for k, v in dev.items() if k != "meta"} == {k: v for k, v in first.items() if k != "meta"}

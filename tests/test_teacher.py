@@ -888,9 +888,9 @@ def test_select_rescores_the_top_checkpoints_and_ship_takes_the_winner(tiny_mode
     long_ds = {"bc_1": 35.0, "bc_2": 55.0, "bc_0": 99.0}  # bc_0 is not in the top 2 by validation DS
     calls = []
 
-    def fake_run_suite(agent, suite, *, agent_config, out, **kw):
+    def fake_run_suite(agent, suite, *, out, **kw):
         tag = Path(out).name
-        calls.append((agent, suite, tag))
+        calls.append((agent.name, suite, tag))
         ds = long_ds[tag]
         return {"global_record": {"scores": {"score_composed": ds, "score_route": 100.0, "score_penalty": ds / 100},
                                   "meta": {"infraction_counts": {}}}}

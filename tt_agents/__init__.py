@@ -8,7 +8,6 @@
 * :mod:`tt_agents.gym_adapter`: :class:`~tt_agents.gym_adapter.AgentPolicy` and
   :func:`~tt_agents.gym_adapter.run_episode` for plain Gymnasium loops.
 * :mod:`tt_agents.autopilot`: the privileged rule-based expert.
-* :mod:`tt_agents.evaluate`: ``python -m tt_agents.evaluate --suite town05_long`` (development loop).
 """
 
 from tt_agents.base import Agent, Control, SensorConfigError, validate_sensors

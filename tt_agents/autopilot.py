@@ -40,7 +40,7 @@ the corridor that needs more than ``hazard_decel`` is an emergency brake (thrott
 Roach's expert's hazard rule (SPEC §7) adapted: ``self.debug["hazard"]`` says when, and
 ``self.debug`` also names the binding constraint (``reason``, ``actor``) for data collection.
 
-Measured (``python -m tt_agents.evaluate --suite town05_long --seeds 0,1,2``): RC 100 on all 30
+Measured (``thinktwice eval --agent autopilot --suite town05_long``, 3 repetitions): RC 100 on all 30
 records, no collision, no red light, no outside-lane; the only infractions are the stop-sign
 passes the simulation core reports without the ego ever entering the sign's area (its 20 m
 look-ahead is one point, not CARLA's every point of the 20 m).

@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -247,3 +247,18 @@ class Agent:
         except (TypeError, ValueError):
             raise TypeError(f"{type(self).__name__}.run_step: must return a Control, got {type(c).__name__}") from None
         return Control(t, s, b)
+
+
+@runtime_checkable
+class AgentFactory(Protocol):
+    """What the leaderboard runner is given: a picklable callable that builds a fresh agent.
+
+    ``name`` and ``config`` are recorded in every result. :func:`tt_agents.registry.agent_factory`
+    makes one for a registered name or ``module:Class``; the runner itself never imports agents.
+    """
+
+    name: str
+    config: Any
+
+    def __call__(self) -> Agent: ...
+

@@ -12,10 +12,12 @@ model::
 from __future__ import annotations
 
 import importlib
+from dataclasses import dataclass
+from typing import Any
 
 from tt_agents.base import Agent
 
-__all__ = ["AgentLoadError", "register_agent", "known_agents", "load_agent", "agent_class"]
+__all__ = ["AgentLoadError", "RegisteredAgent", "agent_class", "agent_factory", "known_agents", "load_agent", "register_agent"]
 
 _REGISTRY: dict[str, str] = {
     "autopilot": "tt_agents.autopilot:Autopilot",
@@ -76,3 +78,21 @@ def agent_class(name_or_path: str) -> type[Agent]:
 def load_agent(name_or_path: str, config: dict | str | None = None) -> Agent:
     """Instantiate an agent (its ``setup(config)`` runs in the constructor)."""
     return agent_class(name_or_path)(config)
+
+
+@dataclass(frozen=True)
+class RegisteredAgent:
+    """A picklable :class:`~tt_agents.base.AgentFactory` for a registered name or ``module:Class``."""
+
+    name: str
+    config: Any = None
+
+    def __call__(self) -> Agent:
+        return load_agent(self.name, self.config)
+
+
+def agent_factory(name_or_path: str, config: Any = None) -> RegisteredAgent:
+    """The factory the leaderboard runner takes; resolves the class now, so a bad name fails here."""
+    agent_class(name_or_path)
+    return RegisteredAgent(name_or_path, config)
+

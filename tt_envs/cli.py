@@ -123,6 +123,7 @@ def eval_(
     """Score an agent on a suite under CARLA Leaderboard 1.0 rules."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
+    from tt_agents.registry import agent_factory
     from tt_envs.leaderboard.runner import run_suite
 
     sh = None
@@ -136,7 +137,7 @@ def eval_(
     with Progress("[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console) as bar:
         task = bar.add_task(f"{agent} on {suite}", total=None)
         results = run_suite(
-            agent, suite, repetitions=repetitions, workers=workers, out=out, resume=resume, shard=sh,
+            agent_factory(agent), suite, repetitions=repetitions, workers=workers, out=out, resume=resume, shard=sh,
             benchmarks_path=benchmarks, progress=lambda k, n: bar.update(task, completed=k, total=n),
         )
     _print_results(results, time.perf_counter() - t0)
@@ -154,6 +155,7 @@ def drive(
     """Drive one route of a suite, optionally recording the dashboard to a video; print its score."""
     import cv2
 
+    from tt_agents.registry import agent_factory
     from tt_envs.leaderboard.benchmarks import load_benchmarks
     from tt_envs.leaderboard.runner import evaluate_route, suite_jobs
     from tt_envs.sensors.suite import SensorSuite, SuiteConfig
@@ -181,7 +183,7 @@ def drive(
         writer.write(frame[..., ::-1])
 
     t0 = time.perf_counter()
-    rec = evaluate_route(agent, None, s, jobs[0], on_tick=record if video is not None else None)
+    rec = evaluate_route(agent_factory(agent), s, jobs[0], on_tick=record if video is not None else None)
     if writer is not None:
         writer.release()
         console.print(f"wrote {video}")

@@ -76,7 +76,7 @@ def generate(
 def sync_yaml() -> None:
     """Rewrite the packaged copy of benchmarks.yaml from the checkout's top-level file."""
     from tt_envs.leaderboard.benchmarks import _CHECKOUT_YAML, _PACKAGED_YAML, load_benchmarks, packaged_yaml_text
-    from tt_envs.leaderboard.routes_io import atomic_write_bytes
+    from tt_envs.fileio import atomic_write_bytes
 
     if not _CHECKOUT_YAML.is_file():
         console.print(f"[red]no {_CHECKOUT_YAML}: run this from a source checkout[/red]")

@@ -43,7 +43,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 import xml.etree.ElementTree as ET
 import zlib
 from collections.abc import Mapping, Sequence
@@ -54,6 +53,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from tt_envs.constants import RoadOption
+from tt_envs.fileio import atomic_write_bytes
 
 if TYPE_CHECKING:  # pragma: no cover
     from tt_envs.route.planning import DenseRoute
@@ -76,7 +76,6 @@ __all__ = [
     "WEATHERS",
     "RouteDef",
     "ScenarioDef",
-    "atomic_write_bytes",
     "generate_suite",
     "load_routes",
     "load_scenarios",
@@ -226,31 +225,6 @@ class ScenarioDef:
 # --------------------------------------------------------------------------------------------------
 # Files
 # --------------------------------------------------------------------------------------------------
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and ``os.replace``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the usual mode
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
-
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
 def _fmt(v: float, nd: int = 3) -> str:
     s = f"{float(v):.{nd}f}"
     return f"{0.0:.{nd}f}" if float(s) == 0.0 else s  # no "-0.000"

@@ -15,6 +15,7 @@ agent until the scorer ends the route and returns the LB 1.0 record. Everything 
 
 from __future__ import annotations
 
+import inspect
 import json
 import multiprocessing as mp
 import time
@@ -23,9 +24,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
+import numpy as np
+
+from tt_agents.base import AgentFactory
+from tt_agents.sensor_interface import SensorInterface, global_plans
+from tt_envs.fileio import atomic_write_bytes
 from tt_envs.leaderboard.benchmarks import Suite, load_benchmarks
-from tt_envs.leaderboard.routes_io import atomic_write_bytes
 from tt_envs.leaderboard.scoring import RouteScorer, aggregate, summary_markdown
+from tt_envs.world import World, WorldConfig
 
 RECORDS_DIR = "records"
 
@@ -64,8 +70,6 @@ _WORLDS: dict[tuple, Any] = {}
 
 def _world_for(suite: Suite, town: str):
     """A World per (town, traffic, tick) in this process (towns compile once per process)."""
-    from tt_envs.world import World, WorldConfig
-
     rules = suite.rules_for()
     vehicles, pedestrians = suite.traffic_for(town)
     key = (town, vehicles, pedestrians, rules.tick_hz)
@@ -83,8 +87,6 @@ def drive_record(world, make_agent: Callable[[], Any], rules, route_id: str, key
     couldn't be set up"); an exception in ``run_step`` ends only this record ("Failed - Agent crashed").
     ``on_tick(world)`` runs after every tick (videos, event logs); it must not change the world.
     """
-    from tt_agents.sensor_interface import SensorInterface, global_plans
-
     t0 = time.perf_counter()
     world.reset(seed, route_keypoints=keypoints, **_scenario_kwargs(world, list(scenarios or [])))
     scorer = RouteScorer(rules, world.route, route_id, index)
@@ -121,16 +123,15 @@ def drive_record(world, make_agent: Callable[[], Any], rules, route_id: str, key
     return rec
 
 
-def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job, on_tick: Callable[[Any], None] | None = None) -> dict:
-    """Drive one record and return its LB 1.0 record (with our provenance under ``meta``).
+def evaluate_route(agent: AgentFactory, suite: Suite, job: Job, on_tick: Callable[[Any], None] | None = None) -> dict:
+    """Drive one record with a fresh ``agent()`` and return its LB 1.0 record (with our provenance
+    under ``meta``).
 
     ``on_tick(world)`` is called after every tick (e.g. to record a video); it must not change the world.
     """
-    from tt_agents.registry import load_agent
-
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
-    rec = drive_record(_world_for(suite, route.town), lambda: load_agent(agent_name, agent_config), suite.rules_for(),
+    rec = drive_record(_world_for(suite, route.town), agent, suite.rules_for(),
                        route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
     rec["meta"].update(
         {
@@ -138,7 +139,7 @@ def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job, o
             "repetition": job.repetition,
             "suite": suite.name,
             "suite_digest": suite.digest(),
-            "agent": agent_name,
+            "agent": agent.name,
         }
     )
     return rec
@@ -146,8 +147,6 @@ def evaluate_route(agent_name: str, agent_config: Any, suite: Suite, job: Job, o
 
 def _scenario_kwargs(world, scenarios: list[dict]) -> dict:
     """Pass the route's scenarios to worlds that can run them."""
-    import inspect
-
     if scenarios and "scenarios" in inspect.signature(world.reset).parameters:
         return {"scenarios": scenarios}
     return {}
@@ -158,24 +157,21 @@ def _traffic_speed(world) -> float | None:
     f = world.fleet
     if f.n == 0:
         return None
-    import numpy as np
-
     d = np.hypot(f.xy[:, 0] - world.ego.x, f.xy[:, 1] - world.ego.y)
     near = d < 50.0
     return float(f.v[near].mean()) if near.any() else None
 
 
 def _run_job(args: tuple) -> tuple[Job, dict]:
-    agent_name, agent_config, bench_path, suite_name, job = args
+    agent, bench_path, suite_name, job = args
     suite = load_benchmarks(bench_path).suite(suite_name)
-    return job, evaluate_route(agent_name, agent_config, suite, job)
+    return job, evaluate_route(agent, suite, job)
 
 
 def run_suite(
-    agent_name: str,
+    agent: AgentFactory,
     suite_name: str,
     *,
-    agent_config: Any = None,
     repetitions: int | None = None,
     workers: int = 1,
     out: str | Path | None = None,
@@ -184,7 +180,9 @@ def run_suite(
     benchmarks_path: str | Path | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> dict:
-    """Evaluate ``agent_name`` on a suite; return (and with ``out``, write) the LB 1.0 results."""
+    """Evaluate the agents ``agent()`` builds on a suite; return (and with ``out``, write) the LB 1.0
+    results. ``agent`` is picklable (``workers > 1`` sends it to worker processes), e.g.
+    :func:`tt_agents.registry.agent_factory`."""
     bench = load_benchmarks(benchmarks_path)
     suite = bench.suite(suite_name)
     jobs = suite_jobs(suite, repetitions)
@@ -219,16 +217,16 @@ def run_suite(
     path = str(bench.path) if bench.path is not None else None
     if workers <= 1 or len(todo) <= 1:
         for job in todo:
-            finished(job, evaluate_route(agent_name, agent_config, suite, job))
+            finished(job, evaluate_route(agent, suite, job))
     else:
         ctx = mp.get_context("spawn")
         with ctx.Pool(min(workers, len(todo))) as pool:
-            args = [(agent_name, agent_config, path, suite_name, j) for j in todo]
+            args = [(agent, path, suite_name, j) for j in todo]
             for job, rec in pool.imap_unordered(_run_job, args):
                 finished(job, rec)
     records = [done[j.index] for j in sorted(jobs, key=lambda j: j.index)]
     results = aggregate(records, total if shard is None else len(jobs))
-    results["meta"] = {"agent": agent_name, "agent_config": _plain(agent_config), "suite": suite_name,
+    results["meta"] = {"agent": agent.name, "agent_config": _plain(agent.config), "suite": suite_name,
                        **suite.provenance(), "shard": list(shard) if shard else None}
     if out_dir is not None:
         write_results(out_dir, results)

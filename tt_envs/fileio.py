@@ -1,0 +1,52 @@
+"""Crash-safe file writes shared by the leaderboard, the teacher and the students.
+
+Every result, checkpoint copy, run state and record is written through :func:`atomic_write_bytes`:
+a temporary file in the destination folder, ``fsync``, then ``os.replace``. A reader therefore sees
+either the old file or the whole new one, never a torn write, which is what makes ``--resume`` safe
+after a kill.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+__all__ = ["atomic_write_bytes", "atomic_write_json", "atomic_write_text"]
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a temporary file in the same folder and ``os.replace``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the file the usual mode
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
+    """:func:`atomic_write_bytes` of UTF-8 text."""
+    return atomic_write_bytes(path, text.encode())
+
+
+def atomic_write_json(path: str | os.PathLike, doc: Any, *, indent: int | None = 1) -> Path:
+    """:func:`atomic_write_bytes` of ``json.dumps(doc, indent=indent)``."""
+    return atomic_write_bytes(path, json.dumps(doc, indent=indent).encode())
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
