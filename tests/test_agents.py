@@ -113,8 +113,10 @@ def test_load_agent_by_name_and_path():
         load_agent(f"{__name__}:Missing")
     with pytest.raises(AgentLoadError, match="not a subclass"):
         load_agent("numpy:ndarray")
-    with pytest.raises(ValueError, match="autopilot config: unknown key"):
+    with pytest.raises(ValueError, match=r"AutopilotConfig.speedfactor: unknown key \(got 1.0\)"):
         load_agent("autopilot", {"speedfactor": 1.0})
+    with pytest.raises(ValueError, match=r"AutopilotConfig.max_speed: .*\(got 'fast'\)"):
+        load_agent("autopilot", {"max_speed": "fast"})
 
 
 def test_control_validation():
@@ -267,47 +269,6 @@ def test_autopilot_past_the_line_at_red_stops_until_its_rear_is_past(past_m, wai
         events = _drive(w, agent, 10.0)
         assert not any(ev.red_lights for ev in events)
     assert w.route.s_along[w.route_index] > s_line + 10.0, "drives on (at green, or at once when committed)"
-
-
-def test_autopilot_perception_box_keeps_only_actors_whose_centre_is_inside_it():
-    """``perception_box`` (ahead, behind, half width) in the ego frame: an expert that sees what a BEV
-    shows. Points just inside / outside each edge, for an ego that is not axis-aligned."""
-    w = World(WorldConfig(town="town01", vehicles=0, pedestrians=0))
-    w.reset(0)
-    agent = load_agent("autopilot", {"perception_box": [30.4, 8.0, 19.2]})
-    agent.set_world(w)
-    e = w.ego
-    fwd = np.array([math.cos(e.yaw), math.sin(e.yaw)])
-    left = np.array([-fwd[1], fwd[0]])
-    offsets = [(30.3, 0.0, True), (30.5, 0.0, False), (-7.9, 0.0, True), (-8.1, 0.0, False),
-               (0.0, 19.1, True), (0.0, -19.1, True), (10.0, 19.3, False), (10.0, -19.3, False), (29.0, 18.0, True)]
-    xy = np.array([[e.x, e.y] + lon * fwd + lat * left for lon, lat, _ in offsets])
-    assert agent._in_view(xy).tolist() == [inside for _, _, inside in offsets]
-    assert load_agent("autopilot")._in_view(xy) is True  # no box: all
-    for bad in ([30.0, 8.0], [30.0, -1.0, 19.0], [0.0, 0.0, 19.0], [30.0, 8.0, float("nan")], "wide", ["30", 8.0, 19.0]):
-        with pytest.raises(ValueError, match="perception_box"):
-            load_agent("autopilot", {"perception_box": bad})
-
-
-def test_autopilot_with_a_perception_box_brakes_only_for_actors_inside_it():
-    """Over a drive in traffic, every actor named as the binding constraint lies inside the box."""
-    box = (20.0, 4.0, 10.0)
-    w = World(WorldConfig(town="town03", vehicles=120, pedestrians=80, route_length=(300.0, 400.0)))
-    w.reset(2)  # meets leads and a crossing vehicle in its first 60 s
-    agent = load_agent("autopilot", {"perception_box": list(box)})
-    agent.set_world(w)
-    agent.set_global_plan(*global_plans(w))
-    named = collections.Counter()
-    for _ in range(600):
-        c = agent({}, w.time)
-        why, who = agent.debug.get("reason") or "", agent.debug.get("actor")
-        if who is not None and who >= 0 and ("vehicle" in why or "pedestrian" in why):
-            xy = (w.fleet.xy if "vehicle" in why else w.crowd.xy)[who]
-            lon, lat = world_to_ego(xy, (w.ego.x, w.ego.y), w.ego.yaw)
-            assert -box[1] < lon < box[0] and abs(lat) < box[2], (why, lon, lat)
-            named[why] += 1
-        w.step(c.throttle, c.steer, c.brake)
-    assert named["obstacle_vehicle"] > 0 and named["conflict_vehicle"] > 0, f"too few actors met to test: {named}"
 
 
 def test_autopilot_drops_a_yellow_go_it_did_not_drive():

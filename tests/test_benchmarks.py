@@ -21,7 +21,7 @@ from tt_envs.leaderboard.benchmarks import (
     packaged_yaml_text,
     suite_digest,
 )
-from tt_envs.leaderboard.cli_routes import routes_app
+from tt_cli.routes import routes_app
 from tt_envs.leaderboard.routes_io import (
     DATA_DIR,
     DAYLIGHTS,

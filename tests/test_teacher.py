@@ -910,7 +910,7 @@ def test_select_rescores_the_top_checkpoints_and_ship_takes_the_winner(tiny_mode
     long_ds["bc_avg_0_1"] = 80.0
     from typer.testing import CliRunner
 
-    from tt_envs.cli import app
+    from tt_cli.main import app
 
     res = CliRunner().invoke(app, ["teacher", "select", str(run), "--top", "1", "--average-last", "2"])
     assert res.exit_code == 0, res.output

@@ -51,12 +51,14 @@ Everything per tick is whole-array numpy over the actors near the ego (no per-ac
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
+from pydantic import Field
+
 from tt_agents.base import Agent, Control
-from tt_envs.geometry import boxes_overlap_cross, points_in_boxes, world_to_ego
+from tt_envs.config import ConfigModel
+from tt_envs.geometry import boxes_overlap_cross, points_in_boxes
 from tt_envs.traffic.signals import GREEN, RED, YELLOW
 
 __all__ = ["Autopilot", "AutopilotConfig", "CONFLICT_REASONS", "HAZARD_REASONS"]
@@ -67,8 +69,9 @@ CONFLICT_REASONS = ("conflict_vehicle", "conflict_pedestrian")
 HAZARD_REASONS = ("obstacle_vehicle", "obstacle_pedestrian") + CONFLICT_REASONS
 
 
-@dataclass
-class AutopilotConfig:
+class AutopilotConfig(ConfigModel):
+    """The autopilot's parameters (``load_agent("autopilot", {...})``); unknown keys are an error."""
+
     # lateral
     lookahead_m: float = 2.5
     lookahead_s: float = 0.35
@@ -86,7 +89,7 @@ class AutopilotConfig:
     red_rear_margin_m: float = 0.5  # past the line at red: committed once the rear is this close to it
     yellow_comfort_decel: float = 3.0
     yellow_max_decel: float = 7.0
-    yellow_go_min_speed_ms: float = 0.5  # a "go" on yellow is dropped once the ego stands below this
+    yellow_go_min_speed_ms: float = Field(0.5, gt=0.0, allow_inf_nan=False)  # a "go" on yellow is dropped once the ego stands below this
     stop_sign_centre_m: float = 3.0  # centre this far before the stop line at a stop sign
     stop_sign_dwell_s: float = 0.5
     # obstacles / forecasts
@@ -120,40 +123,9 @@ class AutopilotConfig:
     # off the route by more than off_route_m (fully at twice it), the actor corridor starts at the ego and
     # merges back into the route over max(off_route_merge_m, off_route_merge_per_m * offset) metres
     # (the route planner's lane change: 15 m per 3.5 m lane)
-    off_route_m: float = 1.0
-    off_route_merge_m: float = 10.0
-    off_route_merge_per_m: float = 4.3
-    #: (ahead_m, behind_m, half_width_m) of an ego-frame box: only vehicles and pedestrians whose centre
-    #: is inside it are obstacles or forecast; None: all within the radii. A DAgger expert that sees
-    #: what its student's BEV shows (teacher.bc ``expert_sees_bev``) brakes only for visible actors.
-    perception_box: tuple[float, float, float] | None = None
-
-    @classmethod
-    def from_any(cls, config) -> "AutopilotConfig":
-        if config is None or isinstance(config, str):
-            return cls()
-        if isinstance(config, AutopilotConfig):
-            return config
-        known = {f.name for f in fields(cls)}
-        bad = sorted(set(config) - known)
-        if bad:
-            raise ValueError(f"autopilot config: unknown key(s) {bad}; known: {', '.join(sorted(known))}")
-        return cls(**config)
-
-    def __post_init__(self) -> None:
-        for name in ("off_route_m", "off_route_merge_m", "off_route_merge_per_m", "yellow_go_min_speed_ms"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0.0):
-                raise ValueError(f"autopilot config: {name} must be a finite number > 0, got {v!r}")
-        box = self.perception_box
-        if box is not None:
-            ok = isinstance(box, (list, tuple)) and len(box) == 3 and all(isinstance(x, (int, float)) for x in box)
-            vals = tuple(float(x) for x in box) if ok else ()
-            if not ok or not all(math.isfinite(x) and x >= 0.0 for x in vals) or vals[0] + vals[1] <= 0 or vals[2] <= 0:
-                raise ValueError(f"autopilot config: perception_box must be [ahead_m, behind_m, half_width_m] "
-                                 f"(finite, >= 0, a non-empty box), got {box!r}")
-            self.perception_box = vals
-
+    off_route_m: float = Field(1.0, gt=0.0, allow_inf_nan=False)
+    off_route_merge_m: float = Field(10.0, gt=0.0, allow_inf_nan=False)
+    off_route_merge_per_m: float = Field(4.3, gt=0.0, allow_inf_nan=False)
 
 def _wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
@@ -166,7 +138,7 @@ class Autopilot(Agent):
     privileged = True
 
     def setup(self, config) -> None:
-        self.cfg = AutopilotConfig.from_any(config)
+        self.cfg = AutopilotConfig.from_dict(config)
         self._route = None
         self.debug: dict = {}
 
@@ -473,7 +445,7 @@ class Autopilot(Agent):
         fl = w.fleet
         if fl.n:
             d = np.hypot(fl.xy[:, 0] - ex, fl.xy[:, 1] - ey)
-            sel = np.nonzero((d < c.vehicle_radius_m) & self._in_view(fl.xy))[0]
+            sel = np.nonzero(d < c.vehicle_radius_m)[0]
             if len(sel):
                 groups.append(("vehicle", sel, taus) + self._vehicle_forecast(sel, taus))
         cr = w.crowd
@@ -483,7 +455,7 @@ class Autopilot(Agent):
             # crossing only when the ego leaves them a gap). The geometric test (5 forecast points
             # against the lanes) also catches sidewalk edges that cut across a road, e.g. at bends.
             d = np.hypot(cr.xy[:, 0] - ex, cr.xy[:, 1] - ey)
-            sel = np.nonzero((d < c.pedestrian_radius_m) & self._in_view(cr.xy))[0]
+            sel = np.nonzero(d < c.pedestrian_radius_m)[0]
             if len(sel):
                 taus_p = np.arange(0.0, c.pedestrian_horizon_s + 1e-9, c.pedestrian_step_s)
                 pf = self._pedestrian_forecast(sel, taus_p)
@@ -661,15 +633,6 @@ class Autopilot(Agent):
         ob = ob.copy()
         ob[free] = False
         return ob
-
-    def _in_view(self, xy: np.ndarray) -> np.ndarray | bool:
-        """Which of the (N, 2) centres ``xy`` lie in :attr:`AutopilotConfig.perception_box` (True: no box)."""
-        box = self.cfg.perception_box
-        if box is None:
-            return True
-        e = self.world.ego
-        p = world_to_ego(xy, (e.x, e.y), e.yaw)
-        return (p[:, 0] < box[0]) & (p[:, 0] > -box[1]) & (np.abs(p[:, 1]) < box[2])
 
     def _vehicle_forecast(self, sel: np.ndarray, taus: np.ndarray):
         """Rolled-out boxes of fleet vehicles ``sel`` along their lane paths: (K, T, 2), (K, T), ..."""

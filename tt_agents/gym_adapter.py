@@ -32,6 +32,8 @@ import numpy as np
 
 from tt_agents.base import Agent
 from tt_agents.sensor_interface import SensorInterface, global_plans
+from tt_envs.leaderboard.rules import Rules
+from tt_envs.leaderboard.scoring import RouteScorer
 
 __all__ = ["AgentPolicy", "run_episode"]
 
@@ -84,9 +86,6 @@ def run_episode(env, agent: Agent, seed: int | None = None, *, route=None, rules
     env terminates / truncates or the scorer says the route has ended (blocked, deviation, timeout).
     The record gains ``meta.steps`` and ``meta.return``.
     """
-    from tt_envs.leaderboard.rules import Rules
-    from tt_envs.leaderboard.scoring import RouteScorer
-
     t0 = time.perf_counter()
     opts = {"route": np.asarray(route, float)} if route is not None else None
     obs, info = env.reset(seed=seed, options=opts)

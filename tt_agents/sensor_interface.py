@@ -31,6 +31,7 @@ import numpy as np
 
 from tt_agents.base import validate_sensors
 from tt_envs.route.planning import carla_gps_plan, global_plan
+from tt_envs.sensors.carla_providers import register_all
 from tt_envs.sensors.measurements import (
     GNSS_NOISE_ALT_STD_M,
     GNSS_NOISE_LAT_STD_DEG,
@@ -131,8 +132,6 @@ def global_plans(world) -> tuple[list, list]:
 
 def _register_sensor_suite() -> None:
     """Cameras and the LiDAR come from the sensor suite (:mod:`tt_envs.sensors.carla_providers`)."""
-    from tt_envs.sensors.carla_providers import register_all
-
     register_all(lambda t, fn: register_sensor_provider(t, fn, overwrite=True))
 
 

@@ -20,6 +20,7 @@ import numpy as np
 
 from tt_envs.constants import RoadOption
 from tt_envs.sensors.bev import colorize
+from tt_envs.sensors.scene import colorize_semantic
 
 TILE_W, TILE_H = 320, 160
 #: LiDAR top view: metres shown around the ego in each direction.
@@ -59,8 +60,6 @@ def dashboard(world, sensors) -> np.ndarray:
         if "rgb" in d:
             return _tile(d["rgb"], cid)
         if "semantic" in d:
-            from tt_envs.sensors.scene import colorize_semantic
-
             return _tile(colorize_semantic(d["semantic"]), cid + " (semantic)")
         return _tile(None, cid + " (off)")
 

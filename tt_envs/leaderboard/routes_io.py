@@ -48,16 +48,15 @@ import zlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from tt_envs.constants import RoadOption
 from tt_envs.fileio import atomic_write_bytes
+from tt_envs.route.planning import DenseRoute, plan_route, random_route, route_keypoints
+from tt_envs.towns import CompiledMap, get_town
 
-if TYPE_CHECKING:  # pragma: no cover
-    from tt_envs.route.planning import DenseRoute
-    from tt_envs.towns.compiled import CompiledMap
 
 __all__ = [
     "DATA_DIR",
@@ -394,9 +393,6 @@ def suite_filenames(name: str) -> tuple[str, str]:
 # --------------------------------------------------------------------------------------------------
 def plan_route_def(route: RouteDef, cmap: CompiledMap | None = None) -> DenseRoute:
     """The dense route a runner builds from ``route``'s keypoints (``plan_route`` on its town)."""
-    from tt_envs.route.planning import plan_route
-    from tt_envs.towns import get_town
-
     return plan_route(cmap if cmap is not None else get_town(route.town), route.keypoints)
 
 
@@ -580,8 +576,6 @@ def _suite_specs(name: str, seed: int) -> list[_RouteSpec]:
 
 
 def _draw_route(cmap: CompiledMap, rng: np.random.Generator, lo: float, hi: float, what: str) -> tuple[np.ndarray, DenseRoute]:
-    from tt_envs.route.planning import plan_route, random_route, route_keypoints
-
     for _ in range(ROUTE_TRIES):
         try:
             r = random_route(cmap, rng, lo, hi, max_tries=20)
@@ -611,8 +605,6 @@ def generate_routes(name: str, specs: Sequence[tuple[str, float, float]], seed: 
 
 
 def _generate(name: str, specs: list[_RouteSpec], seed: int) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
-    from tt_envs.towns import get_town
-
     routes: list[RouteDef] = []
     scenarios: dict[str, list[ScenarioDef]] = {}
     for k, sp in enumerate(specs):

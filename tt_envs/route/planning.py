@@ -51,6 +51,7 @@ from tt_envs.constants import (
     RoadOption,
 )
 from tt_envs.geometry import world_to_ego
+from tt_envs.sensors.measurements import location_to_gnss
 from tt_envs.towns.compiled import CompiledMap
 
 try:  # the map's own tolerance for "a lane starts where another ends"
@@ -746,8 +747,6 @@ def global_plan_gnss(
     Uses CARLA's Mercator conversion ``tt_envs.sensors.measurements.location_to_gnss``;
     :func:`carla_gps_plan` turns the result into the leaderboard's ``[({'lat','lon','z'}, option)]``.
     """
-    from tt_envs.sensors.measurements import location_to_gnss
-
     idx, xy, opt = global_plan(route, max_spacing, leaderboard_rule=leaderboard_rule)
     lat, lon, alt = location_to_gnss(xy[:, 0], xy[:, 1], z, lat_ref=lat_ref, lon_ref=lon_ref)
     return idx, np.stack([lat, lon, alt], axis=1), opt

@@ -35,7 +35,7 @@ from tt_envs.scenarios.tools import (
     spawn_vehicle,
 )
 from tt_envs.traffic.signals import RED
-from tt_envs.traffic.vehicles import IDM_COMFORT_DECEL
+from tt_envs.traffic.vehicles import IDM_COMFORT_DECEL, VehicleFleet
 
 #: Farthest an actor is spawned before its stop line (m).
 MAX_SPAWN_BEFORE_LINE_M = 60.0
@@ -92,8 +92,6 @@ class JunctionScenario(Scenario):
     def feasible_on(cls, cmap, route, trigger_index: int, params=None) -> tuple[bool, str]:
         """Whether this scenario can create its conflict at that place of the route (a junction with
         a conflicting movement on a suitable approach), and why not."""
-        from tt_envs.traffic.vehicles import VehicleFleet
-
         cx = find_crossing(cmap, route, int(trigger_index), params)
         if cx is None:
             return False, "no junction near the trigger"

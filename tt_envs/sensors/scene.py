@@ -42,12 +42,14 @@ from typing import Any
 
 import cv2
 import numpy as np
+from highway_env.road.lane import LineType
 from numpy.typing import ArrayLike
 
 from tt_envs.sensors.lidar import (
     EGO_HEIGHT_M,
     PEDESTRIAN_HEIGHT_M,
     POLE_HEIGHT_M,
+    PROP_KIND,
     VEHICLE_HEIGHTS_M,
     building_heights,
 )
@@ -449,8 +451,6 @@ class StaticScene:
 
 
 def _rasterize_ground(cmap, ppm: float) -> tuple[np.ndarray, tuple[float, float]]:
-    from highway_env.road.lane import LineType
-
     xmin, ymin, xmax, ymax = (float(b) for b in cmap.bounds)
     width = int(math.ceil((xmax - xmin) * ppm))
     height = int(math.ceil((ymax - ymin) * ppm))
@@ -617,8 +617,6 @@ class DynamicScene:
         vehicles, kinds = fleet.boxes(), getattr(fleet, "kind", None)
         props = world.scenario_props() if hasattr(world, "scenario_props") else np.zeros((0, 5))
         if len(props):  # scenario props (e.g. scenario 3's occluder) render as parked vans
-            from tt_envs.sensors.lidar import PROP_KIND
-
             vehicles = np.concatenate([vehicles, props])
             kinds = np.concatenate([np.zeros(fleet.n, np.int64) if kinds is None else kinds, np.full(len(props), PROP_KIND)])
         return cls(

@@ -3,19 +3,25 @@
 ``generate --suite NAME|all [--seed S] [--out DIR]`` writes ``routes_<suite>.xml`` and
 ``scenarios_<suite>.json`` (default: the packaged ``tt_envs/leaderboard/data/``; same seed, same
 bytes). ``show --suite NAME --route ID --out route.png`` draws the route over its town with its
-scenario triggers labelled. The lead wires :data:`routes_app` into ``tt_envs.cli`` as ``routes``.
+scenario triggers labelled. :mod:`tt_cli.main` mounts :data:`routes_app` as ``routes``.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import cv2
 import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
 
-from tt_envs.leaderboard.routes_io import DEFAULT_SEED, SCENARIO_TYPES, SUITE_NAMES
+from tt_envs.fileio import atomic_write_bytes
+from tt_envs.leaderboard.benchmarks import (_CHECKOUT_YAML, _PACKAGED_YAML, BenchmarkError, load_benchmarks,
+                                            packaged_yaml_text)
+from tt_envs.leaderboard.routes_io import (DATA_DIR, DEFAULT_SEED, SCENARIO_TYPES, SUITE_NAMES, generate_suite,
+                                           plan_route_def, save_routes, save_scenarios, suite_filenames)
+from tt_envs.towns import get_town
 
 routes_app = typer.Typer(help="Benchmark routes and scenarios: generate the files, draw a route.", no_args_is_help=True)
 console = Console()
@@ -44,8 +50,6 @@ def generate(
     out: Path | None = typer.Option(None, "--out", help="output folder (default: the packaged data folder)"),
 ) -> None:
     """Generate the routes XML and scenario JSON of one suite (or all), deterministically."""
-    from tt_envs.leaderboard.routes_io import generate_suite, save_routes, save_scenarios, suite_filenames, DATA_DIR
-
     names = list(SUITE_NAMES) if suite == "all" else [suite]
     unknown = [n for n in names if n not in SUITE_NAMES]
     if unknown:
@@ -75,9 +79,6 @@ def generate(
 @routes_app.command("sync-yaml")
 def sync_yaml() -> None:
     """Rewrite the packaged copy of benchmarks.yaml from the checkout's top-level file."""
-    from tt_envs.leaderboard.benchmarks import _CHECKOUT_YAML, _PACKAGED_YAML, load_benchmarks, packaged_yaml_text
-    from tt_envs.fileio import atomic_write_bytes
-
     if not _CHECKOUT_YAML.is_file():
         console.print(f"[red]no {_CHECKOUT_YAML}: run this from a source checkout[/red]")
         raise typer.Exit(2)
@@ -88,8 +89,6 @@ def sync_yaml() -> None:
 
 def render_route(cmap, dense, scenarios=(), title: str = "", pixels_per_meter: float | None = None) -> np.ndarray:
     """BGR image of ``cmap``'s lanes with ``dense`` (a DenseRoute) and its scenario triggers."""
-    import cv2
-
     xmin, ymin, xmax, ymax = cmap.bounds
     ppm = pixels_per_meter or min(2.0, 2400.0 / max(xmax - xmin, ymax - ymin))
     w, h = int(np.ceil((xmax - xmin) * ppm)), int(np.ceil((ymax - ymin) * ppm))
@@ -144,12 +143,6 @@ def show(
     ppm: float | None = typer.Option(None, "--ppm", help="pixels per metre (default: fit ~2400 px)"),
 ) -> None:
     """Draw one route of a suite over its town, scenario triggers labelled, to a PNG."""
-    import cv2
-
-    from tt_envs.leaderboard.benchmarks import BenchmarkError, load_benchmarks
-    from tt_envs.leaderboard.routes_io import plan_route_def
-    from tt_envs.towns import get_town
-
     try:
         s = load_benchmarks(benchmarks).suite(suite)
         rdef = s.route(route)

@@ -1,0 +1,116 @@
+"""Imports point one way: simulation core → envs → agent API → leaderboard → agents / teacher /
+students → the CLI. Checked on the source (every ``import`` statement, module-level or not), so a
+cycle cannot hide inside a function."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ("tt_envs", "tt_agents", "teacher", "tt_cli")
+
+#: (module prefix, layer), most specific first; a module's layer is that of its longest prefix.
+LAYERS: tuple[tuple[str, int], ...] = (
+    ("tt_cli", 5),
+    ("teacher", 4),
+    ("tt_agents", 4),
+    ("tt_agents.base", 2),
+    ("tt_agents.sensor_interface", 2),
+    ("tt_envs.leaderboard", 3),
+    ("tt_envs.leaderboard.rules", 0),  # the pinned rules are plain data the world's event code reads
+    ("tt_envs.envs", 1),
+    ("tt_envs", 0),
+)
+#: Within the agents layer, these packages must not import each other in this direction.
+FORBIDDEN_SAME_LAYER = (("tt_agents", "teacher"),)
+#: Heavy optional packages that may be imported inside a function (so importing a module stays cheap).
+LAZY_OK = ("torch", "stable_baselines3")
+
+
+def _layer(module: str) -> int:
+    best = max((p for p, _ in LAYERS if module == p or module.startswith(p + ".")), key=len)
+    return dict(LAYERS)[best]
+
+
+def _modules() -> dict[str, Path]:
+    out = {}
+    for pkg in PACKAGES:
+        for f in (ROOT / pkg).rglob("*.py"):
+            parts = f.relative_to(ROOT).with_suffix("").parts
+            name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+            out[name] = f
+    return out
+
+
+def _imports(path: Path, module: str) -> list[tuple[str, int, bool]]:
+    """(imported module, line, inside a function) for every import of ``path``."""
+    tree = ast.parse(path.read_text(), str(path))
+    found: list[tuple[str, int, bool]] = []
+
+    def visit(node: ast.AST, in_func: bool) -> None:
+        for child in ast.iter_child_nodes(node):
+            f = in_func or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
+            if isinstance(child, ast.Import):
+                found.extend((a.name, child.lineno, f) for a in child.names)
+            elif isinstance(child, ast.ImportFrom):
+                package = module.split(".") if path.name == "__init__.py" else module.split(".")[:-1]
+                base = package[: len(package) - child.level + 1] if child.level else []
+                found.append((".".join(base + ([child.module] if child.module else [])), child.lineno, f))
+            elif not (isinstance(child, ast.If) and _is_type_checking(child)):
+                visit(child, f)
+
+    visit(tree, False)
+    return found
+
+
+def _is_type_checking(node: ast.If) -> bool:
+    t = node.test
+    return (isinstance(t, ast.Name) and t.id == "TYPE_CHECKING") or (isinstance(t, ast.Attribute) and t.attr == "TYPE_CHECKING")
+
+
+def _violations() -> tuple[list[str], list[str]]:
+    mods = _modules()
+    upward, lazy = [], []
+    for mod, path in sorted(mods.items()):
+        for name, line, in_func in _imports(path, mod):
+            top = name.split(".")[0]
+            where = f"{path.relative_to(ROOT)}:{line}"
+            if top in PACKAGES:
+                if _layer(name) > _layer(mod):
+                    upward.append(f"{where}: {mod} (layer {_layer(mod)}) imports {name} (layer {_layer(name)})")
+                for a, b in FORBIDDEN_SAME_LAYER:
+                    if mod.split(".")[0] == a and top == b:
+                        upward.append(f"{where}: {a} must not import {b} ({name})")
+            if in_func and top not in LAZY_OK:
+                lazy.append(f"{where}: {mod} imports {name} inside a function")
+    return upward, lazy
+
+
+def test_imports_point_one_way():
+    upward, _ = _violations()
+    assert not upward, "imports against the layer order:\n" + "\n".join(upward)
+
+
+def test_only_heavy_optional_packages_are_imported_lazily():
+    _, lazy = _violations()
+    assert not lazy, "in-function imports (move them to the module top):\n" + "\n".join(lazy)
+
+
+@pytest.mark.parametrize(
+    "module, layer", [("tt_envs.world", 0), ("tt_envs.envs.route_env", 1), ("tt_agents.base", 2),
+                      ("tt_envs.leaderboard.runner", 3), ("tt_agents.autopilot", 4), ("teacher.policy", 4), ("tt_cli.main", 5)]
+)
+def test_layer_table(module, layer):
+    assert _layer(module) == layer
+
+
+def test_the_checker_sees_a_hidden_upward_import(tmp_path):
+    """The checker itself: an upward import inside a function is reported (so the tests above can fail)."""
+    f = tmp_path / "m.py"
+    f.write_text("def f():\n    from teacher.policy import RoachPolicy\n    import torch\n")
+    found = _imports(f, "tt_envs.world")
+    assert ("teacher.policy", 2, True) in found and ("torch", 3, True) in found
+    assert _layer("teacher.policy") > _layer("tt_envs.world")

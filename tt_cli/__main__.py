@@ -1,0 +1,5 @@
+"""``python -m tt_cli`` = ``thinktwice``."""
+
+from tt_cli.main import app
+
+app()
