@@ -23,15 +23,10 @@ from tt_envs.route import (
     route_keypoint_indices,
     route_keypoints,
 )
-from tt_envs.towns import from_highway_env, get_town
+from tt_envs.towns import from_highway_env
 
 LF, LEFT, RIGHT, STRAIGHT = (int(RoadOption.LANEFOLLOW), int(RoadOption.LEFT), int(RoadOption.RIGHT), int(RoadOption.STRAIGHT))
 CLL, CLR = int(RoadOption.CHANGELANELEFT), int(RoadOption.CHANGELANERIGHT)
-
-
-@pytest.fixture(scope="module")
-def town05():
-    return get_town("town05")
 
 
 def lane(cmap, a: str, b: str, i: int) -> int:

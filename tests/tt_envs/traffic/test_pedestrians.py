@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-from tt_envs.towns import get_town
 from tt_envs.towns.spec import SIDEWALK_WIDTH_M
 from tt_envs.traffic.pedestrians import (
     CROSSING_SPEED_FACTOR,
@@ -23,8 +22,8 @@ SPEEDS = (0.9, 1.7)
 
 
 @pytest.fixture(scope="module")
-def cmap():
-    return get_town("town05")
+def cmap(town05):
+    return town05
 
 
 @pytest.fixture(scope="module")

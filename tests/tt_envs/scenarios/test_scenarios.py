@@ -27,9 +27,8 @@ SIGNAL, STOP = 1, 2
 
 # --- helpers ------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def empty():
-    """town05 without background traffic (scenario actors only)."""
-    return World(WorldConfig(town="town05", vehicles=0, pedestrians=0))
+def empty(empty_town05):
+    return empty_town05
 
 
 @pytest.fixture(scope="module")
