@@ -47,6 +47,9 @@ class Rules:
     completion_percent: float = 99.0
     completion_distance_m: float = 10.0
     route_window: int = 3  # RC checks the current dense point and the 2 after it
+    # the runner's watchdog: a run_step slower than this (wall s) ends the route, "Failed - Agent took
+    # too long" (CARLA LB 1.0 stops a route whose tick outlasts its --timeout, 60 s by default); 0: off
+    agent_step_limit_s: float = 60.0
 
     def timeout_s(self, route_length_m: float) -> float:
         """int(0.8 s/m · length + 5 s) of simulation time (SPEC §3)."""

@@ -1,14 +1,29 @@
-"""The leaderboard runner: resume after a kill, crash isolation, serial = parallel, shards + merge."""
+"""The leaderboard runner: resume after a kill, crash isolation, serial = parallel, shards + merge,
+and the integrity checks: agent preflight, record provenance on resume / merge, dead workers, the
+per-step time limit, unreadable records, unwritable output."""
 
 from __future__ import annotations
 
 import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import textwrap
+import time
 
 import pytest
 
 from tt_agents.base import Agent, Control
 from tt_agents.registry import agent_factory
-from tt_envs.leaderboard.runner import merge_results, run_suite
+from tt_envs.leaderboard.benchmarks import load_benchmarks
+from tt_envs.leaderboard.rules import Rules
+from tt_envs.leaderboard.runner import (UNREADABLE_DIR, AgentSetupError, RecordMismatchError, drive_record,
+                                        merge_results, run_suite)
+from tt_envs.route.planning import plan_route
+from tt_envs.towns import get_town
+from tt_envs.world import World, WorldConfig
 
 
 class CrashOnRoute1(Agent):
@@ -31,6 +46,38 @@ class FailsSetup(Agent):
         raise RuntimeError("no sensors for you")
 
     def run_step(self, input_data, timestamp):
+        return Control(0.0, 0.0, 1.0)
+
+
+class FailsOnThePlan(Agent):
+    """Builds fine (the preflight passes) but fails when a route's plan arrives."""
+
+    def set_global_plan(self, gps_plan, world_plan):
+        raise RuntimeError("no plan for you")
+
+    def run_step(self, input_data, timestamp):
+        return Control(0.0, 0.0, 1.0)
+
+
+class DiesOnRoute1(Agent):
+    """On the route starting at ``config["start"]``: kills its own process (a segfault / OOM-kill
+    stand-in), or raises SystemExit with ``config["how"] == "exit"``. The start comes in the config
+    because worker processes import this module afresh."""
+
+    def set_global_plan(self, gps_plan, world_plan):
+        self.first = world_plan[0][0]
+
+    def run_step(self, input_data, timestamp):
+        if timestamp > 1.0 and max(abs(a - b) for a, b in zip(self.first, self.config["start"])) < 1e-6:
+            if self.config.get("how") == "exit":
+                sys.exit(3)
+            os._exit(1)
+        return Control(0.0, 0.0, 1.0)
+
+
+class Sleeper(Agent):
+    def run_step(self, input_data, timestamp):
+        time.sleep(30.0)
         return Control(0.0, 0.0, 1.0)
 
 
@@ -81,15 +128,14 @@ def test_resume_after_kill_gives_same_result(serial, tmp_path):
         run_suite(agent_factory("autopilot"), "smoke", out=tmp_path)
 
 
-def test_agent_crash_is_isolated(tmp_path):
-    from tt_envs.leaderboard.benchmarks import load_benchmarks
-    from tt_envs.route.planning import plan_route
-    from tt_envs.towns import get_town
-
-    suite = load_benchmarks().suite("smoke")
-    r1 = suite.route_defs[1]
+def _route1_start() -> None:
     global ROUTE1_START
+    r1 = load_benchmarks().suite("smoke").route_defs[1]
     ROUTE1_START = tuple(plan_route(get_town(r1.town), r1.keypoints).xy[0])
+
+
+def test_agent_crash_is_isolated(tmp_path):
+    _route1_start()
     res = run_suite(agent_factory(f"{__name__}:CrashOnRoute1"), "smoke", out=tmp_path)
     status = [r["status"] for r in res["_checkpoint"]["records"]]
     assert status[1] == "Failed - Agent crashed"
@@ -98,10 +144,148 @@ def test_agent_crash_is_isolated(tmp_path):
     assert res["entry_status"] == "Finished with agent errors"
 
 
-def test_setup_failure(tmp_path):
-    res = run_suite(agent_factory(f"{__name__}:FailsSetup"), "smoke", repetitions=1, out=tmp_path)
+def test_an_agent_that_cannot_be_set_up_is_one_error_and_nothing_is_written(tmp_path):
+    with pytest.raises(AgentSetupError, match=r"could not be set up: RuntimeError: no sensors for you"):
+        run_suite(agent_factory(f"{__name__}:FailsSetup"), "smoke", repetitions=1, out=tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_setup_failure_on_a_route_still_scores_the_route(tmp_path):
+    res = run_suite(agent_factory(f"{__name__}:FailsOnThePlan"), "smoke", repetitions=1)
     assert {r["status"] for r in res["_checkpoint"]["records"]} == {"Failed - Agent couldn't be set up"}
     assert res["global_record"]["scores"]["score_composed"] == 0.0
+
+
+def _copy_records(src, dst):
+    shutil.copytree(src / "records", dst / "records")
+    return sorted((dst / "records").glob("*.json"))
+
+
+@pytest.mark.parametrize("field, value", [("agent", "nope"), ("suite_digest", "0" * 16), ("agent_config_digest", "f" * 16)])
+def test_resume_refuses_a_record_of_another_run(serial, tmp_path, field, value):
+    out, _ = serial
+    files = _copy_records(out, tmp_path)
+    rec = json.loads(files[1].read_text())
+    rec["meta"][field] = value
+    files[1].write_text(json.dumps(rec))
+    with pytest.raises(RecordMismatchError, match=rf"{files[1].name}: {field} is '{value}'"):
+        run_suite(agent_factory("autopilot"), "smoke", out=tmp_path, resume=True)
+
+
+def test_resume_refuses_a_record_under_another_records_name(serial, tmp_path):
+    out, _ = serial
+    files = _copy_records(out, tmp_path)
+    files[0].unlink()
+    shutil.copy(files[1], files[0])  # route 1's record under route 0's name
+    with pytest.raises(RecordMismatchError, match=rf"{files[0].name}: its content .* belongs in {files[1].name}"):
+        run_suite(agent_factory("autopilot"), "smoke", out=tmp_path, resume=True)
+
+
+def test_resume_moves_unreadable_records_aside_and_runs_them_again(serial, tmp_path):
+    out, res = serial
+    files = _copy_records(out, tmp_path)
+    files[0].write_text("{}")
+    files[1].write_bytes(os.urandom(64))
+    files[2].unlink()
+    files[2].mkdir()  # a folder where a record should be
+    lines = []
+    resumed = run_suite(agent_factory("autopilot"), "smoke", out=tmp_path, resume=True, log=lines.append)
+    assert _strip(resumed) == _strip(res)
+    assert len(list((tmp_path / UNREADABLE_DIR).iterdir())) == 3
+    assert len(lines) == 1 and "3 unreadable record(s) moved" in lines[0]
+
+
+def test_merge_refuses_shards_of_different_agents(serial, tmp_path):
+    out, _ = serial
+    files = _copy_records(out, tmp_path / "b")
+    for f in files:
+        rec = json.loads(f.read_text())
+        rec["meta"]["agent"] = "roach"
+        f.write_text(json.dumps(rec))
+    with pytest.raises(RecordMismatchError, match="agent is 'roach', this run's is 'autopilot'"):
+        merge_results(tmp_path / "m", [out, tmp_path / "b"])
+
+
+def test_a_leftover_temp_file_does_not_block_a_fresh_run(tmp_path):
+    (tmp_path / "records").mkdir()
+    (tmp_path / "records" / ".0000_route0_rep0.json.abc.tmp").write_text("partial")
+    res = run_suite(agent_factory(f"{__name__}:FailsOnThePlan"), "smoke", repetitions=1, out=tmp_path)
+    assert len(res["_checkpoint"]["records"]) == 3
+
+
+def test_an_unwritable_out_fails_before_the_first_route(tmp_path):
+    (tmp_path / "a_file").write_text("")
+    t0 = time.perf_counter()
+    with pytest.raises(PermissionError, match="cannot write records"):
+        run_suite(agent_factory("autopilot"), "smoke", out=tmp_path / "a_file" / "out")
+    assert time.perf_counter() - t0 < 5.0
+
+
+def test_a_dead_worker_is_a_crashed_route_and_the_suite_goes_on(tmp_path):
+    _route1_start()
+    lines = []
+    res = run_suite(agent_factory(f"{__name__}:DiesOnRoute1", {"start": list(ROUTE1_START)}), "smoke", workers=2, out=tmp_path, log=lines.append)
+    recs = res["_checkpoint"]["records"]
+    assert [r["status"] == "Failed - Simulation crashed" for r in recs] == [False, True, False]
+    assert "exited with code 1" in recs[1]["meta"]["error"] and recs[1]["scores"]["score_composed"] == 0.0
+    assert res["entry_status"] == "Crashed" and any("Simulation crashed" in m for m in lines)
+    assert len(list((tmp_path / "records").glob("*.json"))) == 3
+
+
+def test_system_exit_in_agent_code_is_an_agent_crash():
+    _route1_start()
+    res = run_suite(agent_factory(f"{__name__}:DiesOnRoute1", {"start": list(ROUTE1_START), "how": "exit"}), "smoke",
+                    repetitions=1)
+    assert [r["status"] for r in res["_checkpoint"]["records"]][1] == "Failed - Agent crashed"
+    assert "SystemExit: 3" in res["_checkpoint"]["records"][1]["meta"]["error"]
+
+
+def test_a_run_step_over_the_step_limit_ends_the_route():
+    world = World(WorldConfig(town="town01", vehicles=0, pedestrians=0))
+    t0 = time.perf_counter()
+    rec = drive_record(world, lambda: Sleeper(None), Rules(agent_step_limit_s=0.3), "0", None, 0, 0)
+    assert rec["status"] == "Failed - Agent took too long" and "0.3 s" in rec["meta"]["error"]
+    assert time.perf_counter() - t0 < 10.0
+
+
+def test_workers_stop_when_the_parent_is_killed(tmp_path):
+    script = tmp_path / "parent.py"
+    script.write_text(textwrap.dedent(f"""
+        import sys
+        sys.path.insert(0, {str(os.path.dirname(__file__))!r})
+        from tt_agents.registry import agent_factory
+        from tt_envs.leaderboard.runner import run_suite
+        if __name__ == "__main__":
+            run_suite(agent_factory("test_runner:Sleeper"), "smoke", workers=2)
+    """))
+    parent = subprocess.Popen([sys.executable, str(script)])
+    try:
+        deadline = time.time() + 60
+        kids: list[int] = []
+        while time.time() < deadline and len(kids) < 2:
+            time.sleep(0.5)
+            out = subprocess.run(["pgrep", "-P", str(parent.pid)], capture_output=True, text=True).stdout
+            kids = [int(p) for p in out.split()]
+        assert len(kids) >= 2, "the workers did not start"
+        time.sleep(2.0)  # let them reach run_step (sleeping)
+        os.kill(parent.pid, signal.SIGKILL)
+        parent.wait()
+        deadline = time.time() + 5
+        while time.time() < deadline and any(_alive(k) for k in kids):
+            time.sleep(0.2)
+        assert not any(_alive(k) for k in kids)
+    finally:
+        if parent.poll() is None:
+            parent.kill()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as fh:  # a zombie is dead
+        return fh.read().split()[2] != "Z"
 
 
 def test_shards_merge_to_the_full_result(serial, tmp_path):
