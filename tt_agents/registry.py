@@ -1,4 +1,5 @@
-"""Agents by short name (``autopilot``, later ``roach``, ``tcp``, ``thinktwice``) or ``module:Class``.
+"""Agents by short name (``autopilot``, ``roach``, ...), ``package.module:Class``, or a CARLA-style
+file path ``path/to/agent.py:Class``.
 
 Registering an agent stores only its import path, so importing the registry never imports torch or a
 model::
@@ -11,8 +12,12 @@ model::
 
 from __future__ import annotations
 
+import hashlib
 import importlib
+import importlib.util
+import sys
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from tt_agents.base import Agent
@@ -58,13 +63,16 @@ def agent_class(name_or_path: str) -> type[Agent]:
             f"agent: unknown agent {name_or_path!r}; known agents: {', '.join(sorted(_REGISTRY))} "
             f"(or give your own as 'package.module:Class')"
         )
-    mod_name, _, cls_name = target.partition(":")
+    mod_name, _, cls_name = target.rpartition(":")
     if not mod_name or not cls_name:
-        raise AgentLoadError(f"agent: {target!r} is not of the form 'package.module:Class'")
-    try:
-        mod = importlib.import_module(mod_name)
-    except ImportError as e:
-        raise AgentLoadError(f"agent: cannot import module {mod_name!r} for {name_or_path!r}: {e}") from e
+        raise AgentLoadError(f"agent: {target!r} is not of the form 'package.module:Class' or 'path/to/file.py:Class'")
+    if mod_name.endswith(".py") or "/" in mod_name:
+        mod = _module_from_file(mod_name, name_or_path)
+    else:
+        try:
+            mod = importlib.import_module(mod_name)
+        except ImportError as e:
+            raise AgentLoadError(f"agent: cannot import module {mod_name!r} for {name_or_path!r}: {e}") from e
     obj = mod
     for part in cls_name.split("."):
         if not hasattr(obj, part):
@@ -73,6 +81,28 @@ def agent_class(name_or_path: str) -> type[Agent]:
     if not (isinstance(obj, type) and issubclass(obj, Agent)):
         raise AgentLoadError(f"agent: {target!r} is not a subclass of tt_agents.base.Agent")
     return obj
+
+
+def _module_from_file(path: str, name_or_path: str):
+    """The module of a CARLA-style agent file (``path/to/agent.py``), imported once per process under a
+    name unique to its resolved path (worker processes import it the same way)."""
+    file = Path(path).expanduser().resolve()
+    if not file.is_file():
+        raise AgentLoadError(f"agent: no agent file {path!r} (resolved to {file}) for {name_or_path!r}")
+    name = f"tt_user_agent_{file.stem}_{hashlib.sha256(str(file).encode()).hexdigest()[:8]}"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, file)
+    if spec is None or spec.loader is None:
+        raise AgentLoadError(f"agent: cannot import {file} for {name_or_path!r}")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    try:
+        spec.loader.exec_module(mod)
+    except Exception as e:  # noqa: BLE001 - whatever the user's file raises on import
+        del sys.modules[name]
+        raise AgentLoadError(f"agent: importing {file} failed: {type(e).__name__}: {e}") from e
+    return mod
 
 
 def load_agent(name_or_path: str, config: dict | str | None = None) -> Agent:

@@ -1,5 +1,7 @@
 """``python -m tt_cli`` = ``thinktwice``."""
 
-from tt_cli.main import app
+import sys
 
-app()
+from tt_cli.main import main
+
+sys.exit(main())

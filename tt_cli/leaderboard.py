@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
@@ -14,7 +15,7 @@ from rich.table import Table
 from tt_agents.registry import agent_factory
 from tt_envs.envs.dashboard import dashboard
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.leaderboard.runner import evaluate_route, merge_results, run_suite, suite_jobs
+from tt_envs.leaderboard.runner import evaluate_route, merge_results, preflight_agent, run_suite, suite_jobs
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
 
@@ -22,8 +23,9 @@ console = Console()
 
 
 def eval_(
-    agent: str = typer.Option(..., help="agent short name (autopilot, ...) or module:Class"),
+    agent: str = typer.Option(..., help="agent short name (autopilot, roach, ...), package.module:Class or path/to/agent.py:Class"),
     suite: str = typer.Option(..., help="suite name from benchmarks.yaml"),
+    config: str | None = typer.Option(None, help="agent config: a JSON object, or a path the agent reads (e.g. a checkpoint)"),
     repetitions: int | None = typer.Option(None, help="override the suite's repetitions"),
     workers: int = typer.Option(1, help="parallel worker processes"),
     out: Path | None = typer.Option(None, help="folder for results.json, summary.md and records/"),
@@ -39,26 +41,41 @@ def eval_(
         except ValueError as e:
             raise typer.BadParameter(f"--shard: expected i/n, got {shard!r}") from e
         sh = (i, n)
+    factory = agent_factory(agent, agent_config_option(config))
+    load_benchmarks(benchmarks).suite(suite)  # a bad file or suite name fails before the progress bar
     t0 = time.perf_counter()
     with Progress("[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console) as bar:
         task = bar.add_task(f"{agent} on {suite}", total=None)
         results = run_suite(
-            agent_factory(agent), suite, repetitions=repetitions, workers=workers, out=out, resume=resume, shard=sh,
+            factory, suite, repetitions=repetitions, workers=workers, out=out, resume=resume, shard=sh,
             benchmarks_path=benchmarks, progress=lambda k, n: bar.update(task, completed=k, total=n),
+            log=lambda msg: bar.console.print(f"[yellow]{msg}[/yellow]"),
         )
     _print_results(results, time.perf_counter() - t0)
 
 
+def agent_config_option(config: str | None):
+    """``--config``: a JSON object (``{"checkpoint": "runs/x.zip"}``) or a plain string the agent reads."""
+    if config is None or not config.lstrip().startswith("{"):
+        return config
+    try:
+        return json.loads(config)
+    except json.JSONDecodeError as e:
+        raise typer.BadParameter(f"--config: not valid JSON ({e.msg} at column {e.colno}): {config!r}") from e
+
+
 def drive(
-    agent: str = typer.Option(..., help="agent short name or module:Class"),
+    agent: str = typer.Option(..., help="agent short name, package.module:Class or path/to/agent.py:Class"),
     suite: str = typer.Option(..., help="suite name from benchmarks.yaml"),
     route: str = typer.Option(..., help="route id within the suite"),
+    config: str | None = typer.Option(None, help="agent config: a JSON object, or a path the agent reads"),
+    benchmarks: Path | None = typer.Option(None, help="benchmarks.yaml to use (default: the project's)"),
     repetition: int = typer.Option(0, help="repetition (selects the seed)"),
     video: Path | None = typer.Option(None, help="write the dashboard video here (.mp4)"),
     fps: int = typer.Option(10, help="video frames per second"),
 ) -> None:
     """Drive one route of a suite, optionally recording the dashboard to a video; print its score."""
-    s = load_benchmarks().suite(suite)
+    s = load_benchmarks(benchmarks).suite(suite)
     jobs = [j for j in suite_jobs(s) if j.route_id == str(route) and j.repetition == repetition]
     if not jobs:
         raise typer.BadParameter(f"--route/--repetition: suite {suite!r} has no route {route!r} repetition {repetition}")
@@ -78,7 +95,9 @@ def drive(
         writer.write(frame[..., ::-1])
 
     t0 = time.perf_counter()
-    rec = evaluate_route(agent_factory(agent), s, jobs[0], on_tick=record if video is not None else None)
+    factory = agent_factory(agent, agent_config_option(config))
+    preflight_agent(factory)
+    rec = evaluate_route(factory, s, jobs[0], on_tick=record if video is not None else None)
     if writer is not None:
         writer.release()
         console.print(f"wrote {video}")

@@ -38,7 +38,7 @@ def towns() -> None:
 
 def town_png(town: str = typer.Argument(..., help="town name, e.g. town05"), out: Path = typer.Option(Path("town.png")), ppm: float = 1.5) -> None:
     """Draw a town (roads, markings) to a PNG."""
-    m = _town_or_exit(town)
+    m = get_town(town)
     layers = static_layers(m, ppm)
     img = np.zeros((*layers.road.shape, 3), np.uint8)
     img[layers.road > 0] = (80, 80, 80)
@@ -58,7 +58,9 @@ def simulate(
     pedestrians: int | None = typer.Option(None),
 ) -> None:
     """Run background traffic with a parked ego; report collisions, gridlock and throughput."""
-    _town_or_exit(town)
+    if not seconds > 0:
+        raise typer.BadParameter(f"--seconds: must be > 0, got {seconds}")
+    get_town(town)  # an unknown town is an error before the world is built
     world = World(WorldConfig(town=town, vehicles=vehicles, pedestrians=pedestrians))
     world.reset(seed)
     ticks = int(seconds * world.config.tick_hz)
@@ -78,11 +80,3 @@ def simulate(
     table.add_row("mean speed now (m/s)", f"{world.fleet.v.mean():.2f}")
     table.add_row("ticks/s (incl. collision check)", f"{ticks / wall:.0f}")
     console.print(table)
-
-
-def _town_or_exit(town: str):
-    try:
-        return get_town(town)
-    except ValueError as e:
-        console.print(f"[red]{e}[/red]")
-        raise typer.Exit(2) from e

@@ -63,11 +63,15 @@ GEAR_STEP_MS = 7.0
 
 
 def checked_action(action, size: int, expected: str) -> np.ndarray:
-    """``action`` as a flat float64 array of ``size`` finite values; else a ``ValueError`` that says
-    what was ``expected`` and shows what came."""
-    a = np.asarray(action, dtype=np.float64).reshape(-1)
-    if a.shape != (size,):
-        raise ValueError(f"action: expected {expected}, got shape {np.shape(action)}")
+    """``action`` as a float64 array of shape ``(size,)`` with finite real values; else a ``ValueError``
+    that says what was ``expected`` and shows what came (a complex, boolean or text action, or any
+    other shape such as ``(size, 1)``, is refused rather than silently cast or flattened)."""
+    raw = np.asarray(action)
+    if raw.shape != (size,):
+        raise ValueError(f"action: expected {expected} as shape ({size},), got shape {raw.shape}")
+    if raw.dtype.kind not in "iuf":
+        raise ValueError(f"action: expected real numbers ({expected}), got dtype {raw.dtype} {raw.tolist()!r}")
+    a = raw.astype(np.float64)
     if not np.all(np.isfinite(a)):
         raise ValueError(f"action: values must be finite, got {a.tolist()}")
     return a
@@ -192,6 +196,11 @@ class RouteEnv(ThinkTwiceEnv):
         sensor_kw = {k: kwargs.pop(k) for k in list(kwargs) if k in SENSOR_DEFAULTS}
         super().__init__(render_mode=render_mode, **kwargs)
         self.sensor_config = cfg = {**SENSOR_DEFAULTS, **sensor_kw}
+        for key in ("lidar_channels", "lidar_horizontal_resolution", "camera_width", "camera_height"):
+            v = cfg[key]
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (0 if key == "lidar_channels" else 1):
+                lo = "0 (no LiDAR)" if key == "lidar_channels" else "1"
+                raise ValueError(f"{key}: must be an integer >= {lo}, got {v!r}")
         rig = {c.id: c for c in default_rig(int(cfg["camera_width"]), int(cfg["camera_height"]), float(cfg["camera_fov"]))}
         unknown = [c for c in cfg["cameras"] if c not in rig]
         if unknown:
