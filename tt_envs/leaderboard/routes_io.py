@@ -43,6 +43,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import xml.etree.ElementTree as ET
 import zlib
 from collections.abc import Mapping, Sequence
@@ -55,6 +56,7 @@ import numpy as np
 from tt_envs.constants import RoadOption
 from tt_envs.fileio import atomic_write_bytes
 from tt_envs.route.planning import DenseRoute, plan_route, random_route, route_keypoints
+from tt_envs.scenarios.base import MAX_TRIGGER_OFFSET_M
 from tt_envs.towns import CompiledMap, get_town
 
 
@@ -75,6 +77,8 @@ __all__ = [
     "WEATHERS",
     "RouteDef",
     "ScenarioDef",
+    "check_planned_route",
+    "check_route_id",
     "generate_suite",
     "load_routes",
     "load_scenarios",
@@ -276,6 +280,7 @@ def load_routes(path: str | os.PathLike) -> list[RouteDef]:
             raise ValueError(f"{where}: missing attribute 'id'")
         if rid in seen:
             raise ValueError(f"{where}: duplicate route id")
+        check_route_id(rid, where)
         seen.add(rid)
         town = el.get("town")
         if not town:
@@ -386,6 +391,52 @@ def load_scenarios(path: str | os.PathLike) -> dict[str, list[ScenarioDef]]:
 def suite_filenames(name: str) -> tuple[str, str]:
     """File names of a suite's routes XML and scenario JSON in :data:`DATA_DIR`."""
     return f"routes_{name}.xml", f"scenarios_{name}.json"
+
+
+# --------------------------------------------------------------------------------------------------
+# Checks at load: a suite never starts on data that would fail mid-run
+# --------------------------------------------------------------------------------------------------
+#: A route or scenario id becomes part of a record's file name: letters, digits, ``_ . -`` only.
+SAFE_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+#: The shortest planned route a suite may hold (a route of coincident points has nothing to drive).
+MIN_ROUTE_LENGTH_M = 10.0
+
+
+def check_route_id(rid: str, where: str) -> None:
+    """``rid`` is usable as part of a file name (no path separators, no ``..``)."""
+    if not SAFE_ID.match(rid) or ".." in rid:
+        raise ValueError(f"{where}: id {rid!r} must be 1-64 letters, digits, '_', '.' or '-' (not starting with "
+                         "'.' or '-', no '..'), since it names the record file")
+
+
+def check_planned_route(route: RouteDef, scenarios: Sequence[ScenarioDef], where: str) -> DenseRoute:
+    """Plan ``route`` on its town and check what would otherwise fail during the drive: keypoints
+    finite and on the network (within the planner's snap distance), a planned length of at least
+    :data:`MIN_ROUTE_LENGTH_M`, every scenario trigger on the route (within the scenarios' offset
+    tolerance) with a route index inside it. Errors name ``where`` (file and route) and the field."""
+    kp = route.keypoints
+    bad = np.nonzero(~np.isfinite(kp).all(axis=1))[0]
+    if len(bad):
+        raise ValueError(f"{where}: waypoint {int(bad[0])}: x and y must be finite, got {kp[bad[0]].tolist()}")
+    try:
+        dense = plan_route(get_town(route.town), kp)
+    except ValueError as e:
+        raise ValueError(f"{where}: {e}") from None
+    if dense.length < MIN_ROUTE_LENGTH_M:
+        raise ValueError(f"{where}: the planned route is {dense.length:.1f} m long; a route needs at least "
+                         f"{MIN_ROUTE_LENGTH_M:g} m (are its waypoints all at one place?)")
+    for k, sc in enumerate(scenarios):
+        xy = np.array([sc.x, sc.y], float)
+        if not np.isfinite(xy).all() or not math.isfinite(float(sc.yaw)):
+            raise ValueError(f"{where}: scenario {k} (type {sc.type}): trigger x, y and yaw must be finite")
+        d = float(np.min(np.linalg.norm(dense.xy - xy, axis=1)))
+        if d >= MAX_TRIGGER_OFFSET_M:
+            raise ValueError(f"{where}: scenario {k} (type {sc.type}): trigger ({sc.x:.1f}, {sc.y:.1f}) is {d:.1f} m "
+                             f"from the route; it must lie within {MAX_TRIGGER_OFFSET_M:g} m of it")
+        if sc.route_index >= len(dense.xy):
+            raise ValueError(f"{where}: scenario {k} (type {sc.type}): route_index {sc.route_index} is past the "
+                             f"route's {len(dense.xy)} points")
+    return dense
 
 
 # --------------------------------------------------------------------------------------------------

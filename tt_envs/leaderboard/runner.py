@@ -47,7 +47,7 @@ from tt_agents.base import Agent, AgentFactory, validate_sensors
 from tt_agents.sensor_interface import SensorInterface, global_plans
 from tt_envs.fileio import atomic_write_bytes
 from tt_envs.leaderboard.benchmarks import Suite, load_benchmarks
-from tt_envs.leaderboard.routes_io import plan_route_def
+from tt_envs.leaderboard.routes_io import check_planned_route, plan_route_def
 from tt_envs.leaderboard.scoring import FAIL_CRASHED, FAIL_SETUP, RouteScorer, aggregate, summary_markdown
 from tt_envs.world import World, WorldConfig
 
@@ -393,6 +393,7 @@ def run_suite(
             raise FileExistsError(f"out: {out_dir} already holds records; pass --resume to continue it or use a new folder")
         if resume and records_dir.is_dir():
             done = _resumable_records(out_dir, jobs, expect, say)
+    check_suite(suite, {j.route_id for j in jobs})
     preflight_agent(agent)
     if out_dir is not None:
         _check_writable(out_dir / RECORDS_DIR)
@@ -428,6 +429,15 @@ def run_suite(
     if out_dir is not None:
         write_results(out_dir, results)
     return results
+
+
+def check_suite(suite: Suite, route_ids: set[str] | None = None) -> None:
+    """Plan every route of ``suite`` (or those in ``route_ids``) and check its data before any route
+    runs (:func:`~tt_envs.leaderboard.routes_io.check_planned_route`): bad data is one error naming
+    the suite, route and field, never a crash in the middle of a suite."""
+    for route in suite.route_defs:
+        if route_ids is None or route.id in route_ids:
+            check_planned_route(route, suite.scenario_defs.get(route.id, []), f"suite {suite.name}: route {route.id}")
 
 
 def _entry_hint(records: list[dict]) -> str | None:
