@@ -1,41 +1,20 @@
 # thinktwice-gym leaderboard: every suite and every rule number that scores are measured under.
 #
 # Schema: tt_envs/leaderboard/benchmarks.py (unknown keys are errors). Route / scenario paths are
-# relative to this file. Effective rules of a suite = code defaults <- top-level `rules` <- the
-# suite's `rules`; every result records suite_digest() = hash(effective rules, route file bytes,
-# scenario file bytes). The route/scenario files are generated deterministically by
+# relative to this file. Effective rules of a suite = code defaults (tt_envs/leaderboard/rules.py)
+# <- top-level `rules` <- the suite's `rules`; every result records suite_digest() =
+# hash(effective rules, route file bytes, scenario file bytes). The route/scenario files are generated deterministically by
 # `thinktwice routes generate --suite all` (seed 2023). The copy in
 # tt_envs/leaderboard/data/benchmarks.yaml is this file with the data folder prefix removed from
 # the paths (`thinktwice routes sync-yaml` rewrites it); a test keeps the two identical.
 version: 1
 description: CARLA Leaderboard 1.0 rules (SPEC 3) and the Town05 Long / Longest6 suites (SPEC 5) on our towns.
 
-rules:
-  tick_hz: 10.0                   # CARLA runs 20 Hz; Roach trains at 10 Hz (our default)
-  penalties:                      # Infraction Score factors, multiplied once per event
-    collision_pedestrian: 0.50
-    collision_vehicle: 0.60
-    collision_layout: 0.65
-    red_light: 0.70
-    stop_sign: 0.80               # Longest6 overrides with 1.00 (still logged)
-  collision_repeat_s: 5.0         # repeat hits on the same actor within this time are ignored
-  collision_location_m: 3.0       # ... and hits within this distance of the previous one
-  collision_forget_m: 5.0         # ... until the ego is this far away
-  red_light_distance_m: 15.0
-  stop_lookahead_m: 20.0
-  stopped_speed_ms: 0.1
-  outside_lane_margin_m: 1.3      # outside route lanes: > lane_width/2 + this from a lane centre
-  wrong_way_heading_deg: 120.0
-  deviation_distance_m: 30.0      # route deviation: >= this from the nearest of the next 5 points
-  deviation_far_m: 15.0
-  deviation_far_share: 0.30       # ... or > this share of the route driven while > deviation_far_m away
-  blocked_speed_ms: 0.1
-  blocked_time_s: 180.0           # Leaderboard 1.0; ThinkTwice's own code uses 90
-  timeout_s_per_m: 0.8            # timeout = int(timeout_s_per_m * length + timeout_offset_s)
-  timeout_offset_s: 5.0
-  completion_percent: 99.0        # completed: RC > this and within completion_distance_m of the end
-  completion_distance_m: 10.0
-  route_window: 3                 # RC checks the current dense point and the 2 after it
+# Every rule number and penalty factor has one typed default in tt_envs/leaderboard/rules.py (CARLA
+# Leaderboard 1.0, SPEC 3: tick 10 Hz, penalties 0.50/0.60/0.65/0.70/0.80, blocked 180 s, ...); this
+# file names only the values that differ from it (e.g. longest6's stop_sign). Any Rules field may be
+# set here, for every suite, or under a suite's own `rules`.
+rules: {}
 
 suites:
   town05_long:

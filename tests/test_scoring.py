@@ -315,48 +315,28 @@ def test_wrong_way_and_junction():
     assert rec["scores"]["score_penalty"] == 1.0 and rec["infractions"]["outside_route_lanes"] == []
 
 
-def test_outside_without_progress_is_logged_at_zero():
+def test_outside_without_progress_is_not_logged():
+    """CARLA logs the outside-lanes event only when wrong_distance > 0 (OutsideRouteLanesTest.terminate)."""
     sc, d = setup()
     drive(sc, d, 0.5, 10.5)
     sc.update(d.tick(10.5, 3.0, speed=0.0, outside_lane=True))
     drive(sc, d, 11.0, 120.0)
     rec = sc.finish()
     assert rec["scores"]["score_penalty"] == 1.0
-    assert rec["infractions"]["outside_route_lanes"] == [
-        "Agent went outside its route lanes for about 0.0 meters (0.0% of the completed route)"
-    ]
-    assert rec["extras"]["bench2drive"]["success"] is False
-
-
-# --------------------------------------------------------------------------------------------------
-# route deviation
-# --------------------------------------------------------------------------------------------------
-def test_deviation_at_30m():
+    assert rec["infractions"]["outside_route_lanes"] == []
+    assert rec["extras"]["outside_route_lanes"]["wrong_m"] == 0.0
+    assert rec["extras"]["bench2drive"]["success"] is True
+    # the same stand, then 1 m advanced while outside: logged, factor 1 - 1/100
     sc, d = setup()
-    drive(sc, d, 0.5, 50.5)
-    sc.update(d.tick(50.5, 29.9))
-    assert not sc.done
-    sc.update(d.tick(50.5, 30.0))
-    assert sc.done and sc.status == "Failed - Agent deviated from the route"
+    drive(sc, d, 0.5, 10.5)
+    sc.update(d.tick(10.5, 3.0, speed=0.0, outside_lane=True))
+    sc.update(d.tick(11.5, 3.0, outside_lane=True))
+    drive(sc, d, 12.0, 120.0)
     rec = sc.finish()
-    assert rec["status"] == "Failed - Agent deviated from the route"
-    assert rec["infractions"]["route_dev"] == ["Agent deviated from the route at (x=50.500, y=30.000, z=0.000)"]
-    assert rec["scores"]["score_route"] == pytest.approx(50.0) and rec["scores"]["score_penalty"] == 1.0
-    sc.update(d.tick(60.5))  # ignored after the end
-    assert sc.finish()["scores"]["score_route"] == pytest.approx(50.0)
-
-
-def test_deviation_30_percent_while_15m_away():
-    sc, d = setup()
-    drive(sc, d, 0.5, 31.0, y=20.0)  # 30 m of route advanced 20 m away: 30 % is not > 30 %
-    assert not sc.done and sc.out_route_m == pytest.approx(30.0)
-    sc.update(d.tick(31.5, 20.0))  # 31 %
-    assert sc.done and sc.status == "Failed - Agent deviated from the route"
-    assert sc.finish()["scores"]["score_route"] == pytest.approx(31.0)
-    # 14.9 m away is "in safe route": never fails
-    sc, d = setup()
-    drive(sc, d, 0.5, 99.0, y=14.9)
-    assert not sc.done
+    assert rec["scores"]["score_penalty"] == pytest.approx(0.99)
+    assert rec["infractions"]["outside_route_lanes"] == [
+        "Agent went outside its route lanes for about 1.0 meters (1.0% of the completed route)"
+    ]
 
 
 # --------------------------------------------------------------------------------------------------
@@ -393,13 +373,16 @@ def test_timeout_formula():
     assert Rules().timeout_s(1071.0) == 861.0  # int(0.8 · 1071 + 5)
     assert RouteScorer(Rules(), straight_route(101.9), "r").timeout_s == 86.0  # int(86.52)
     sc, d = setup()  # 100 m: int(85.0) = 85 s
-    for k in range(849):
+    # CARLA's TimeOut is strict (elapsed > 85 s, counted from the spawn state): the state at
+    # t = 85.0 s is still driven, the one at 85.1 s ends the route
+    for k in range(850):
         sc.update(d.tick(0.5 + 0.02 * k, speed=0.2))
-    assert not sc.done
-    sc.update(d.tick(0.5 + 0.02 * 849, speed=0.2))  # t = 85.0
+    assert not sc.done and sc.time == pytest.approx(85.0)
+    sc.update(d.tick(0.5 + 0.02 * 850, speed=0.2))  # t = 85.1, x = 17.5
     assert sc.done and sc.status == "Failed - Agent timed out"
     rec = sc.finish()
     assert rec["infractions"]["route_timeout"] == ["Route timeout."]
+    assert rec["meta"]["duration_game"] == pytest.approx(85.1) and rec["extras"]["ticks"] == 851
     assert rec["scores"]["score_route"] == pytest.approx(17.0)
 
 

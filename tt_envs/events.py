@@ -28,10 +28,22 @@ class RedLight:
 
 @dataclass
 class StopSignPass:
+    """The ego left the influence of a stop sign (CARLA's RunningStopTest, see ``World._stop_signs``).
+
+    It ran the stop (an infraction) when it was passed by the sign's post without having stopped.
+    ``x, y``: the sign post (CARLA reports the sign's location).
+    """
+
     approach: int
-    stopped: bool  # True: the ego came below 0.1 m/s inside the trigger area
+    stopped: bool  # the ego came below rules.stopped_speed_ms at a tick while the sign applied
     x: float
     y: float
+    post_area: bool = True  # the ego's box entered the area around the sign post
+
+    @property
+    def infraction(self) -> bool:
+        """A stop infraction: passed by the post and never stopped."""
+        return self.post_area and not self.stopped
 
 
 @dataclass
@@ -49,14 +61,14 @@ class TickEvents:
     stop_signs: list[StopSignPass] = field(default_factory=list)
     lane_distance: float = 0.0  # to the nearest driving-lane centre (m)
     lane_width: float = 3.5  # of that lane
-    outside_lane: bool = False  # lane_distance > lane_width / 2 + OUTSIDE_LANE_MARGIN_M
-    wrong_way: bool = False  # heading > WRONG_WAY_HEADING_DEG off the nearest lane (outside junctions)
+    outside_lane: bool = False  # lane_distance > lane_width / 2 + rules.outside_lane_margin_m
+    wrong_way: bool = False  # heading > rules.wrong_way_heading_deg off the nearest lane (outside junctions)
     in_junction: bool = False
-    route_index: int = 0  # current dense-route index (SPEC §3 rule, next 3 points)
+    route_index: int = 0  # current dense-route index (SPEC §3 rule, next rules.route_window points)
     route_progress_m: float = 0.0  # distance along the dense route of route_index
     route_length_m: float = 0.0
-    route_distance_m: float = 0.0  # to the nearest of the next 5 dense route points (deviation)
-    route_completed: bool = False
+    route_distance_m: float = 0.0  # to the nearest of the next world.DEVIATION_WINDOW_POINTS route points (deviation)
+    route_completed: bool = False  # RC > rules.completion_percent and within rules.completion_distance_m of the end
 
     def as_dict(self) -> dict:
         return asdict(self)

@@ -11,19 +11,24 @@ from __future__ import annotations
 import math
 import weakref
 from collections import deque
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
+from pydantic import Field, field_validator
 
 from tt_envs import constants as C
+from tt_envs.config import ConfigModel
 from tt_envs.ego_dynamics import EgoDynamics, EgoParams
 from tt_envs.events import Collision, RedLight, StopSignPass, TickEvents
+from tt_envs.leaderboard.rules import Rules
 from tt_envs.geometry import boxes_overlap, points_in_boxes, segments_intersect, world_to_ego
 from tt_envs.route.planning import DenseRoute, RoutePlanner, global_plan, plan_route, random_route
 from tt_envs.sensors.bev import BevConfig, BevRenderer, StaticLayers, rasterize_static_layers
 from tt_envs.sensors.measurements import imu_reading, location_to_gnss
-from tt_envs.towns import CompiledMap, get_town
+from tt_envs.scenarios import ScenarioManager
+from tt_envs.towns import CompiledMap, get_town, town_names
 from tt_envs.traffic.pedestrians import PedestrianCrowd
 from tt_envs.traffic.signals import GREEN, RED, YELLOW, SignalController
 from tt_envs.traffic.vehicles import VehicleFleet
@@ -35,52 +40,49 @@ TOWN05_PEDESTRIANS = 60
 SPAWN_KEEP_OUT_M = 25.0
 #: History frames kept for the BEV (SPEC §7: up to 16 ticks back).
 HISTORY_LEN = 17
+#: CARLA's RunningStopTest only considers signs whose post is this close to the ego (m).
+STOP_SIGN_PROXIMITY_M = 50.0
+#: Route deviation: the distance to the route is to the nearest of the current dense point and the
+#: next ones, this many in all (LB 1.0's InRouteTest checks 6: WINDOWS_SIZE 5 after the current).
+DEVIATION_WINDOW_POINTS = 5
+#: Shortest random route a world draws (m).
+MIN_ROUTE_LENGTH_M = 50.0
 
 
-@dataclass
-class WorldConfig:
+class WorldConfig(ConfigModel):
     """Configuration of a world; every field is also a ``gym.make`` keyword of the envs.
 
     ``vehicles`` / ``pedestrians`` ``None`` mean the town's default density (120 / 60 in
     ``town05``, other towns scaled by their total lane length). ``route_length`` is the (min, max)
     length in metres of the random route drawn at each reset when no route is given.
+    ``rules``: the leaderboard rules the per-tick events are measured under (red-light distance,
+    stop-sign look-ahead and stopped speed, outside-lane margin, wrong-way angle, route window,
+    completion and timeout); the tick itself is ``tick_hz`` (the runner passes ``rules.tick_hz``).
     """
 
     town: str = "town05"
-    vehicles: int | None = None
-    pedestrians: int | None = None
-    tick_hz: float = C.DEFAULT_TICK_HZ
-    bev_size: int = C.BEV_SIZE_PX
-    bev_pixels_per_meter: float = C.BEV_PIXELS_PER_METER
+    vehicles: int | None = Field(default=None, ge=0)
+    pedestrians: int | None = Field(default=None, ge=0)
+    tick_hz: float = Field(default=C.DEFAULT_TICK_HZ, ge=1.0, le=100.0)
+    bev_size: int = Field(default=C.BEV_SIZE_PX, ge=32, le=1024)
+    bev_pixels_per_meter: float = Field(default=C.BEV_PIXELS_PER_METER, ge=0.5, le=20.0)
     route_length: tuple[float, float] = (400.0, 1200.0)
-    jaywalk_share: float = 0.05
+    jaywalk_share: float = Field(default=0.05, ge=0.0, le=1.0)
+    rules: Rules = Field(default_factory=Rules)
+
+    @field_validator("route_length")
+    @classmethod
+    def _route_length_order(cls, v: tuple[float, float]) -> tuple[float, float]:
+        lo, hi = v
+        if not (MIN_ROUTE_LENGTH_M <= lo <= hi):
+            raise ValueError(f"need {MIN_ROUTE_LENGTH_M:g} <= min <= max")
+        return v
 
     @classmethod
-    def from_kwargs(cls, **kwargs) -> "WorldConfig":
-        known = {f.name for f in fields(cls)}
-        for k in kwargs:
-            if k not in known:
-                raise ValueError(f"unknown config key {k!r}; known keys: {', '.join(sorted(known))}")
-        cfg = cls(**kwargs)
-        cfg.validate()
-        return cfg
-
-    def validate(self) -> None:
-        if not (isinstance(self.tick_hz, (int, float)) and 1.0 <= self.tick_hz <= 100.0):
-            raise ValueError(f"tick_hz: must be in [1, 100] Hz, got {self.tick_hz!r}")
-        for name in ("vehicles", "pedestrians"):
-            v = getattr(self, name)
-            if v is not None and (not isinstance(v, (int, np.integer)) or v < 0):
-                raise ValueError(f"{name}: must be a non-negative int or None, got {v!r}")
-        if not (isinstance(self.bev_size, int) and 32 <= self.bev_size <= 1024):
-            raise ValueError(f"bev_size: must be an int in [32, 1024], got {self.bev_size!r}")
-        if not (0.5 <= float(self.bev_pixels_per_meter) <= 20.0):
-            raise ValueError(f"bev_pixels_per_meter: must be in [0.5, 20], got {self.bev_pixels_per_meter!r}")
-        lo, hi = self.route_length
-        if not (50.0 <= lo <= hi):
-            raise ValueError(f"route_length: need 50 <= min <= max, got {self.route_length!r}")
-        if not 0.0 <= self.jaywalk_share <= 1.0:
-            raise ValueError(f"jaywalk_share: must be in [0, 1], got {self.jaywalk_share!r}")
+    def from_kwargs(cls, **kwargs: Any) -> "WorldConfig":
+        """The config of ``gym.make`` keywords; a :class:`~tt_envs.config.ConfigError` naming an
+        unknown keyword or a bad value (``WorldConfig.vehicles: ... (got -3)``)."""
+        return cls.from_dict(kwargs)
 
 
 @lru_cache(maxsize=None)
@@ -129,7 +131,6 @@ class World:
 
     def __init__(self, config: WorldConfig | None = None, cmap: CompiledMap | None = None) -> None:
         self.config = config if config is not None else WorldConfig()
-        self.config.validate()
         self.cmap = cmap if cmap is not None else get_town(self.config.town)
         self.dt = 1.0 / float(self.config.tick_hz)
         self.signals = SignalController(self.cmap)
@@ -148,6 +149,14 @@ class World:
         self._light_segments = m.approach_stop_line[self._sig_app]
         self._light_mid = self._light_segments.mean(axis=1)
         self._stop_boxes = m.approach_trigger_box[self._stop_app]
+        # CARLA's RunningStopTest measures two areas per sign: the trigger volume (where the sign
+        # applies) and a box of the trigger volume's size around the sign actor itself (which the
+        # ego must have entered for a missed stop to count). Our towns have no sign actors: the post
+        # stands at the right road edge of the stop line (corner 1 of the trigger quad), and its
+        # area is the trigger box centred there.
+        self._stop_post = m.approach_trigger[self._stop_app, 1] if len(self._stop_app) else np.zeros((0, 2))
+        self._stop_post_area = self._stop_boxes.copy()
+        self._stop_post_area[:, :2] = self._stop_post
         self._light_value = np.array([C.BEV_LIGHT_GREEN, C.BEV_LIGHT_YELLOW, C.BEV_LIGHT_RED, 0], np.uint8)
         self.route: DenseRoute | None = None
         #: scenario hook: the active :class:`tt_envs.scenarios.ScenarioManager` (None: no scenarios)
@@ -174,8 +183,6 @@ class World:
             self.crowd.reset(ped_rng, self.n_pedestrians)
         self.scenario_manager = None
         if scenarios:  # scenario hook: pre-placed actors and props exist from the first frame
-            from tt_envs.scenarios import ScenarioManager
-
             self.scenario_manager = ScenarioManager(self, scenarios, scenario_rng)
         self.time = 0.0
         self.frame = 0
@@ -189,8 +196,9 @@ class World:
         self.command_planner.set_route(gxy, gopt)
         self.route_index = 0
         self._ran_lights: set[int] = set()
-        self._stop_active = -1
-        self._stop_done = False
+        self._stop_target = -1  # index into the stop approaches of the sign being dealt with
+        self._stop_completed = False  # the ego came below stopped_speed_ms while it applied
+        self._stop_post_entered = False  # the ego's box entered the area around its post
         self._approach_state = self.signals.approach_states(self.time)
         self.history: deque[_Frame] = deque(maxlen=HISTORY_LEN)
         self._rear = self._rear_point()
@@ -265,11 +273,12 @@ class World:
             if len(near):
                 hit = near[boxes_overlap(box, boxes[near])]
                 ev.collisions.extend(Collision(kind, int(i), float(boxes[i, 0]), float(boxes[i, 1])) for i in hit)
+        rules = self.config.rules
         # red lights: the rear point crosses the stop line of a red light, moving along its lane
         fwd = np.array([math.cos(e.yaw), math.sin(e.yaw)])
         if moves and len(self._sig_app):
             p0, p1 = moves[0]
-            near = np.nonzero(np.linalg.norm(self._light_mid - xy, axis=1) < C.RED_LIGHT_CHECK_DISTANCE_M)[0]
+            near = np.nonzero(np.linalg.norm(self._light_mid - xy, axis=1) < rules.red_light_distance_m)[0]
             for k in near:
                 a = int(self._sig_app[k])
                 if a in self._ran_lights or self._approach_state[a] != RED:
@@ -280,45 +289,77 @@ class World:
                 if segments_intersect(p0[None], p1[None], seg[0][None], seg[1][None])[0]:
                     self._ran_lights.add(a)
                     ev.red_lights.append(RedLight(a, float(xy[0]), float(xy[1])))
-        # stop signs: affected while the ego or any point of its 20 m look-ahead is in a trigger
-        # area (CARLA's is_actor_affected_by_stop walks the lane in 1 m steps: one far point alone
-        # would leave the area before the ego enters it and report a stop that never was missed)
         if len(self._stop_app):
-            inside = points_in_boxes(np.concatenate([xy[None], self._lookahead_points()]), self._stop_boxes)  # (1+K, S)
-            ego_in = inside[0]
-            affected = inside.any(axis=0)
-            if self._stop_active >= 0:
-                k = self._stop_active
-                if ego_in[k] and e.speed < C.STOPPED_SPEED_MS:
-                    self._stop_done = True
-                if not affected[k]:
-                    ev.stop_signs.append(StopSignPass(int(self._stop_app[k]), self._stop_done, float(xy[0]), float(xy[1])))
-                    self._stop_active = -1
-            if self._stop_active < 0 and affected.any():
-                self._stop_active = int(np.argmax(affected))
-                self._stop_done = bool(ego_in[self._stop_active] and e.speed < C.STOPPED_SPEED_MS)
+            self._stop_signs(ev, box, xy, fwd, p, rules)
         # lane distance / wrong way (p: the ego's nearest-lane projection)
         lane = int(p.lane[0])
         ev.lane_distance = float(p.distance[0])
         ev.lane_width = float(m.lane_width[lane])
-        ev.outside_lane = ev.lane_distance > ev.lane_width / 2.0 + C.OUTSIDE_LANE_MARGIN_M
+        ev.outside_lane = ev.lane_distance > ev.lane_width / 2.0 + rules.outside_lane_margin_m
         ev.in_junction = bool(m.lane_junction[lane] >= 0 or m.in_junction(xy[None])[0] >= 0)
         dh = abs(math.remainder(e.yaw - float(p.heading[0]), 2 * math.pi))
-        ev.wrong_way = (not ev.in_junction) and dh > math.radians(C.WRONG_WAY_HEADING_DEG)
-        # route position (SPEC §3: the current index advances over the next 3 points once passed)
+        ev.wrong_way = (not ev.in_junction) and dh > math.radians(rules.wrong_way_heading_deg)
+        # route position (SPEC §3: the current index advances over the next route_window points
+        # once passed)
         r = self.route
         i0 = self.route_index
-        cand = np.arange(i0, min(i0 + 3, len(r.xy)))
+        cand = np.arange(i0, min(i0 + rules.route_window, len(r.xy)))
         passed = ((xy - r.xy[cand]) * np.column_stack([np.cos(r.yaw[cand]), np.sin(r.yaw[cand])])).sum(1) > 0
         if passed.any():
             self.route_index = int(cand[np.nonzero(passed)[0].max()])
         ev.route_index = self.route_index
         ev.route_progress_m = float(r.s_along[self.route_index])
         ev.route_length_m = float(r.length)
-        nxt = r.xy[self.route_index : self.route_index + 5]
+        nxt = r.xy[self.route_index : self.route_index + DEVIATION_WINDOW_POINTS]
         ev.route_distance_m = float(np.linalg.norm(nxt - xy, axis=1).min())
-        ev.route_completed = bool(ev.route_progress_m / max(r.length, 1e-6) > 0.99 and np.linalg.norm(r.xy[-1] - xy) < 10.0)
+        ev.route_completed = bool(
+            ev.route_progress_m / max(r.length, 1e-6) > rules.completion_percent / 100.0
+            and np.linalg.norm(r.xy[-1] - xy) < rules.completion_distance_m
+        )
         return ev
+
+    def _stop_signs(self, ev: TickEvents, box: np.ndarray, xy: np.ndarray, fwd: np.ndarray, p, rules: Rules) -> None:
+        """CARLA LB 1.0's RunningStopTest, one state machine over all stop signs (arrays over signs).
+
+        A sign *applies* while the ego is within STOP_SIGN_PROXIMITY_M of its post and the ego's
+        position or any of its route points up to ``stop_lookahead_m`` ahead (1 m apart) lies in the
+        sign's trigger box. With no sign targeted, the first sign that applies becomes the target,
+        but only while the ego heads along its lane (CARLA ignores signs when driving the wrong way);
+        nothing else is judged on that tick. While targeted: a speed below ``stopped_speed_ms`` at
+        any tick completes the stop, wherever the ego is; the ego's box overlapping the area around
+        the post marks it as passed by the sign. On the first tick the sign no longer applies, one
+        :class:`StopSignPass` is reported (an infraction when it was passed by but not stopped for)
+        and the next tick may target a sign again.
+        """
+        e = self.ego
+        target = self._stop_target
+        if target < 0:
+            if math.cos(e.yaw - float(p.heading[0])) <= 0.0:
+                return
+            applies = self._stop_applies(xy)
+            if applies.any():
+                self._stop_target = int(np.argmax(applies))
+                self._stop_completed = False
+                self._stop_post_entered = False
+            return
+        if e.speed < rules.stopped_speed_ms:
+            self._stop_completed = True
+        if not self._stop_post_entered:
+            self._stop_post_entered = bool(boxes_overlap(box, self._stop_post_area[target : target + 1])[0])
+        if not self._stop_applies(xy)[target]:
+            post = self._stop_post[target]
+            ev.stop_signs.append(
+                StopSignPass(int(self._stop_app[target]), self._stop_completed, float(post[0]), float(post[1]), self._stop_post_entered)
+            )
+            self._stop_target = -1
+            self._stop_completed = False
+            self._stop_post_entered = False
+
+    def _stop_applies(self, xy: np.ndarray) -> np.ndarray:
+        """(S,) bool: each stop sign applies to the ego now (see :meth:`_stop_signs`)."""
+        near = np.linalg.norm(self._stop_post - xy, axis=1) <= STOP_SIGN_PROXIMITY_M
+        inside = points_in_boxes(np.concatenate([xy[None], self._lookahead_points()]), self._stop_boxes)  # (1+K, S)
+        return near & inside.any(axis=0)
 
     def scenario_props(self) -> np.ndarray:
         """(K, 5) boxes ``[x, y, yaw, length, width]`` of the scenarios' static props (e.g. the van
@@ -328,17 +369,18 @@ class World:
         return sm.props() if sm is not None else np.zeros((0, 5))
 
     def _lookahead_points(self) -> np.ndarray:
-        """The ego's route points over the next 20 m (1 m apart), CARLA's stop-sign look-ahead."""
+        """The ego's route points over the next ``rules.stop_lookahead_m`` (1 m apart), CARLA's
+        stop-sign look-ahead (CARLA walks the lane, taking the first branch at a junction)."""
         r = self.route
-        j = self.route_index + int(C.STOP_SIGN_LOOKAHEAD_M / C.DENSE_ROUTE_SPACING_M) + 1
+        j = self.route_index + int(self.config.rules.stop_lookahead_m / C.DENSE_ROUTE_SPACING_M) + 1
         return r.xy[self.route_index : j]
 
     # --- observation parts --------------------------------------------------------------------
     def _push_history(self) -> None:
         st = self._approach_state
         stop_mask = np.ones(len(self._stop_app), bool)
-        if self._stop_active >= 0 and self._stop_done:
-            stop_mask[self._stop_active] = False
+        if self._stop_target >= 0 and self._stop_completed:
+            stop_mask[self._stop_target] = False
         self.history.append(
             _Frame(self.fleet.boxes(), self.crowd.boxes(), self._light_value[st[self._sig_app]], stop_mask)
         )
@@ -388,13 +430,11 @@ class World:
 
     @property
     def timeout_s(self) -> float:
-        """Leaderboard route timeout (SPEC §3): int(0.8 s/m · length + 5 s)."""
-        return float(int(0.8 * self.route.length + 5.0))
+        """Leaderboard route timeout (SPEC §3): int(0.8 s/m · length + 5 s) under ``config.rules``."""
+        return self.config.rules.timeout_s(float(self.route.length))
 
 
 def _town_names() -> set[str]:
-    from tt_envs.towns import town_names
-
     return set(town_names())
 
 

@@ -4,15 +4,8 @@
 version: 1
 description: Teacher validation suites (training towns only).
 
-rules:
-  tick_hz: 10.0
-  penalties:
-    collision_pedestrian: 0.50
-    collision_vehicle: 0.60
-    collision_layout: 0.65
-    red_light: 0.70
-    stop_sign: 0.80
-  blocked_time_s: 180.0
+# every rule keeps its typed default (tt_envs/leaderboard/rules.py: CARLA Leaderboard 1.0)
+rules: {}
 
 suites:
   teacher_val:

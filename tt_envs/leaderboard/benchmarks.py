@@ -40,10 +40,9 @@ import json
 import re
 import types
 import typing
-from dataclasses import fields as dc_fields
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Literal, Union
+from typing import Annotated, Any, Literal, Union
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, create_model, field_validator
@@ -58,7 +57,10 @@ from tt_envs.leaderboard.routes_io import (
     load_routes,
     load_scenarios,
 )
+from tt_envs.config import ConfigModel, deep_update
 from tt_envs.leaderboard.rules import Penalties, Rules
+from tt_envs.towns import town_names
+from tt_envs.world import _default_density
 
 __all__ = [
     "BENCHMARKS_FILENAME",
@@ -95,49 +97,27 @@ def default_benchmarks_path() -> Path:
 
 
 # --------------------------------------------------------------------------------------------------
-# Rules patches: one optional field per Rules / Penalties field (kept in sync by construction)
+# Rules patches: every field of Rules / Penalties, optional, with the same type and bounds
 # --------------------------------------------------------------------------------------------------
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
 
 
-#: bounds of rule fields; any other number must be >= 0
-_RULE_BOUNDS: dict[str, dict[str, float]] = {
-    "tick_hz": {"ge": 1.0, "le": 100.0},
-    "completion_percent": {"gt": 0.0, "le": 100.0},
-    "deviation_far_share": {"gt": 0.0, "le": 1.0},
-    "wrong_way_heading_deg": {"gt": 0.0, "le": 180.0},
-    "route_window": {"ge": 1},
-    "deviation_distance_m": {"gt": 0.0},
-    "blocked_time_s": {"gt": 0.0},
-    "timeout_s_per_m": {"gt": 0.0},
-}
-_TYPES = {"float": float, "int": int}
-
-
-def _patch_model(name: str, dc: type, bounds: dict[str, dict[str, float]], default_bounds: dict[str, float], nested=None):
-    nested = nested or {}
+def _patch_model(model: type[ConfigModel]) -> type[BaseModel]:
+    """A model accepting any subset of ``model``'s fields (unset = keep the default), each validated
+    by that field's own type and bounds, so a YAML value is checked exactly as ``model`` checks it."""
     spec: dict[str, Any] = {}
-    for f in dc_fields(dc):
-        if f.name in nested:
-            spec[f.name] = (nested[f.name], Field(default=None))
-            continue
-        typ = _TYPES.get(f.type if isinstance(f.type, str) else f.type.__name__)
-        if typ is None:  # pragma: no cover - a new kind of rule field
-            raise TypeError(f"{dc.__name__}.{f.name}: unsupported rule field type {f.type!r}")
-        spec[f.name] = (typ, Field(default=None, **bounds.get(f.name, default_bounds)))
-    return create_model(name, __base__=_Model, **spec)
+    for name, info in model.model_fields.items():
+        ann = info.annotation
+        if isinstance(ann, type) and issubclass(ann, ConfigModel):
+            spec[name] = (_patch_model(ann), Field(default=None))
+        else:
+            spec[name] = (Union[Annotated[ann, *info.metadata], None], Field(default=None))
+    return create_model(f"{model.__name__}Patch", __base__=_Model, **spec)
 
 
-PenaltiesPatch = _patch_model("PenaltiesPatch", Penalties, {}, {"ge": 0.0, "le": 1.0})
-RulesPatch = _patch_model("RulesPatch", Rules, _RULE_BOUNDS, {"ge": 0.0}, nested={"penalties": PenaltiesPatch})
-
-
-def _merge(base: dict, patch: dict) -> dict:
-    out = dict(base)
-    for k, v in patch.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
-    return out
+PenaltiesPatch = _patch_model(Penalties)
+RulesPatch = _patch_model(Rules)
 
 
 def _patch_dict(p: BaseModel | None) -> dict:
@@ -170,8 +150,6 @@ class Traffic(_Model):
 
     def resolve(self, town: str) -> tuple[int, int]:
         """``(vehicles, pedestrians)`` for ``town``."""
-        from tt_envs.world import _default_density
-
         dv, dp = _default_density(town)
         v = int(round(dv * self.density)) if self.vehicles == "default" else int(self.vehicles)
         p = int(round(dp * self.density)) if self.pedestrians == "default" else int(self.pedestrians)
@@ -203,8 +181,6 @@ class Suite(_Model):
     @field_validator("towns")
     @classmethod
     def _known_towns(cls, v: list[str]) -> list[str]:
-        from tt_envs.towns import town_names
-
         known = town_names()
         bad = [t for t in v if t not in known]
         if bad:
@@ -253,8 +229,8 @@ class Suite(_Model):
 
     def rules_for(self) -> Rules:
         """The effective rules: ``Rules()`` ⊕ the file's top-level rules ⊕ this suite's rules."""
-        merged = _merge(Rules().as_dict(), self._base_rules)
-        merged = _merge(merged, _patch_dict(self.rules))
+        merged = deep_update(Rules().as_dict(), self._base_rules)
+        merged = deep_update(merged, _patch_dict(self.rules))
         return Rules.from_dict(merged)
 
     def seed_list(self) -> list[int]:
@@ -341,7 +317,7 @@ class Benchmarks(_Model):
         return self.suite(name).rules_for()
 
     def base_rules(self) -> Rules:
-        return Rules.from_dict(_merge(Rules().as_dict(), _patch_dict(self.rules)))
+        return Rules.from_dict(deep_update(Rules().as_dict(), _patch_dict(self.rules)))
 
 
 # --------------------------------------------------------------------------------------------------

@@ -69,12 +69,13 @@ _WORLDS: dict[tuple, Any] = {}
 
 
 def _world_for(suite: Suite, town: str):
-    """A World per (town, traffic, tick) in this process (towns compile once per process)."""
+    """A World per (town, traffic, rules) in this process (towns compile once per process); the world
+    measures its events under the suite's rules and ticks at their ``tick_hz``."""
     rules = suite.rules_for()
     vehicles, pedestrians = suite.traffic_for(town)
-    key = (town, vehicles, pedestrians, rules.tick_hz)
+    key = (town, vehicles, pedestrians, rules)
     if key not in _WORLDS:
-        _WORLDS[key] = World(WorldConfig(town=town, vehicles=vehicles, pedestrians=pedestrians, tick_hz=rules.tick_hz))
+        _WORLDS[key] = World(WorldConfig(town=town, vehicles=vehicles, pedestrians=pedestrians, tick_hz=rules.tick_hz, rules=rules))
     return _WORLDS[key]
 
 

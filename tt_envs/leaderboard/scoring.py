@@ -26,6 +26,7 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
+from scipy.signal import savgol_filter
 
 from tt_envs.events import TickEvents
 from tt_envs.leaderboard.rules import Rules
@@ -145,7 +146,6 @@ class RouteScorer:
         self._progress = 0.0
         self.advanced_m = 0.0
         self.wrong_m = 0.0
-        self._outside_failed = False
         # deviation (InRouteTest)
         self._in_safe_route = True
         self.out_route_m = 0.0
@@ -209,7 +209,10 @@ class RouteScorer:
         self._completion(progress, x, y)
         self._outside_lanes(ev, delta)
         blocked = self._blocked(ev, x, y)
-        timed_out = self.time >= self.timeout_s - _TIME_EPS
+        # CARLA's TimeOut starts at the first tree tick, which judges the spawn state, and succeeds
+        # once the elapsed game time is strictly greater than the timeout: the last state it judges
+        # is the one after timeout / dt + 1 simulated ticks, i.e. simulation time > timeout here
+        timed_out = self.time > self.timeout_s + _TIME_EPS
 
         # compute_route_statistics sets the failure for a timeout first, then walks the criteria in
         # their order (InRouteTest before the blocked test): the last one found is the status
@@ -278,7 +281,8 @@ class RouteScorer:
     # --- RunningRedLightTest / RunningStopTest -----------------------------------------------------
     def _signals(self, ev: TickEvents) -> None:
         """Red lights and stop signs: the core already applies CARLA's geometry and de-duplication
-        (one RedLight per light, one StopSignPass per sign left), so each is one event here.
+        (one RedLight per light, one StopSignPass per sign left), so each is one event here; a
+        pass is an infraction only when the ego was passed by the sign post without stopping.
 
         Why a stop sign's factor may be 1.0: Longest6 (TransFuser) removed the stop penalty, but the
         infraction is still logged, so counts per km stay comparable across suites."""
@@ -288,7 +292,7 @@ class RouteScorer:
             self.infractions["red_light"].append(f"Agent ran a red light {int(rl.approach)} at {_pos(rl.x, rl.y)}")
             self.positions["red_light"].append([float(rl.x), float(rl.y), self.time])
         for sp in ev.stop_signs:
-            if sp.stopped:
+            if not sp.infraction:  # stopped, or never passed by the sign post (RunningStopTest)
                 continue
             self.penalty *= p.stop_sign
             self.infractions["stop_infraction"].append(f"Agent ran a stop with id={int(sp.approach)} at {_pos(sp.x, sp.y)}")
@@ -342,10 +346,10 @@ class RouteScorer:
 
         Why along the route: CARLA measures how much of the *route* was covered badly, not how far
         the wheels went; ``pct = wrong / advanced · 100`` becomes one factor ``1 - pct/100`` at the end.
-        Once the ego has been outside at any tick, the event is logged even if it advanced 0 m then."""
+        As CARLA's ``OutsideRouteLanesTest.terminate``, the event exists only when some route was
+        advanced while outside (``wrong_m > 0``): being outside while standing still logs nothing."""
         self.advanced_m += delta
         if ev.outside_lane or (ev.wrong_way and not ev.in_junction):
-            self._outside_failed = True
             self.wrong_m += delta
 
     @property
@@ -391,7 +395,7 @@ class RouteScorer:
         positions = {k: [list(p) for p in v] for k, v in self.positions.items()}
         penalty = self.penalty
         pct = self.outside_percentage
-        if self._outside_failed:
+        if self.wrong_m > 0.0:
             penalty *= 1.0 - pct / 100.0
             infractions["outside_route_lanes"].append(
                 f"Agent went outside its route lanes for about {round(self.wrong_m, 3)} meters "
@@ -461,8 +465,6 @@ def comfort_score(speed: Sequence[float], yaw: Sequence[float], dt: float) -> tu
     n = len(speed)
     if n < 3 or dt <= 0:
         return None, 0
-    from scipy.signal import savgol_filter
-
     w = min(_SG_WINDOW, n if n % 2 else n - 1)
     order = min(_SG_ORDER, w - 1)
     v = np.asarray(speed, float)
