@@ -7,6 +7,7 @@ import shutil
 from collections import Counter
 from pathlib import Path
 
+import cv2
 import numpy as np
 import pytest
 import yaml
@@ -44,6 +45,7 @@ from tt_envs.leaderboard.routes_io import (
     suite_filenames,
 )
 from tt_envs.leaderboard.rules import Rules
+from tt_envs.leaderboard.runner import _world_for
 from tt_envs.towns import get_town
 
 REPO = Path(__file__).resolve().parents[1]
@@ -163,6 +165,9 @@ def test_bad_value_names_field_and_file(mini):
         (("rules", "tick_hz"), "fast", "rules.tick_hz: must be a number (got 'fast')"),
         (("suites", "smoke", "rules", "blocked_time_s"), -1.0, "suites.smoke.rules.blocked_time_s: must be > 0.0 (got -1.0)"),
         (("version",), 2, "version: must be 1 (got 2)"),
+        (("rules", "route_window"), 2.5, "rules.route_window: must be an integer (got 2.5)"),
+        (("rules", "wrong_way_heading_deg"), 200.0, "rules.wrong_way_heading_deg: must be <= 180.0 (got 200.0)"),
+        (("rules", "stop_lookahead_m"), -1.0, "rules.stop_lookahead_m: must be >= 0.0 (got -1.0)"),
     ],
 )
 def test_bad_values(mini, where, value, expect):
@@ -407,9 +412,50 @@ def test_cli_generate_and_show(tmp_path):
     png = tmp_path / "r.png"
     res = runner.invoke(routes_app, ["show", "--suite", "smoke", "--route", "0", "--out", str(png), "--ppm", "1.0"])
     assert res.exit_code == 0, res.output
-    import cv2
-
     img = cv2.imread(str(png))
     assert img is not None and img.shape[2] == 3 and (img == (255, 0, 255)).all(axis=2).sum() > 100
     res = runner.invoke(routes_app, ["show", "--suite", "smoke", "--route", "99", "--out", str(png)])
     assert res.exit_code == 2 and "no route '99'" in res.output
+
+
+# --- one home for the rule numbers ----------------------------------------------------------------
+def _rule_values(d: dict, prefix: str = "") -> dict[str, object]:
+    out: dict[str, object] = {}
+    for k, v in (d or {}).items():
+        out.update(_rule_values(v, f"{prefix}{k}.") if isinstance(v, dict) else {f"{prefix}{k}": v})
+    return out
+
+
+@pytest.mark.parametrize("path", ["benchmarks.yaml", "tt_envs/leaderboard/data/benchmarks.yaml", "teacher/configs/benchmarks_teacher.yaml"])
+def test_yaml_rules_hold_only_values_that_differ_from_the_defaults(path):
+    """The typed defaults (Rules / Penalties) are the one home of every rule number: a benchmarks
+    file names a rule only to change it."""
+    doc = yaml.safe_load((REPO / path).read_text())
+    defaults = _rule_values(Rules().as_dict())
+    named = {"rules": _rule_values(doc.get("rules"))}
+    named.update({f"suites.{k}.rules": _rule_values(v.get("rules")) for k, v in doc["suites"].items()})
+    repeated = [f"{where}.{k}" for where, vals in named.items() for k, v in vals.items() if defaults.get(k) == v]
+    assert not repeated, f"{path}: these repeat a default: {repeated}"
+    assert all(k in defaults for vals in named.values() for k in vals)
+
+
+def test_the_checkout_suites_differ_from_the_defaults_only_where_named(bm):
+    assert bm.base_rules() == Rules()
+    assert bm.suite("longest6").rules_for() == Rules(penalties=Rules().penalties.replace(stop_sign=1.0))
+    for name in bm.names():
+        if name != "longest6":
+            assert bm.suite(name).rules_for() == Rules(), name
+
+
+def test_runner_world_measures_under_the_suite_rules(mini):
+    """The runner's world for a suite carries the suite's rules (its events read them) and its tick;
+    suites with other rules get another world."""
+    write, doc = mini
+    s0 = load_benchmarks(write()).suite("smoke")
+    doc["suites"]["smoke"]["rules"] = {"stop_lookahead_m": 12.0, "tick_hz": 20.0}
+    s1 = load_benchmarks(write()).suite("smoke")
+    w0, w1 = _world_for(s0, "town01"), _world_for(s1, "town01")
+    assert w0.config.rules == Rules() and w0.dt == pytest.approx(0.1)
+    assert w1 is not w0 and w1.config.rules == s1.rules_for() and w1.config.rules.stop_lookahead_m == 12.0
+    assert w1.dt == pytest.approx(0.05)
+    assert _world_for(load_benchmarks(write()).suite("smoke"), "town01") is w1  # cached per rules

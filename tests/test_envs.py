@@ -9,6 +9,8 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 
 import tt_envs  # noqa: F401
 from tt_envs import constants as C
+from tt_envs.geometry import points_in_boxes
+from tt_envs.world import World, WorldConfig
 
 ENV_IDS = ["ThinkTwice-Privileged-v0", "ThinkTwice-Route-v0"]
 SMALL = dict(town="town01", vehicles=10, pedestrians=5, route_length=(150.0, 300.0))
@@ -59,6 +61,16 @@ def test_unknown_town_and_key_are_named():
         gym.make("ThinkTwice-Privileged-v0", trafic=3)
     with pytest.raises(ValueError, match="tick_hz"):
         gym.make("ThinkTwice-Privileged-v0", tick_hz=0)
+    with pytest.raises(ValueError, match=r"WorldConfig\.rules\.stop_lookahed_m: unknown key"):
+        gym.make("ThinkTwice-Privileged-v0", rules={"stop_lookahed_m": 10.0})
+    with pytest.raises(ValueError, match=r"WorldConfig\.rules\.route_window: .*\(got 0\)"):
+        gym.make("ThinkTwice-Privileged-v0", rules={"route_window": 0})
+
+
+def test_rules_keyword_reaches_the_world():
+    env = gym.make("ThinkTwice-Privileged-v0", **SMALL, rules={"outside_lane_margin_m": 0.5, "penalties": {"stop_sign": 1.0}})
+    rules = env.unwrapped.world.config.rules
+    assert rules.outside_lane_margin_m == 0.5 and rules.penalties.stop_sign == 1.0 and rules.route_window == 3
 
 
 def _rollout(seed: int, n: int = 60):
@@ -142,9 +154,6 @@ def test_parallel_equals_serial():
 def test_stop_sign_completed_when_the_ego_stops_in_the_trigger_area():
     """A stop made inside the trigger area counts even though the 20 m look-ahead left the area
     long before (CARLA checks every 1 m look-ahead point, not only the farthest)."""
-    from tt_envs.geometry import points_in_boxes
-    from tt_envs.world import World, WorldConfig
-
     w = World(WorldConfig(town="town01", vehicles=0, pedestrians=0))
     m = w.cmap
     a = int(np.nonzero(m.approach_control == 2)[0][0])

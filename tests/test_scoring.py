@@ -199,6 +199,19 @@ def test_stop_sign_stopped_is_no_infraction():
     assert rec["scores"]["score_penalty"] == 1.0 and rec["infractions"]["stop_infraction"] == []
 
 
+def test_stop_sign_not_passed_by_the_post_is_no_infraction():
+    """RunningStopTest logs a missed stop only when the ego was inside the area around the sign post."""
+    sc, d = setup()
+    drive(sc, d, 0.5, 120.0, events=lambda x: {"stop_signs": [StopSignPass(2, False, 50.0, 3.5, post_area=False)]} if x == 50.0 else {})
+    rec = sc.finish()
+    assert rec["scores"]["score_penalty"] == 1.0 and rec["infractions"]["stop_infraction"] == []
+    sc, d = setup()
+    drive(sc, d, 0.5, 120.0, events=lambda x: {"stop_signs": [StopSignPass(2, False, 50.0, 3.5, post_area=True)]} if x == 50.0 else {})
+    rec = sc.finish()
+    assert rec["scores"]["score_penalty"] == pytest.approx(0.8)
+    assert rec["infractions"]["stop_infraction"] == ["Agent ran a stop with id=2 at (x=50.000, y=3.500, z=0.000)"]
+
+
 def test_stop_sign_longest6_factor_one_still_logged():
     rules = Rules(penalties=Penalties(stop_sign=1.0))
     sc, d = setup(rules)

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import copy
+import dataclasses
+
 import numpy as np
 import pytest
 
-from tt_envs.towns import get_town
+from tt_envs.towns import from_highway_env, get_town
 from tt_envs.traffic.signals import GREEN, RED, UNCONTROLLED, YELLOW, SignalController
 
 G, Y, AR = 15.0, 3.0, 2.0  # the towns' timing; cycle 40 s
@@ -176,9 +179,7 @@ def test_walk_window_floor_for_long_crosswalks(cmap):
 
 
 def test_foreign_network_without_signals():
-    from highway_env.envs.intersection_env import IntersectionEnv
-
-    from tt_envs.towns import from_highway_env
+    from highway_env.envs.intersection_env import IntersectionEnv  # heavy (pygame): only here
 
     env = IntersectionEnv()
     env.reset(seed=0)
@@ -190,9 +191,6 @@ def test_foreign_network_without_signals():
 
 def test_crosswalk_group_from_geometry_when_arm_has_no_approach(cmap):
     """An arm with outgoing lanes only has no approach: its crosswalk's group comes from the geometry."""
-    import copy
-    import dataclasses
-
     ref = SignalController(cmap)
     m2 = copy.copy(cmap)
     m2.layout = copy.copy(cmap.layout)

@@ -18,6 +18,7 @@ from tt_envs.ego_dynamics import EgoParams
 from tt_envs.geometry import boxes_overlap, pairwise_overlap_matrix
 from tt_envs.towns import get_town, town_names
 from tt_envs.traffic.signals import GREEN, RED, SignalController
+import tt_envs.traffic.vehicles as vehicles
 from tt_envs.traffic.vehicles import STARVATION_S, VehicleFleet
 from tt_envs.world import World, WorldConfig
 
@@ -278,8 +279,6 @@ def test_a_left_turner_facing_a_steady_oncoming_stream_is_not_starved():
 def test_without_the_reservation_the_left_turner_waits_for_ever(monkeypatch):
     """The same junction with the reservation off: the stream never leaves a gap (the test above is
     not passing for want of traffic)."""
-    import tt_envs.traffic.vehicles as vehicles
-
     monkeypatch.setattr(vehicles, "STARVATION_S", math.inf)
     granted, _stood, _ = _left_turn_against_a_stream(40.0)
     assert granted is None

@@ -112,7 +112,8 @@ def _patch_model(model: type[ConfigModel]) -> type[BaseModel]:
         if isinstance(ann, type) and issubclass(ann, ConfigModel):
             spec[name] = (_patch_model(ann), Field(default=None))
         else:
-            spec[name] = (Union[Annotated[ann, *info.metadata], None], Field(default=None))
+            typ = Annotated[(ann, *info.metadata)] if info.metadata else ann
+            spec[name] = (Union[typ, None], Field(default=None))
     return create_model(f"{model.__name__}Patch", __base__=_Model, **spec)
 
 
