@@ -5,12 +5,15 @@ mirrors what the LB 1.0 criteria (scenario_runner ``atomic_criteria.py``) and th
 (``leaderboard/utils/statistics_manager.py``) *do*, quirks included where they change numbers:
 
 * **RC** comes from the route index the simulation core advances by the RouteCompletionTest rule
-  (next 3 dense points, dot product with their forward vector). RC only grows; the route is
-  Completed when RC > 99 % *and* the ego is within 10 m of the last point, and RC is then 100. A car
+  (next ``route_window`` dense points, dot product with their forward vector). RC only grows; the
+  route is Completed when RC > 99 % *and* the ego is within 10 m of the last point, and RC is then 100. A car
   that passes the end 12 m to the side keeps RC = 100 % but its status stays "Failed" (as in CARLA).
 * **IS** is the product of one factor per logged infraction (:class:`~tt_envs.leaderboard.rules.Penalties`);
   the outside-route-lanes factor ``1 - pct/100`` is one event, made when the route ends.
-* Route-ending events (deviation, blocked, timeout) carry no factor: RC just stops growing.
+* Route-ending events (deviation, blocked, timeout) carry no factor: RC just stops growing. The
+  timeout ends the route once the simulation time is strictly past it, as CARLA's ``TimeOut``.
+
+Every remaining departure from CARLA is listed, with its effect on DS, in ``docs/scoring.md``.
 * ``DS = max(RC · IS, 0)`` per record; globally DS, RC and IS are each a plain mean over *all*
   route × repetition records (missing ones count 0), so global DS ≠ global RC × global IS.
 
@@ -341,8 +344,8 @@ class RouteScorer:
     # --- OutsideRouteLanesTest --------------------------------------------------------------------
     def _outside_lanes(self, ev: TickEvents, delta: float) -> None:
         """Distance advanced along the route, and the part of it advanced while outside the driving
-        lanes (> lane_width/2 + 1.3 m from the lane centre) or against traffic (the core never sets
-        wrong way inside a junction).
+        lanes (> lane_width/2 + ``outside_lane_margin_m`` from the lane centre, measured by the core)
+        or against traffic (the core never sets wrong way inside a junction).
 
         Why along the route: CARLA measures how much of the *route* was covered badly, not how far
         the wheels went; ``pct = wrong / advanced · 100`` becomes one factor ``1 - pct/100`` at the end.
