@@ -122,7 +122,8 @@ class ThinkTwiceEnv(gym.Env):
         self._progress = 0.0
         self._steps = 0
         ev = self.world.last_events
-        return self._obs(), {"events": ev, "route_length": self.world.route.length, "town": self.world.cmap.name}
+        return self._obs(), {"events": ev, "route_length": self.world.route.length, "town": self.world.cmap.name,
+                             "traffic": dict(self.world.spawned)}
 
     def step(self, action):
         a = checked_action(action, 3, "3 values (throttle, steer, brake)")

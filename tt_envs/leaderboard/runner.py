@@ -105,12 +105,13 @@ _WORLDS: dict[tuple, Any] = {}
 
 
 def _world_for(suite: Suite, town: str):
-    """A World per (town, traffic, tick) in this process (towns compile once per process)."""
+    """A World per (town, traffic, rules) in this process (towns compile once per process); the world
+    measures its events under the suite's rules and ticks at their ``tick_hz``."""
     rules = suite.rules_for()
     vehicles, pedestrians = suite.traffic_for(town)
-    key = (town, vehicles, pedestrians, rules.tick_hz)
+    key = (town, vehicles, pedestrians, rules)
     if key not in _WORLDS:
-        _WORLDS[key] = World(WorldConfig(town=town, vehicles=vehicles, pedestrians=pedestrians, tick_hz=rules.tick_hz))
+        _WORLDS[key] = World(WorldConfig(town=town, vehicles=vehicles, pedestrians=pedestrians, tick_hz=rules.tick_hz, rules=rules))
     return _WORLDS[key]
 
 
@@ -208,8 +209,8 @@ def evaluate_route(agent: AgentFactory, suite: Suite, job: Job, on_tick: Callabl
     """
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
-    rec = drive_record(_world_for(suite, route.town), agent, suite.rules_for(),
-                       route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
+    world = _world_for(suite, route.town)
+    rec = drive_record(world, agent, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
     rec["meta"].update(
         {
             "seed": job.seed,
@@ -218,6 +219,7 @@ def evaluate_route(agent: AgentFactory, suite: Suite, job: Job, on_tick: Callabl
             "suite_digest": suite.digest(),
             "agent": agent.name,
             "agent_config_digest": agent_config_digest(agent.config),
+            "traffic": dict(world.spawned),
         }
     )
     return rec
