@@ -83,7 +83,7 @@ def dashboard(world, sensors) -> np.ndarray:
         f"route {ev.route_progress_m:6.0f} / {ev.route_length_m:.0f} m",
         f"compass {math.degrees(m.imu[6]):5.1f} deg",
     ]
-    alerts = [c.kind for c in ev.collisions] + ["red light"] * len(ev.red_lights) + ["stop sign"] * sum(not s.stopped for s in ev.stop_signs)
+    alerts = [c.kind for c in ev.collisions] + ["red light"] * len(ev.red_lights) + ["stop sign"] * sum(s.infraction for s in ev.stop_signs)
     if ev.outside_lane or ev.wrong_way:
         alerts.append("wrong way" if ev.wrong_way else "outside lane")
     for k, line in enumerate(lines):

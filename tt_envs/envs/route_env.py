@@ -25,7 +25,8 @@ clipped; a NaN or infinite value raises ``ValueError``.
 
 Reward: metres of route progress this tick (route-completion shaping). Roach's reward lives in the
 teacher's wrapper. ``terminated`` when the route is completed; ``truncated`` at the leaderboard
-timeout (``int(0.8·length + 5)`` s) or when the ego deviates ≥ 30 m from the route. ``info["events"]``
+timeout (``int(0.8·length + 5)`` s, passed) or when the ego deviates ≥ 30 m from the route (both from
+the world's :class:`~tt_envs.leaderboard.rules.Rules`, ``gym.make(..., rules={...})``). ``info["events"]``
 holds the tick's :class:`~tt_envs.events.TickEvents`.
 
 ``reset(options={"route": keypoints, "scenarios": entries})`` drives a given route ((K, 2) world
@@ -55,7 +56,6 @@ from tt_envs.sensors.weather import WeatherSpec
 from tt_envs.world import World, WorldConfig
 
 #: Distance from the route that ends the episode (SPEC §3 route deviation).
-ROUTE_DEVIATION_M = 30.0
 #: Size of the ``rgb_array`` render (px).
 RENDER_SIZE_PX = 384
 #: Gear of a simple 5-speed schedule: upshift every this many m/s (the Roach state has gear/5).
@@ -133,8 +133,8 @@ class ThinkTwiceEnv(gym.Env):
         reward = ev.route_progress_m - self._progress
         self._progress = ev.route_progress_m
         terminated = ev.route_completed
-        timed_out = self.world.time >= self.world.timeout_s
-        deviated = ev.route_distance_m >= ROUTE_DEVIATION_M
+        timed_out = self.world.time > self.world.timeout_s + 1e-6  # strict, as the leaderboard's timeout
+        deviated = ev.route_distance_m >= self.world.config.rules.deviation_distance_m
         truncated = (timed_out or deviated) and not terminated
         info = {"events": ev, "timeout": timed_out, "deviated": deviated}
         return self._obs(), float(reward), bool(terminated), bool(truncated), info

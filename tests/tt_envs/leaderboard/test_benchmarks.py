@@ -48,7 +48,7 @@ from tt_envs.leaderboard.rules import Rules
 from tt_envs.leaderboard.runner import _world_for
 from tt_envs.towns import get_town
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[3]
 
 
 @pytest.fixture(scope="module")
