@@ -76,7 +76,11 @@ class DiesOnRoute1(Agent):
 
 
 class Sleeper(Agent):
+    """Sleeps in every step; with ``config["marker"]`` (a folder) it first leaves a file named by its pid."""
+
     def run_step(self, input_data, timestamp):
+        if isinstance(self.config, dict) and "marker" in self.config:
+            open(os.path.join(self.config["marker"], str(os.getpid())), "w").close()
         time.sleep(30.0)
         return Control(0.0, 0.0, 1.0)
 
@@ -249,6 +253,8 @@ def test_a_run_step_over_the_step_limit_ends_the_route():
 
 
 def test_workers_stop_when_the_parent_is_killed(tmp_path):
+    marker = tmp_path / "running"
+    marker.mkdir()
     script = tmp_path / "parent.py"
     script.write_text(textwrap.dedent(f"""
         import sys
@@ -256,24 +262,21 @@ def test_workers_stop_when_the_parent_is_killed(tmp_path):
         from tt_agents.registry import agent_factory
         from tt_envs.leaderboard.runner import run_suite
         if __name__ == "__main__":
-            run_suite(agent_factory("test_runner:Sleeper"), "smoke", workers=2)
+            run_suite(agent_factory("test_runner:Sleeper", {{"marker": {str(marker)!r}}}), "smoke", workers=2)
     """))
     parent = subprocess.Popen([sys.executable, str(script)])
     try:
-        deadline = time.time() + 60
-        kids: list[int] = []
-        while time.time() < deadline and len(kids) < 2:
+        deadline = time.time() + 120
+        while time.time() < deadline and len(list(marker.iterdir())) < 2:
             time.sleep(0.5)
-            out = subprocess.run(["pgrep", "-P", str(parent.pid)], capture_output=True, text=True).stdout
-            kids = [int(p) for p in out.split()]
-        assert len(kids) >= 2, "the workers did not start"
-        time.sleep(2.0)  # let them reach run_step (sleeping)
+        workers = [int(p.name) for p in marker.iterdir()]
+        assert len(workers) == 2, "the workers did not reach run_step"
         os.kill(parent.pid, signal.SIGKILL)
         parent.wait()
         deadline = time.time() + 5
-        while time.time() < deadline and any(_alive(k) for k in kids):
+        while time.time() < deadline and any(_alive(k) for k in workers):
             time.sleep(0.2)
-        assert not any(_alive(k) for k in kids)
+        assert not any(_alive(k) for k in workers)
     finally:
         if parent.poll() is None:
             parent.kill()
