@@ -1,4 +1,4 @@
-"""Benchmark of one behaviour-cloning update of the teacher network (teacher.bc.bc_update).
+"""Benchmark of one behaviour-cloning update of the teacher network (teacher.dagger.update.bc_update).
 
 A fresh :class:`teacher.policy.RoachPolicy` on the default 96 px raster, random uint8 BEVs and labels,
 minibatch 256 (the config's); prints seconds per update and samples/s for fp32 and bf16 autocast at
@@ -29,14 +29,14 @@ def main() -> None:
 
     import torch as th
 
-    from teacher.bc import BCConfig, bc_update, cpu_has_native_bf16
-    from teacher.env import MultiTownEnv
-    from teacher.train import _spaces_env, build_model, load_config
+    from teacher.config import TeacherConfig
+    from teacher.dagger.update import bc_update, cpu_has_native_bf16
+    from teacher.ppo import build_model, make_single_env, spaces_env
 
     th.set_num_threads(a.threads)
-    cfg = load_config()
-    env = MultiTownEnv(cfg["env"], cfg["reward"], cfg["bev"], vehicles=0, pedestrians=0)
-    model = build_model(cfg, _spaces_env(env), verbose=0)
+    cfg = TeacherConfig()
+    env = make_single_env(cfg, vehicles=0, pedestrians=0)
+    model = build_model(cfg, spaces_env(env), verbose=0)
     env.close()
     shape = model.observation_space["bev"].shape
     rng = np.random.default_rng(0)
@@ -49,12 +49,11 @@ def main() -> None:
     print(f"raster {shape}, batch {a.batch}, {a.threads} thread(s), torch {th.__version__}, "
           f"native bf16: {native} (bc.autocast_bf16 'auto' picks {'bf16' if native else 'fp32'})")
     for bf16 in (False, True):
-        bc = BCConfig(autocast_bf16=bf16)
         for _ in range(2):  # warm-up
-            bc_update(model.policy, opt, bev, state, label, ret, bc)
+            bc_update(model.policy, opt, bev, state, label, ret, cfg.bc, bf16)
         t0 = time.perf_counter()
         for _ in range(a.updates):
-            bc_update(model.policy, opt, bev, state, label, ret, bc)
+            bc_update(model.policy, opt, bev, state, label, ret, cfg.bc, bf16)
         dt = (time.perf_counter() - t0) / a.updates
         print(f"  {'bf16 autocast' if bf16 else 'fp32':>13}: {dt:.3f} s/update, {a.batch / dt:6.0f} samples/s")
 

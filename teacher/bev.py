@@ -5,8 +5,8 @@ Roach's BEV (SPEC §7) is 192×192 px at 5 px/m with the ego 40 px (8 m) above t
 half the resolution**: 96×96 px at 2.5 px/m, ego 20 px (8 m) above the bottom, route 8 px, stop
 lines 3 px (x ∈ [−8, 30.4] m, y ∈ [−19.2, 19.2] m as Roach). Every pixel-sized parameter defaults
 to Roach's metric size at the chosen resolution, so any (size, ppm) keeps Roach's geometry.
-Pedestrians default to SPEC's 0.8 m minimum side (2 px at 2.5 px/m); ``pedestrian_min_side_m=1.6``
-is what Roach's code draws (4 px here), for a raster at half Roach's resolution.
+Pedestrians are drawn at least 1.6 m wide (Roach's code; SPEC's 0.8 m would be 2 px here), for a
+raster at half Roach's resolution; ``pedestrian_min_side_m=None`` gives SPEC's 0.8 m.
 
 The World's own renderer only takes ``bev_size`` / ``bev_pixels_per_meter`` (its ego offset and
 thicknesses are Roach's pixel values), so the teacher owns a :class:`BevRenderer` per town and
@@ -15,12 +15,13 @@ renders through :func:`render_bev`, which lends it to ``World.render_bev`` for o
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from typing import Annotated
 
 import numpy as np
+from pydantic import Field
 
-from teacher.config_keys import checked_fields
 from tt_envs import constants as C
+from tt_envs.config import ConfigModel
 from tt_envs.envs.route_env import GEAR_STEP_MS
 from tt_envs.sensors.bev import BevConfig, BevRenderer
 
@@ -32,24 +33,17 @@ _ROUTE_THICK_M = C.BEV_ROUTE_THICKNESS_PX / C.BEV_PIXELS_PER_METER  # 3.2 m
 _LIGHT_THICK_M = 6 / C.BEV_PIXELS_PER_METER  # 1.2 m
 
 
-@dataclass(frozen=True)
-class TeacherBevSpec:
+class TeacherBevSpec(ConfigModel):
     """Raster of the teacher; ``None`` pixel sizes follow Roach's metric sizes at this resolution."""
 
-    size_px: int = 96
-    pixels_per_meter: float = 2.5
-    ego_from_bottom_px: int | None = None
-    route_thickness_px: int | None = None
-    light_thickness_px: int | None = None
-    #: None: SPEC's 0.8 m minimum side after the x2 scaling; 1.6 is Roach's code (half-extent clamp 0.8 m)
-    pedestrian_min_side_m: float | None = None
-
-    @classmethod
-    def from_dict(cls, d: dict | None) -> "TeacherBevSpec":
-        return cls(**checked_fields("bev", d, cls))
-
-    def as_dict(self) -> dict:
-        return asdict(self)
+    size_px: Annotated[int, Field(strict=True, ge=8)] = 96
+    pixels_per_meter: Annotated[float, Field(strict=True, gt=0.0)] = 2.5
+    ego_from_bottom_px: Annotated[int, Field(strict=True, ge=0)] | None = None
+    route_thickness_px: Annotated[int, Field(strict=True, ge=1)] | None = None
+    light_thickness_px: Annotated[int, Field(strict=True, ge=1)] | None = None
+    #: None: SPEC's 0.8 m minimum side; the recipe's 1.6 is Roach's code (half-extent clamp 0.8 m): at
+    #: half Roach's resolution the clone drove into side-on pedestrians drawn 2 px wide
+    pedestrian_min_side_m: Annotated[float, Field(strict=True, gt=0.0)] | None = 1.6
 
     def bev_config(self) -> BevConfig:
         p = float(self.pixels_per_meter)
@@ -59,12 +53,6 @@ class TeacherBevSpec:
         ped = {} if self.pedestrian_min_side_m is None else {"pedestrian_min_side_m": float(self.pedestrian_min_side_m)}
         return BevConfig(size_px=int(self.size_px), pixels_per_meter=p, ego_from_bottom_px=int(ego),
                          route_thickness_px=int(route), light_thickness_px=int(light), **ped)
-
-    def field_of_view_m(self) -> tuple[float, float, float]:
-        """(ahead_m, behind_m, half_width_m) of the raster around the ego centre (96 px: 30.4, 8, 19.2)."""
-        b = self.bev_config()
-        p = float(b.pixels_per_meter)
-        return ((b.size_px - b.ego_from_bottom_px) / p, b.ego_from_bottom_px / p, b.size_px / 2.0 / p)
 
     @property
     def shape(self) -> tuple[int, int, int]:

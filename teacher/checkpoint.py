@@ -1,8 +1,11 @@
-"""Loading a teacher checkpoint (an SB3 ``PPO`` zip) for inference, without an env or optimizer.
+"""The one way to read a checkpoint (an SB3 ``PPO`` zip): for inference, for its weights, or to go on training.
 
-The zip is what :meth:`stable_baselines3.PPO.save` writes; the teacher adds ``teacher_meta`` (its BEV
-raster, env and reward config) to the model before saving, so an agent renders the raster the
-checkpoint was trained on. :func:`load_teacher` caches by (path, mtime, size).
+The teacher adds ``teacher_meta`` to the model before saving (its BEV raster, env and reward config,
+:func:`checkpoint_meta`), so an agent renders the raster the checkpoint was trained on. Reading a
+checkpoint validates that metadata with the config models; keys of removed experiment switches
+(:data:`teacher.config.REMOVED_KEYS`) are dropped, any other unknown key is an error.
+
+torch / stable-baselines3 are imported on first use: the ``roach`` agent imports this module.
 """
 
 from __future__ import annotations
@@ -13,14 +16,23 @@ from pathlib import Path
 from typing import Any
 
 from teacher.bev import TeacherBevSpec
+from teacher.config import EnvConfig, RewardConfig, TeacherConfig, drop_removed
 
-__all__ = ["Teacher", "load_teacher", "teacher_meta"]
+__all__ = ["Teacher", "load_teacher", "read_checkpoint", "policy_state", "load_policy_weights", "load_model",
+           "checkpoint_meta", "parse_meta"]
+
+#: the raster's field of view (m) that a checkpoint without metadata is assumed to have (Roach's)
+ROACH_VIEW_M = 38.4
 
 
 @dataclass
 class Teacher:
+    """A checkpoint loaded for inference."""
+
     policy: Any  # teacher.policy.RoachPolicy, eval mode
     bev_spec: TeacherBevSpec
+    env: EnvConfig | None = None
+    reward: RewardConfig | None = None
     meta: dict = field(default_factory=dict)
     path: str = ""
 
@@ -28,13 +40,59 @@ class Teacher:
 _CACHE: dict[tuple, Teacher] = {}
 
 
-def teacher_meta(model) -> dict:
-    return dict(getattr(model, "teacher_meta", None) or {})
+def checkpoint_meta(cfg: TeacherConfig, source: str | None = None) -> dict[str, Any]:
+    """The ``teacher_meta`` a model of ``cfg`` is saved with (``source``: the config file it came from)."""
+    return {"bev": cfg.bev.as_dict(), "env": cfg.env.as_dict(), "reward": cfg.reward.as_dict(), "config": source}
+
+
+def parse_meta(meta: dict, where: str) -> tuple[TeacherBevSpec | None, EnvConfig | None, RewardConfig | None]:
+    """The validated bev / env / reward sections of a checkpoint's ``teacher_meta`` (None where absent)."""
+    unknown = sorted(set(meta) - {"bev", "env", "reward", "config"})
+    if unknown:
+        raise ValueError(f"{where}: teacher_meta has unknown section(s) {unknown}")
+    out = []
+    for name, cls in (("bev", TeacherBevSpec), ("env", EnvConfig), ("reward", RewardConfig)):
+        d = meta.get(name)
+        out.append(None if d is None else cls.from_dict(drop_removed(name, d)))
+    return tuple(out)  # type: ignore[return-value]
+
+
+def read_checkpoint(path: str | os.PathLike, device: str = "cpu") -> tuple[dict, dict]:
+    """``(data, params)`` of the zip at ``path`` (its saved attributes and its state dicts)."""
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"checkpoint: {p} does not exist")
+    data, params, _ = load_from_zip_file(str(p), device=device, print_system_info=False)
+    if data is None or "policy_class" not in data:
+        raise ValueError(f"{p}: not an SB3 model zip (no policy_class)")
+    return data, params
+
+
+def policy_state(path: str | os.PathLike) -> dict:
+    """The policy's state dict in the zip at ``path``."""
+    return read_checkpoint(path)[1]["policy"]
+
+
+def load_policy_weights(policy, path: str | os.PathLike) -> None:
+    """``policy`` ← the policy weights of the zip at ``path`` (a resume, an average)."""
+    policy.load_state_dict(policy_state(path))
+
+
+def load_model(path: str | os.PathLike, env=None):
+    """The whole PPO model (optimizer, step count, ``teacher_meta``) to go on training or to re-save."""
+    from stable_baselines3 import PPO
+
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"checkpoint: {p} does not exist")
+    return PPO.load(p, env=env, device="cpu")
 
 
 def load_teacher(path: str | os.PathLike, *, torch_threads: int | None = 1, device: str = "cpu") -> Teacher:
+    """The checkpoint's policy in eval mode and its raster; cached by (path, mtime, size, device)."""
     import torch as th
-    from stable_baselines3.common.save_util import load_from_zip_file
 
     p = Path(path)
     st = p.stat()
@@ -43,9 +101,7 @@ def load_teacher(path: str | os.PathLike, *, torch_threads: int | None = 1, devi
         th.set_num_threads(int(torch_threads))
     if key in _CACHE:
         return _CACHE[key]
-    data, params, _ = load_from_zip_file(str(p), device=device, print_system_info=False)
-    if data is None or "policy_class" not in data:
-        raise ValueError(f"{p}: not an SB3 model zip (no policy_class)")
+    data, params = read_checkpoint(p, device)
     cls = data["policy_class"]
     kwargs = dict(data.get("policy_kwargs") or {})
     policy = cls(data["observation_space"], data["action_space"], lambda _: 0.0, **kwargs)
@@ -53,13 +109,11 @@ def load_teacher(path: str | os.PathLike, *, torch_threads: int | None = 1, devi
     policy.to(device)
     policy.set_training_mode(False)
     meta = dict(data.get("teacher_meta") or {})
-    bev = meta.get("bev")
-    if bev is None:  # no metadata: the raster size from the observation space, Roach geometry
+    bev, env, reward = parse_meta(meta, str(p))
+    if bev is None:  # no metadata: the raster size from the observation space, Roach's geometry, SPEC's pedestrians
         size = int(data["observation_space"]["bev"].shape[-1])
-        spec = TeacherBevSpec(size_px=size, pixels_per_meter=size / 38.4)
-    else:
-        spec = TeacherBevSpec.from_dict(bev)
-    t = Teacher(policy=policy, bev_spec=spec, meta=meta, path=str(p))
+        bev = TeacherBevSpec(size_px=size, pixels_per_meter=size / ROACH_VIEW_M, pedestrian_min_side_m=None)
+    t = Teacher(policy=policy, bev_spec=bev, env=env, reward=reward, meta=meta, path=str(p))
     if len(_CACHE) > 8:
         _CACHE.clear()
     _CACHE[key] = t

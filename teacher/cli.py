@@ -1,7 +1,9 @@
-"""``thinktwice teacher ...``: train / resume the Roach-like teacher, evaluate, export or ship a checkpoint.
+"""``thinktwice teacher ...``: train / resume the Roach-like teacher, evaluate, diagnose, export, select, ship.
 
 ``teacher_app`` is a ``typer.Typer()``; the main CLI mounts it with
 ``app.add_typer(teacher_app, name="teacher")``. Standalone: ``python -m teacher.cli train ...``.
+Importing it does not import torch: :mod:`teacher.pipeline` and :mod:`teacher.policy` are imported by
+the commands that run them.
 """
 
 from __future__ import annotations
@@ -10,15 +12,27 @@ import json
 from pathlib import Path
 from typing import Optional
 
+import numpy as np
 import typer
+import yaml
+
+from teacher.checkpoint import load_teacher
+from teacher.run_dir import RunDir
+from teacher.tools.curves import curve_lines
+from teacher.tools.diagnose import diagnose_suite
+from teacher.tools.select import select_checkpoint
+from teacher.tools.ship import PACKAGED_CHECKPOINT, ship
+from teacher.val_suites import TEACHER_BENCHMARKS
+from tt_agents.registry import agent_factory
+from tt_envs.fileio import atomic_write_bytes
+from tt_envs.leaderboard.benchmarks import load_benchmarks
+from tt_envs.leaderboard.runner import run_suite
 
 teacher_app = typer.Typer(help="The Roach-like PPO teacher (privileged BEV expert).", no_args_is_help=True)
 
 
 def _parse_set(values: list[str] | None) -> dict:
-    """``--set a.b=1 --set c=[1,2]`` → nested dict (values parsed as YAML)."""
-    import yaml
-
+    """``--set a.b=1 --set c=[1,2]`` → nested dict (values parsed as YAML; validated by the config models)."""
     out: dict = {}
     for item in values or []:
         if "=" not in item:
@@ -35,7 +49,7 @@ def _parse_set(values: list[str] | None) -> dict:
 @teacher_app.command("train")
 def train_cmd(
     out: Path = typer.Option(Path("runs/roach"), "--out", "-o", help="run folder (checkpoints, logs, evals, best.zip)"),
-    config: Optional[Path] = typer.Option(None, "--config", "-c", help="RL-Zoo-style YAML (default teacher/configs/roach.yaml; on --resume the run's config.yaml)"),
+    config: Optional[Path] = typer.Option(None, "--config", "-c", help="YAML of config values (default teacher/configs/roach.yaml; on --resume the run's config.yaml)"),
     resume: bool = typer.Option(False, "--resume", help="continue the run in --out from its newest checkpoint"),
     total_timesteps: Optional[int] = typer.Option(None, "--total-timesteps", "-n", help="PPO steps (default: n_timesteps of the config)"),
     n_envs: Optional[int] = typer.Option(None, "--n-envs", help="SubprocVecEnv workers"),
@@ -43,11 +57,11 @@ def train_cmd(
     set_: Optional[list[str]] = typer.Option(None, "--set", help="override a config value, e.g. --set bc.iterations=3"),
 ) -> None:
     """Train the teacher: BC warm start (DAgger from the autopilot), then PPO; resumable."""
-    from teacher.train import train
+    from teacher.pipeline import train  # torch
 
     over = _parse_set(set_)
     if n_envs is not None:
-        over["n_envs"] = int(n_envs)
+        over.setdefault("ppo", {})["n_envs"] = int(n_envs)
     if no_bc:
         over.setdefault("bc", {})["enabled"] = False
     best = train(config, out, resume=resume, total_timesteps=total_timesteps, overrides=over or None, log=typer.echo)
@@ -64,9 +78,6 @@ def eval_cmd(
     repetitions: Optional[int] = typer.Option(None, "--repetitions", "-r", help="default: the suite's"),
 ) -> None:
     """Score a checkpoint with the leaderboard runner (agent ``roach``)."""
-    from tt_agents.registry import agent_factory
-    from tt_envs.leaderboard.runner import run_suite
-
     _check_checkpoint(checkpoint)
     bench = _benchmarks_for(suite, benchmarks)
     res = run_suite(agent_factory("roach", {"checkpoint": str(checkpoint)}), suite, workers=workers, repetitions=repetitions,
@@ -86,9 +97,6 @@ def _check_checkpoint(checkpoint: Path) -> None:
 def _benchmarks_for(suite: str, benchmarks: Optional[Path]) -> Optional[Path]:
     """``benchmarks``, else the teacher's YAML for its own suites (teacher_val / teacher_val_long), else None
     (the package's)."""
-    from teacher.val_suites import TEACHER_BENCHMARKS
-    from tt_envs.leaderboard.benchmarks import load_benchmarks
-
     if benchmarks is None and suite in load_benchmarks(TEACHER_BENCHMARKS).suites:
         return TEACHER_BENCHMARKS
     return benchmarks
@@ -109,9 +117,6 @@ def diagnose_cmd(
 ) -> None:
     """Drive the checkpoint with the DAgger expert riding along; for each collision and each long standstill,
     what each of them did."""
-    from teacher.diagnose import diagnose_suite
-    from tt_envs.fileio import atomic_write_bytes
-
     try:
         expert_config = None if expert is None else json.loads(expert)
     except json.JSONDecodeError as e:
@@ -150,10 +155,7 @@ def export_cmd(
     out: Path = typer.Option(..., "--out", "-o", help="output .npz (action, value, alpha, beta, feature, map0..map5)"),
 ) -> None:
     """Teacher outputs for a batch of frames (the distillation targets)."""
-    import numpy as np
-
-    from teacher.checkpoint import load_teacher
-    from teacher.policy import export_features
+    from teacher.policy import export_features  # torch
 
     t = load_teacher(checkpoint)
     z = np.load(frames)
@@ -172,8 +174,6 @@ def ship_cmd(
     note: str = typer.Option("", "--note", help="free text for the provenance file"),
 ) -> None:
     """Copy a checkpoint into the package with its provenance file (command, seed, commit, wall time, results)."""
-    from teacher.ship import PACKAGED_CHECKPOINT, ship
-
     prov = ship(run, list(eval_), checkpoint=checkpoint, dest=dest or PACKAGED_CHECKPOINT, note=note)
     typer.echo(f"shipped {prov['source']['checkpoint']} -> {dest or PACKAGED_CHECKPOINT} ({prov['bytes'] / 2**20:.1f} MiB)")
     for r in prov["evaluation"]:
@@ -189,13 +189,11 @@ def select_cmd(
     average_last: int = typer.Option(0, "--average-last", help="also score the weight average of the last N DAgger iterations"),
 ) -> None:
     """Re-score the run's best checkpoints on the long validation suite; RUN/selected.zip is the winner."""
-    from teacher.select import select_checkpoint
-
     doc = select_checkpoint(run, top=top, suite=suite, workers=workers, average_last=average_last)
     for c in doc["candidates"]:
         val = "-" if c["val_ds"] is None else f"{c['val_ds']:.1f}"
         typer.echo(f"  {c['tag']:>10}: {suite} DS {c['ds']:.2f} RC {c['rc']:.2f} IS {c['is']:.3f} (validation DS {val})")
-    typer.echo(f"selected {doc['selected']} -> {run / 'selected.zip'}")
+    typer.echo(f"selected {doc['selected']} -> {RunDir(run).selected}")
 
 
 @teacher_app.command("curves")
@@ -204,20 +202,8 @@ def curves_cmd(
     every: int = typer.Option(5, "--every", help="print every n-th PPO log row"),
 ) -> None:
     """The run's evaluations (evals.csv) and PPO training curve (logs/progress.csv), as text."""
-    import csv
-
-    ev = out / "evals.csv"
-    if ev.exists():
-        typer.echo("evaluations (DS / RC / IS on the eval suite):")
-        for r in csv.DictReader(ev.open()):
-            typer.echo(f"  {r['tag']:>14}  DS {float(r['ds']):5.1f}  RC {float(r['rc']):5.1f}  IS {float(r['is']):.3f}  {r['time']}")
-    pr = out / "logs" / "progress.csv"
-    if pr.exists():
-        keys = ["time/total_timesteps", "rollout/ep_rew_mean", "rollout/ep_len_mean", "roach/completion", "train/approx_kl", "time/fps"]
-        rows = list(csv.DictReader(pr.open()))
-        typer.echo("PPO: " + "  ".join(k.split("/")[-1] for k in keys))
-        for r in rows[::max(every, 1)] + ([rows[-1]] if rows else []):
-            typer.echo("     " + "  ".join(f"{(r.get(k) or '-')[:8]:>10}" for k in keys))
+    for line in curve_lines(RunDir(out), every):
+        typer.echo(line)
 
 
 if __name__ == "__main__":

@@ -33,7 +33,6 @@ from __future__ import annotations
 import math
 import zlib
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -41,14 +40,12 @@ import numpy as np
 from gymnasium import spaces
 
 from teacher.bev import TeacherBevSpec, make_renderer
-from teacher.config_keys import checked_fields
+from teacher.config import HELD_OUT_TOWNS, TRAIN_TOWNS, EnvConfig, RewardConfig
 from tt_envs import constants as C
 from tt_envs.envs.route_env import checked_action
 from tt_envs.geometry import points_in_boxes
 
 __all__ = [
-    "RewardConfig",
-    "EnvConfig",
     "desired_speed",
     "hazard_speed",
     "step_reward_terms",
@@ -61,12 +58,9 @@ __all__ = [
     "control_to_acc",
     "RoachEnvWrapper",
     "MultiTownEnv",
-    "TRAIN_TOWNS",
     "FAILURE_REASONS",
 ]
 
-TRAIN_TOWNS = ("town01", "town03", "town04", "town06")
-HELD_OUT_TOWNS = ("town05",)
 #: Terminal reasons whose penalty also subtracts the ego speed.
 SPEED_PENALTY_REASONS = ("collision", "red_light", "stop_sign")
 FAILURE_REASONS = ("collision", "red_light", "stop_sign", "blocked", "lateral_deviation")
@@ -81,33 +75,6 @@ def _check_signal_codes() -> None:
 
 
 _check_signal_codes()
-
-
-@dataclass
-class RewardConfig:
-    """Roach's reward and terminal numbers (SPEC §7)."""
-
-    max_speed: float = 6.0  # m/s
-    slow_zone_m: float = 5.0  # v_des ramps 0 → max over this distance past the stop distance
-    vehicle_stop_m: float = 8.0
-    pedestrian_stop_m: float = 6.0
-    light_stop_m: float = 5.0
-    stop_sign_stop_m: float = 5.0
-    corridor_m: float = 2.0  # half width of the ego corridor for vehicle hazards (ego frame)
-    pedestrian_corridor_m: float = 2.5
-    pedestrian_lookahead_s: float = 1.0
-    position_scale_m: float = 2.0  # r_position = -lateral / this
-    steer_change: float = 0.01  # r_action = -action_penalty when |Δsteer| > this
-    action_penalty: float = 0.1
-    blocked_speed_ms: float = 0.1
-    blocked_s: float = 90.0
-    min_lateral_threshold_m: float = 3.5
-    lateral_jump_m: float = 0.8
-    lateral_margin_m: float = 0.5
-
-    @classmethod
-    def from_dict(cls, d: dict | None) -> "RewardConfig":
-        return cls(**checked_fields("reward", d, cls))
 
 
 # --------------------------------------------------------------------------------------------------
@@ -406,48 +373,6 @@ class RoachEnvWrapper(gym.Wrapper):
 # --------------------------------------------------------------------------------------------------
 # training env over several towns
 # --------------------------------------------------------------------------------------------------
-@dataclass
-class EnvConfig:
-    """The training env (``env:`` section of the teacher config)."""
-
-    towns: tuple[str, ...] = TRAIN_TOWNS
-    town_weights: tuple[float, ...] | None = None
-    density_range: tuple[float, float] | None = (0.5, 1.5)
-    route_length: tuple[float, float] = (200.0, 1000.0)
-    tick_hz: float = C.DEFAULT_TICK_HZ
-    jaywalk_share: float = 0.05
-    #: share of episodes on a route of the town's training suite (``train_<town>``, with its
-    #: scenarios) instead of a random route; the last ``suite_holdout`` routes of each are kept out
-    #: (they are the teacher's validation suite, ``teacher/configs/benchmarks_teacher.yaml``)
-    suite_share: float = 0.5
-    suite_holdout: int = 2
-    benchmarks_path: str | None = None
-
-    @classmethod
-    def from_dict(cls, d: dict | None) -> "EnvConfig":
-        d = checked_fields("env", d, cls)
-        for k in ("towns", "town_weights", "density_range", "route_length"):
-            if d.get(k) is not None:
-                d[k] = tuple(d[k])
-        cfg = cls(**d)
-        cfg.validate()
-        return cfg
-
-    def validate(self) -> None:
-        if not self.towns:
-            raise ValueError("env.towns: need at least one training town")
-        for t in self.towns:
-            if t in HELD_OUT_TOWNS:
-                raise ValueError(f"env.towns: {t} is the held-out evaluation town; never train in it")
-        if self.town_weights is not None and len(self.town_weights) != len(self.towns):
-            raise ValueError("env.town_weights: one weight per town")
-        if self.density_range is not None and not (0.0 <= self.density_range[0] <= self.density_range[1]):
-            raise ValueError(f"env.density_range: need 0 <= lo <= hi, got {self.density_range}")
-
-    def as_dict(self) -> dict:
-        return asdict(self)
-
-
 class MultiTownEnv(gym.Env):
     """A :class:`RoachEnvWrapper` per training town; each episode draws its town."""
 
@@ -554,7 +479,8 @@ class MultiTownEnv(gym.Env):
         self._envs.clear()
 
 
-def make_env_fn(env: dict | None, reward: dict | None, bev: dict | None, rank: int = 0, seed: int = 0,
+def make_env_fn(env: EnvConfig | dict | None, reward: RewardConfig | dict | None, bev: TeacherBevSpec | dict | None,
+                rank: int = 0, seed: int = 0,
                 monitor: bool = True, **traffic: Any):
     """A picklable factory for SubprocVecEnv workers (each worker gets its own seed)."""
 

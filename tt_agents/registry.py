@@ -1,11 +1,11 @@
-"""Agents by short name (``autopilot``, later ``roach``, ``tcp``, ``thinktwice``) or ``module:Class``.
+"""Agents by short name (``autopilot``, ``roach``, later ``tcp``, ``thinktwice``) or ``module:Class``.
 
 Registering an agent stores only its import path, so importing the registry never imports torch or a
 model::
 
     from tt_agents.registry import register_agent, load_agent
     register_agent("roach", "teacher.agent:RoachAgent")
-    agent = load_agent("roach", config="ckpt/roach.pt")
+    agent = load_agent("roach", config="runs/roach/best.zip")
     agent = load_agent("my_pkg.my_agent:MyAgent", config={"foo": 1})   # a user's own agent
 """
 
@@ -21,7 +21,7 @@ __all__ = ["AgentLoadError", "RegisteredAgent", "agent_class", "agent_factory", 
 
 _REGISTRY: dict[str, str] = {
     "autopilot": "tt_agents.autopilot:Autopilot",
-    "roach": "tt_agents.roach:RoachAgent",
+    "roach": "teacher.agent:RoachAgent",
 }
 
 

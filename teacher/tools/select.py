@@ -9,7 +9,7 @@ and picks the best there. Still training towns only: the held-out town05 never t
 
 The anneal (``bc.anneal_updates``: ``OUT/bc/anneal.zip``, the run's final policy) is a candidate
 whether or not its teacher_val DS is among the ``top``: it is the policy the recipe trains toward, and
-one noisy 8-route score should not drop it (run v23: its teacher_val DS 50.7 was fourth of six).
+one noisy 8-route score should not drop it.
 
 ``average_last=k`` adds one more candidate: the uniform average of the weights of the last ``k`` DAgger
 iterations (:func:`average_checkpoints`, stochastic weight averaging over iterates). With a decaying
@@ -17,19 +17,23 @@ learning rate the late iterates sit close together and differ mostly by the nois
 updates, which an average cancels; the network has no normalisation layers, so averaging is exact.
 
 Writes ``OUT/selection/<tag>/`` (resumable leaderboard folders), ``OUT/selection.json`` and
-``OUT/selected.zip``, which :func:`teacher.ship.ship` takes by default.
+``OUT/selected.zip`` (all named by :class:`~teacher.run_dir.RunDir`), which :func:`teacher.tools.ship.ship`
+takes by default.
 """
 
 from __future__ import annotations
 
 import csv
-import json
 import time
 from pathlib import Path
 from typing import Any
 
+from teacher.checkpoint import load_model, policy_state
+from teacher.run_dir import RunDir
 from teacher.val_suites import LONG_SUITE, TEACHER_BENCHMARKS
+from tt_agents.registry import agent_factory
 from tt_envs.fileio import atomic_write_bytes
+from tt_envs.leaderboard.runner import run_suite
 
 __all__ = ["average_checkpoints", "select_checkpoint", "ANNEAL_TAG"]
 
@@ -40,18 +44,16 @@ ANNEAL_TAG = "bc_anneal"
 def average_checkpoints(paths: list[Path], out: str | Path) -> Path:
     """Write ``out``: the last of ``paths`` with its policy weights replaced by the mean over ``paths``."""
     import torch as th
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.save_util import load_from_zip_file
 
     if not paths:
         raise ValueError("average_checkpoints: no checkpoints to average")
-    states = [load_from_zip_file(str(p), device="cpu", print_system_info=False)[1]["policy"] for p in paths]
+    states = [policy_state(p) for p in paths]
     keys = states[0].keys()
     for p, st in zip(paths, states):
         if st.keys() != keys or any(st[k].shape != states[0][k].shape for k in keys):
             raise ValueError(f"average_checkpoints: {p} has another architecture than {paths[0]}")
     mean = {k: th.stack([st[k].double() for st in states]).mean(0).to(states[0][k].dtype) for k in keys}
-    model = PPO.load(paths[-1], device="cpu")
+    model = load_model(paths[-1])
     model.policy.load_state_dict(mean)
     out = Path(out)
     tmp = out.with_name(out.name + ".tmp.zip")
@@ -60,15 +62,13 @@ def average_checkpoints(paths: list[Path], out: str | Path) -> Path:
     return out
 
 
-def select_checkpoint(run: str | Path, *, top: int = 3, suite: str = LONG_SUITE, workers: int = 1,
-                      benchmarks: str | Path = TEACHER_BENCHMARKS, average_last: int = 0) -> dict[str, Any]:
+def select_checkpoint(run: str | Path | RunDir, *, top: int = 3, suite: str = LONG_SUITE, workers: int = 1,
+                      benchmarks: str | Path = TEACHER_BENCHMARKS, average_last: int = 0,
+                      agent: str = "roach") -> dict[str, Any]:
     """Re-score the run's ``top`` checkpoints by validation DS (and, with ``average_last``, the average
-    of the last DAgger iterations) on ``suite``; returns ``selection.json``."""
-    from tt_agents.registry import agent_factory
-    from tt_envs.leaderboard.runner import run_suite
-
-    run = Path(run)
-    f = run / "evals.csv"
+    of the last DAgger iterations) on ``suite`` with the agent ``agent``; returns ``selection.json``."""
+    rd = run if isinstance(run, RunDir) else RunDir(run, name=agent)
+    f = rd.evals_csv
     if not f.is_file():
         raise FileNotFoundError(f"run: {f} does not exist (no evaluations to select from)")
     if top < 1:
@@ -82,22 +82,20 @@ def select_checkpoint(run: str | Path, *, top: int = 3, suite: str = LONG_SUITE,
     if not picked:
         raise FileNotFoundError(f"run: none of the checkpoints in {f} exists any more")
     if average_last > 0:
-        state_file = run / "bc" / "state.json"
-        done = int(json.loads(state_file.read_text())["done_iterations"]) if state_file.is_file() else 0
+        done = int((rd.read_json(rd.bc_state) or {}).get("done_iterations", 0))
         if done < average_last:
-            raise ValueError(f"average_last: {average_last}, but {run / 'bc'} holds {done} finished DAgger iterations")
+            raise ValueError(f"average_last: {average_last}, but {rd.bc} holds {done} finished DAgger iterations")
         its = list(range(done - average_last, done))
-        avg = average_checkpoints([run / "bc" / f"iter_{k}.zip" for k in its], run / "bc" / f"avg_{its[0]}_{its[-1]}.zip")
+        avg = average_checkpoints([rd.bc_iteration(k) for k in its], rd.bc_average(its[0], its[-1]))
         picked.append({"tag": f"bc_avg_{its[0]}_{its[-1]}", "checkpoint": str(avg), "ds": None})
-    anneal = run / "bc" / "anneal.zip"
-    if anneal.is_file() and all(r["tag"] != ANNEAL_TAG for r in picked):
+    if rd.bc_anneal.is_file() and all(r["tag"] != ANNEAL_TAG for r in picked):
         ds = next((r["ds"] for r in rows if r["tag"] == ANNEAL_TAG), None)
-        picked.append({"tag": ANNEAL_TAG, "checkpoint": str(anneal), "ds": ds})
+        picked.append({"tag": ANNEAL_TAG, "checkpoint": str(rd.bc_anneal), "ds": ds})
     t0 = time.perf_counter()
     candidates = []
     for r in picked:
-        res = run_suite(agent_factory("roach", {"checkpoint": r["checkpoint"]}), suite, workers=workers,
-                        out=str(run / "selection" / r["tag"]), resume=True, benchmarks_path=str(benchmarks))
+        res = run_suite(agent_factory(agent, {"checkpoint": r["checkpoint"]}), suite, workers=workers,
+                        out=str(rd.selection_dir(r["tag"])), resume=True, benchmarks_path=str(benchmarks))
         sc = res["global_record"]["scores"]
         candidates.append({"tag": r["tag"], "checkpoint": r["checkpoint"], "val_ds": None if r["ds"] is None else float(r["ds"]),
                            "ds": float(sc["score_composed"]), "rc": float(sc["score_route"]), "is": float(sc["score_penalty"]),
@@ -107,6 +105,6 @@ def select_checkpoint(run: str | Path, *, top: int = 3, suite: str = LONG_SUITE,
     doc = {"suite": suite, "benchmarks": str(benchmarks), "top": top, "selected": best["tag"],
            "checkpoint": best["checkpoint"], "candidates": candidates,
            "skipped_missing": [r["tag"] for r in missing], "wall_s": round(time.perf_counter() - t0, 1)}
-    atomic_write_bytes(run / "selected.zip", Path(best["checkpoint"]).read_bytes())
-    atomic_write_bytes(run / "selection.json", json.dumps(doc, indent=1).encode())
+    atomic_write_bytes(rd.selected, Path(best["checkpoint"]).read_bytes())
+    rd.write_json(rd.selection_json, doc)
     return doc

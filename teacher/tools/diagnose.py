@@ -7,7 +7,7 @@ leaderboard record says only *that* they happened. The question DAgger tuning ne
 *whose* error each one was: did the expert (labelling the clone's own states, as during training)
 ask for a brake that the clone did not give (an imitation failure), did the clone brake and release
 early, or did the expert itself react too late (a label problem no amount of cloning fixes)? The
-expert here is built and fed exactly as in :func:`teacher.bc.collect` (``run_step({}, t)`` on the
+expert here is built and fed exactly as in :func:`teacher.dagger.collect.collect` (``run_step({}, t)`` on the
 same world each tick, after the agent), so its label is the one the clone would have been trained on.
 
 The agent drives; the expert only watches (its control is discarded), so the records equal a plain
@@ -16,7 +16,7 @@ first tick of contact, with ``counted``: whether the leaderboard's CollisionTest
 (it drops a second actor hit within 3 m of a counted crash, so a pile-up counts once).
 
 Stalls: a clone that collides less may instead stand still until the leaderboard's 180 s
-``blocked`` rule ends the route (run v16: 23 of 30 town05_long records). Each standstill of the
+``blocked`` rule ends the route. Each standstill of the
 agent (speed below the suite rules' ``blocked_speed_ms``, the blocked rule's) of at least ``stall_s`` is
 reported with the seconds in it where the expert asked to go (acc > 0 at a planned speed of at least
 ``MIN_GO_SPEED_MS``), the ego's largest offset from its route, and the expert's binding constraints
@@ -33,7 +33,14 @@ from typing import Any
 
 import numpy as np
 
+from teacher.config import BCConfig
+from teacher.env import control_to_acc
 from tt_agents.base import Agent, Control
+from tt_agents.registry import load_agent
+from tt_envs.geometry import world_to_ego
+from tt_envs.leaderboard.benchmarks import load_benchmarks
+from tt_envs.leaderboard.runner import _world_for, drive_record, suite_jobs
+from tt_envs.leaderboard.scoring import _KIND_KEY, FAIL_BLOCKED
 
 __all__ = ["ShadowedAgent", "diagnose_route", "diagnose_suite", "brake_lead_s", "stall_reports", "summarize",
            "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S", "MIN_GO_S", "MIN_GO_SPEED_MS"]
@@ -50,10 +57,8 @@ MIN_GO_SPEED_MS = 1.5
 
 
 def recipe_expert() -> dict:
-    """The recipe's DAgger expert config (``bc.expert_config`` of teacher/configs/roach.yaml)."""
-    from teacher.train import load_config
-
-    return dict(load_config()["bc"].get("expert_config") or {})
+    """The recipe's DAgger expert config (``bc.expert_config``)."""
+    return dict(BCConfig().expert_config)
 
 
 @dataclass
@@ -94,8 +99,6 @@ class ShadowedAgent(Agent):
         self.expert.set_global_plan(gps_plan, world_plan)
 
     def run_step(self, input_data, timestamp) -> Control:
-        from teacher.env import control_to_acc
-
         c = self.agent(input_data, timestamp)
         w = self.world
         e = self.expert.run_step({}, float(w.time))
@@ -132,8 +135,6 @@ def brake_lead_s(t: np.ndarray, acc: np.ndarray, t_hit: float) -> float | None:
 
 
 def _collision_report(world, col, ticks: list[_Tick], window_s: float) -> dict:
-    from tt_envs.geometry import world_to_ego
-
     ego_xy, ego_yaw = np.array([world.ego.x, world.ego.y]), float(world.ego.yaw)
     rep: dict[str, Any] = {"kind": col.kind, "actor": int(col.actor_id), "t": float(world.time),
                            "ego_speed": float(world.last_events.speed)}
@@ -202,10 +203,6 @@ def stall_reports(ticks: list[_Tick], dt: float, stall_s: float, speed_ms: float
 def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config: dict | None = None,
                    window_s: float = 3.0, stall_s: float = 10.0) -> dict:
     """One (route, repetition): the LB record's scores, a report per collided actor and per stall."""
-    from tt_agents.registry import load_agent
-    from tt_envs.leaderboard.runner import _world_for, drive_record
-    from tt_envs.leaderboard.scoring import _KIND_KEY
-
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
     world = _world_for(suite, route.town)
@@ -243,8 +240,6 @@ def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config
 
 def _diagnose_job(args: tuple) -> dict:
     agent_name, agent_config, bench_path, suite_name, job, expert_config, window_s, stall_s = args
-    from tt_envs.leaderboard.benchmarks import load_benchmarks
-
     return diagnose_route(agent_name, agent_config, load_benchmarks(bench_path).suite(suite_name), job,
                           expert_config, window_s, stall_s)
 
@@ -254,8 +249,6 @@ def summarize(routes: list[dict]) -> dict:
     for ≥ ``MIN_BRAKE_S`` of the window while the agent did not: imitation), ``expert_late``
     (the expert braked for less than that: the label itself came late), and the rest (both braked);
     stalls by class, with their standing time and the part of it the expert would have driven."""
-    from tt_envs.leaderboard.scoring import FAIL_BLOCKED
-
     cols = [c for r in routes for c in r["collisions"]]
     out: dict[str, Any] = {"routes": len(routes), "km": round(sum(r["length_m"] for r in routes) / 1000.0, 3)}
     for kind in ("vehicle", "pedestrian", "layout"):
@@ -286,9 +279,6 @@ def diagnose_suite(agent_name: str, suite_name: str, *, agent_config: Any = None
                    repetitions: int | None = 1, workers: int = 1, benchmarks_path: str | Path | None = None,
                    window_s: float = 3.0, stall_s: float = 10.0, route_ids: list[str] | None = None) -> dict:
     """:func:`diagnose_route` over a suite's records (optionally only ``route_ids``), in parallel."""
-    from tt_envs.leaderboard.benchmarks import load_benchmarks
-    from tt_envs.leaderboard.runner import suite_jobs
-
     if window_s <= 0 or not np.isfinite(window_s):
         raise ValueError(f"window_s must be a positive number of seconds, got {window_s!r}")
     if not (stall_s > 0 and np.isfinite(stall_s)):

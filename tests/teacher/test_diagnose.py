@@ -1,11 +1,11 @@
-"""Collision forensics (teacher.diagnose): brake leads, a blind driver's collisions, the CLI's errors."""
+"""Collision forensics (teacher.tools.diagnose): brake leads, a blind driver's collisions, the CLI's errors."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from teacher.diagnose import BRAKE_ACC, MIN_GO_SPEED_MS, _Tick, brake_lead_s, diagnose_suite, stall_reports
+from teacher.tools.diagnose import BRAKE_ACC, MIN_GO_SPEED_MS, _Tick, brake_lead_s, diagnose_suite, stall_reports
 
 #: an autopilot whose perception box holds no other actor's centre: it drives into whatever is there,
 #: while still keeping its lane, lights and speed limits
@@ -128,7 +128,7 @@ def test_cli_diagnoses_the_shipped_teacher_on_one_route(tmp_path):
     from typer.testing import CliRunner
 
     from teacher.cli import teacher_app
-    from teacher.ship import PACKAGED_CHECKPOINT
+    from teacher.tools.ship import PACKAGED_CHECKPOINT
 
     out = tmp_path / "diag.json"
     res = CliRunner().invoke(teacher_app, ["diagnose", str(PACKAGED_CHECKPOINT), "--suite", "smoke", "--route", "0",

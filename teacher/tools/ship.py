@@ -1,14 +1,13 @@
-"""Shipping a trained teacher: the checkpoint into the package with its provenance file.
+"""Shipping a trained checkpoint: into the package, with its provenance file.
 
 ``thinktwice teacher ship RUN --eval EVAL_DIR ...`` copies a checkpoint of the run folder (default
-``RUN/selected.zip`` when ``thinktwice teacher select RUN`` chose one (:mod:`teacher.select`), else
-``RUN/best.zip``, the best by DS on the run's validation suite) to ``teacher/checkpoints/roach.zip``
-and writes ``teacher/checkpoints/roach.provenance.json`` next to it with what a user needs to trust
-and reproduce it: the training command(s) and commit(s) (``RUN/run.json``), the seed, the wall time
-of the run (``RUN/wall.json``), the run's evaluations (``RUN/evals.csv``, ``RUN/best.json``), the
-config, and the leaderboard results of the shipped file (``results.json`` of each ``--eval`` folder,
-written by ``thinktwice eval --agent roach --suite S --out EVAL_DIR``). The sha256 in the provenance
-file must match the shipped zip; a test checks it.
+``RUN/selected.zip`` when ``thinktwice teacher select RUN`` chose one, else ``RUN/best.zip``, the best
+by DS on the run's validation suite) to ``dest`` (the teacher's: ``teacher/checkpoints/roach.zip``) and
+writes ``<dest stem>.provenance.json`` next to it with what a user needs to trust and reproduce it: the
+training command(s) and commit(s), the seed, the run's wall time, its evaluations, its config, and the
+leaderboard results of the shipped file (``results.json`` of each ``--eval`` folder, written by
+``thinktwice eval --agent AGENT --suite S --out EVAL_DIR``), which must have scored these very bytes.
+Nothing here is teacher-specific: a student ships with its own ``agent`` name and ``dest``.
 """
 
 from __future__ import annotations
@@ -20,13 +19,12 @@ import time
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from teacher.run_dir import RunDir
 from tt_envs.fileio import atomic_write_bytes
 
 __all__ = ["PACKAGED_CHECKPOINT", "PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "sha256_of", "suite_result", "ship"]
 
-PACKAGED_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "roach.zip"
+PACKAGED_CHECKPOINT = Path(__file__).resolve().parent.parent / "checkpoints" / "roach.zip"
 PACKAGED_PROVENANCE = PACKAGED_CHECKPOINT.with_name("roach.provenance.json")
 MAX_SHIPPED_BYTES = 20 * 1024 * 1024  # the project's limit on a shipped checkpoint
 
@@ -39,12 +37,12 @@ def sha256_of(path: str | Path) -> str:
     return h.hexdigest()
 
 
-def suite_result(eval_dir: str | Path) -> dict[str, Any]:
+def suite_result(eval_dir: str | Path, agent: str = "roach") -> dict[str, Any]:
     """The summary of one leaderboard run folder (its ``results.json``)."""
     d = Path(eval_dir)
     f = d / "results.json"
     if not f.is_file():
-        raise FileNotFoundError(f"--eval: {f} does not exist (run `thinktwice eval --agent roach --suite S --out {d}`)")
+        raise FileNotFoundError(f"--eval: {f} does not exist (run `thinktwice eval --agent {agent} --suite S --out {d}`)")
     res = json.loads(f.read_text())
     g = res["global_record"]
     sc, meta, extras = g["scores"], res.get("meta") or {}, res.get("extras") or {}
@@ -65,55 +63,49 @@ def suite_result(eval_dir: str | Path) -> dict[str, Any]:
     }
 
 
-def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | None = None,
-         dest: str | Path = PACKAGED_CHECKPOINT, note: str = "") -> dict[str, Any]:
-    """Copy the run's checkpoint to ``dest`` and write ``<dest stem>.provenance.json``; returns it."""
-    run = Path(run)
+def ship(run: str | Path | RunDir, evals: list[str | Path], *, checkpoint: str | Path | None = None,
+         dest: str | Path = PACKAGED_CHECKPOINT, note: str = "", agent: str = "roach",
+         default_checkpoint: str | Path | None = PACKAGED_CHECKPOINT) -> dict[str, Any]:
+    """Copy the run's checkpoint to ``dest`` and write ``<dest stem>.provenance.json``; returns it.
+
+    Each ``--eval`` folder must have scored agent ``agent`` on exactly these bytes (an eval without a
+    checkpoint in its agent config scored ``default_checkpoint``, the agent's packaged one)."""
+    rd = run if isinstance(run, RunDir) else RunDir(run, name=agent)
     if checkpoint is not None:
         src = Path(checkpoint)
     else:
-        src = run / "selected.zip" if (run / "selected.zip").is_file() else run / "best.zip"
+        src = rd.selected if rd.selected.is_file() else rd.best
     if not src.is_file():
         raise FileNotFoundError(f"checkpoint: {src} does not exist")
     size = src.stat().st_size
     if size > MAX_SHIPPED_BYTES:
         raise ValueError(f"checkpoint: {src} is {size / 2**20:.1f} MiB, over the {MAX_SHIPPED_BYTES / 2**20:.0f} MiB limit")
     digest = sha256_of(src)
-    results = [suite_result(e) for e in evals]
+    results = [suite_result(e, agent) for e in evals]
     for r in results:
-        if r["agent"] != "roach":
-            raise ValueError(f"--eval {r['folder']}: scored agent {r['agent']!r}, not 'roach'")
+        if r["agent"] != agent:
+            raise ValueError(f"--eval {r['folder']}: scored agent {r['agent']!r}, not {agent!r}")
         ac = r["agent_config"]
         ck = ac.get("checkpoint") if isinstance(ac, dict) else ac
-        scored = Path(ck) if ck else PACKAGED_CHECKPOINT
-        if not scored.is_file() or sha256_of(scored) != digest:
+        scored = Path(ck) if ck else (Path(default_checkpoint) if default_checkpoint else None)
+        if scored is None or not scored.is_file() or sha256_of(scored) != digest:
             raise ValueError(f"--eval {r['folder']}: it scored {scored}, which is not {src} (missing or sha256 differ)")
-
-    def _json(name: str) -> Any:
-        f = run / name
-        return json.loads(f.read_text()) if f.is_file() else None
-
-    cfg_file = run / "config.yaml"
-    cfg = yaml.safe_load(cfg_file.read_text()) if cfg_file.is_file() else None
-    evals_csv = run / "evals.csv"
-    curve = list(csv.DictReader(evals_csv.open())) if evals_csv.is_file() else []
-    sessions = (_json("run.json") or {}).get("sessions", [])
-    seed = None
-    if cfg:
-        (_k, hp), = cfg.items()
-        seed = (hp.get("train") or {}).get("seed")
+    cfg = rd.read_config()
+    curve = list(csv.DictReader(rd.evals_csv.open())) if rd.evals_csv.is_file() else []
+    sessions = (rd.read_json(rd.sessions) or {}).get("sessions", [])
+    seed = ((cfg or {}).get("train") or {}).get("seed")
     prov = {
         "checkpoint": Path(dest).name,
         "sha256": digest,
         "bytes": size,
         "shipped": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
-        "source": {"run": str(run), "checkpoint": str(src), "selected_by": _json("best.json"),
-                   "selection": _json("selection.json")},
+        "source": {"run": str(rd.root), "checkpoint": str(src), "selected_by": rd.read_json(rd.best_json),
+                   "selection": rd.read_json(rd.selection_json)},
         "training": {
             "commands": [s.get("command") for s in sessions],
             "commits": [s.get("commit") for s in sessions],
             "seed": seed,
-            "wall_time_s": (_json("wall.json") or {}).get("elapsed_s"),
+            "wall_time_s": (rd.read_json(rd.wall) or {}).get("elapsed_s"),
             "machine": "2-core CPU (the project's dev machine), no GPU",
             "validation_curve": [{"tag": r["tag"], "timesteps": int(r["timesteps"] or 0),
                                   **{k: float(r[k]) for k in ("ds", "rc", "is")}} for r in curve],

@@ -1,5 +1,8 @@
 """``roach``: the trained Roach-like PPO teacher as a (privileged) leaderboard agent.
 
+Registered in :mod:`tt_agents.registry` as ``teacher.agent:RoachAgent``; importing this module does
+not import torch (the checkpoint is read in ``setup``, the network runs in ``run_step``).
+
 Config (``load_agent("roach", config)``):
 
 * ``None``: the packaged checkpoint ``teacher/checkpoints/roach.zip``;
@@ -18,11 +21,23 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from teacher.bev import make_renderer, render_bev, roach_state
+from teacher.checkpoint import load_teacher
+from teacher.env import acc_to_control
 from tt_agents.base import Agent, Control
+from tt_envs.config import ConfigModel
 
-__all__ = ["RoachAgent", "DEFAULT_CHECKPOINT"]
+__all__ = ["RoachAgent", "RoachAgentConfig", "DEFAULT_CHECKPOINT"]
 
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parent.parent / "teacher" / "checkpoints" / "roach.zip"
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "roach.zip"
+
+
+class RoachAgentConfig(ConfigModel):
+    """The agent's config (a dict given to ``load_agent("roach", ...)``)."""
+
+    checkpoint: Path | None = None  # None: DEFAULT_CHECKPOINT
+    deterministic: bool = True  # the Beta mode; false: a sample
+    torch_threads: int | None = 1
 
 
 class RoachAgent(Agent):
@@ -41,13 +56,10 @@ class RoachAgent(Agent):
             cfg = dict(config)
         else:
             raise TypeError(f"roach: config must be None, a checkpoint path or a dict, got {type(config).__name__}")
-        known = {"checkpoint", "deterministic", "torch_threads"}
-        bad = sorted(set(cfg) - known)
-        if bad:
-            raise ValueError(f"roach config: unknown key(s) {bad}; known: {sorted(known)}")
-        path = Path(cfg.get("checkpoint") or DEFAULT_CHECKPOINT)
+        c = RoachAgentConfig.from_dict(cfg)
+        path = Path(c.checkpoint or DEFAULT_CHECKPOINT)
         if not path.is_file():
-            if cfg.get("checkpoint"):
+            if c.checkpoint:
                 raise FileNotFoundError(f"roach: checkpoint {path} does not exist")
             raise FileNotFoundError(
                 f"roach: no teacher checkpoint is shipped yet ({DEFAULT_CHECKPOINT} is missing). Train one with "
@@ -55,10 +67,8 @@ class RoachAgent(Agent):
                 "runs/roach/best.zip --suite town05_long`, pass it as the agent config "
                 "(load_agent('roach', 'runs/roach/best.zip')), or copy it to that path."
             )
-        from teacher.checkpoint import load_teacher
-
-        self.deterministic = bool(cfg.get("deterministic", True))
-        self.teacher = load_teacher(path, torch_threads=cfg.get("torch_threads", 1))
+        self.deterministic = c.deterministic
+        self.teacher = load_teacher(path, torch_threads=c.torch_threads)
         self.checkpoint = path
         self._renderers: dict[str, Any] = {}
         self.last_output: dict | None = None
@@ -70,9 +80,7 @@ class RoachAgent(Agent):
     def run_step(self, input_data, timestamp) -> Control:
         if self.world is None:
             raise RuntimeError("roach: privileged agent without a world; call set_world(world) first")
-        from teacher.bev import make_renderer, render_bev, roach_state
-        from teacher.env import acc_to_control
-        from teacher.policy import export_features
+        from teacher.policy import export_features  # torch: imported on first use
 
         w = self.world
         key = w.cmap.name

@@ -1,0 +1,69 @@
+"""teacher.pipeline: the whole recipe on tiny worlds — the time budget, final.zip, the run's records."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from conftest import TINY_BEV, TINY_ENV
+
+from teacher.checkpoint import load_model
+from teacher.config import TeacherConfig
+from teacher.pipeline import train
+from teacher.run_dir import RunDir
+from tt_envs.config import ConfigError
+
+TINY_RUN = {"bev": TINY_BEV, "env": TINY_ENV, "ppo": {"n_envs": 1, "n_steps": 32, "batch_size": 32},
+            "train": {"vec_env": "dummy", "eval_after_bc_iterations": False, "verbose": 0}}
+
+
+def _over(**sections) -> dict:
+    out = {k: dict(v) for k, v in TINY_RUN.items()}
+    for k, v in sections.items():
+        out[k] = {**out.get(k, {}), **v}
+    return out
+
+
+def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
+    over = _over(ppo={"n_epochs": 1, "n_timesteps": 5000}, bc={"enabled": False},
+                 train={"eval_freq": 0, "checkpoint_freq": 16, "time_budget_s": 0.5})
+    train(overrides=over, out=tmp_path / "run", log=lambda _m: None)
+    run = RunDir(tmp_path / "run")
+    m = load_model(run.final)
+    assert 0 < m.num_timesteps < 5000  # stopped by the budget, not by n_timesteps
+    assert run.read_json(run.wall)["elapsed_s"] >= 0.5
+    sessions = run.read_json(run.sessions)["sessions"]
+    assert len(sessions) == 1 and sessions[0]["seed"] == 0
+    assert 1 <= len(run.step_checkpoints()) <= 5 and run.progress_csv.is_file()
+    saved = TeacherConfig.from_dict(run.read_config())  # config.yaml is the config the run trained
+    assert saved.ppo.n_timesteps == 5000 and saved.bc.enabled is False and saved.bc.iterations == TeacherConfig().bc.iterations
+
+
+def test_zero_ppo_timesteps_ships_the_last_dagger_iteration_as_final(tmp_path):
+    over = _over(ppo={"n_timesteps": 0}, bc={"iterations": 2, "steps_per_iter": 30, "updates_per_iter": 1,
+                                              "first_updates": None, "batch_size": 8, "anneal_updates": 0})
+    lines: list[str] = []
+    train(overrides=over, out=tmp_path / "run", log=lines.append)
+    run = RunDir(tmp_path / "run")
+    assert any("[ppo] skipped: n_timesteps is 0" in m for m in lines)
+    assert not run.checkpoints.exists()
+    assert run.final.read_bytes() == run.bc_iteration(1).read_bytes()
+    with pytest.raises(ConfigError, match="n_timesteps: 0 with bc.enabled false"):
+        train(overrides=_over(ppo={"n_timesteps": 0}, bc={"enabled": False}), out=tmp_path / "run2", log=lines.append)
+    assert not (tmp_path / "run2").exists()  # refused before anything is written
+    with pytest.raises(FileExistsError, match="not empty"):
+        train(overrides=over, out=tmp_path / "run", log=lines.append)
+
+
+def test_train_ships_the_anneal_as_final_and_a_config_from_code_is_the_recipe(tmp_path):
+    over = _over(ppo={"n_timesteps": 0}, bc={"iterations": 1, "steps_per_iter": 30, "updates_per_iter": 1,
+                                              "first_updates": None, "batch_size": 8, "anneal_updates": 2})
+    train(over, tmp_path / "run", log=lambda _m: None)  # a mapping from code: validated, the rest is the recipe
+    run = RunDir(tmp_path / "run")
+    assert run.final.read_bytes() == run.bc_anneal.read_bytes()
+    assert run.final.read_bytes() != run.bc_iteration(0).read_bytes()
+    saved = run.read_config()
+    assert saved["bc"]["label_median_ticks"] == 5 and saved["bc"]["brake_weight"] == 3.0  # the recipe's
+    assert json.loads(run.bc_state.read_text())["anneal"]["updates"] == 2
+    with pytest.raises(ConfigError, match="bc.ema_decay"):
+        train({**over, "bc": {**over["bc"], "ema_decay": 0.9}}, tmp_path / "run3", log=lambda _m: None)
