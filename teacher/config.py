@@ -229,7 +229,7 @@ class TrainConfig(ConfigModel):
     eval_workers: PosCount = 2  # training waits during an evaluation: both cores
     eval_after_bc_iterations: bool = True
     verbose: Count = 1
-    time_budget_s: NonNegFloat = 6900  # BC + PPO + evaluations (the issue allows 2 h); 0: none
+    time_budget_s: NonNegFloat = 6900.0  # BC + PPO + evaluations (the issue allows 2 h); 0: none
 
 
 class TeacherConfig(ConfigModel):

@@ -141,8 +141,3 @@ class BetaDistribution(Distribution):
     def log_prob_from_params(self, alpha: th.Tensor, beta: th.Tensor) -> tuple[th.Tensor, th.Tensor]:  # type: ignore[override]
         actions = self.actions_from_params(alpha, beta)
         return actions, self.log_prob(actions)
-
-    def kl_to(self, alpha: th.Tensor, beta: th.Tensor) -> th.Tensor:
-        """KL(self ‖ Beta(alpha, beta)), summed over dimensions (Roach's exploration loss)."""
-        other = Beta(alpha, beta, validate_args=False)
-        return th.distributions.kl_divergence(self.distribution, other).sum(dim=-1)

@@ -25,9 +25,6 @@ def test_beta_log_prob_and_entropy_match_torch():
     # unit interval: no Jacobian term
     d01 = BetaDistribution(2, 0.0, 1.0).proba_distribution(alpha, beta)
     assert th.allclose(d01.log_prob(u), ref.log_prob(u).sum(-1), atol=1e-5)
-    # the exploration KL is torch's
-    assert th.allclose(d.kl_to(th.ones(64, 2), th.ones(64, 2)),
-                       th.distributions.kl_divergence(ref, Beta(th.ones(64, 2), th.ones(64, 2))).sum(-1), atol=1e-5)
 
 
 def test_beta_mode_rules():

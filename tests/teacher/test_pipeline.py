@@ -40,14 +40,21 @@ def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
 
 
 def test_zero_ppo_timesteps_ships_the_last_dagger_iteration_as_final(tmp_path):
+    """With evaluations after the iterations off, the last one is still scored (a real leaderboard run, on
+    the 3 short smoke routes) and booked."""
     over = _over(ppo={"n_timesteps": 0}, bc={"iterations": 2, "steps_per_iter": 30, "updates_per_iter": 1,
-                                              "first_updates": None, "batch_size": 8, "anneal_updates": 0})
+                                              "first_updates": None, "batch_size": 8, "anneal_updates": 0},
+                 train={"eval_suite": "smoke", "eval_benchmarks": None, "eval_workers": 1})
     lines: list[str] = []
     train(overrides=over, out=tmp_path / "run", log=lines.append)
     run = RunDir(tmp_path / "run")
     assert any("[ppo] skipped: n_timesteps is 0" in m for m in lines)
     assert not run.checkpoints.exists()
     assert run.final.read_bytes() == run.bc_iteration(1).read_bytes()
+    rows = run.evals_csv.read_text().splitlines()
+    assert len(rows) == 2 and rows[1].startswith(f"bc_1,{run.bc_iteration(1)},")  # only the last iteration
+    assert run.best.read_bytes() == run.bc_iteration(1).read_bytes() and run.read_json(run.best_json)["tag"] == "bc_1"
+    assert (run.eval_dir("bc_1") / "results.json").is_file()
     with pytest.raises(ConfigError, match="n_timesteps: 0 with bc.enabled false"):
         train(overrides=_over(ppo={"n_timesteps": 0}, bc={"enabled": False}), out=tmp_path / "run2", log=lines.append)
     assert not (tmp_path / "run2").exists()  # refused before anything is written
@@ -55,13 +62,22 @@ def test_zero_ppo_timesteps_ships_the_last_dagger_iteration_as_final(tmp_path):
         train(overrides=over, out=tmp_path / "run", log=lines.append)
 
 
-def test_train_ships_the_anneal_as_final_and_a_config_from_code_is_the_recipe(tmp_path):
-    over = _over(ppo={"n_timesteps": 0}, bc={"iterations": 1, "steps_per_iter": 30, "updates_per_iter": 1,
-                                              "first_updates": None, "batch_size": 8, "anneal_updates": 2})
+def test_train_ships_the_anneal_as_final_and_a_config_from_code_is_the_recipe(tmp_path, monkeypatch):
+    import teacher.pipeline as pipeline
+
+    scores = {"bc_0": 40.0, "bc_1": 70.0, "bc_anneal": 55.0}
+    monkeypatch.setattr(pipeline, "evaluate_checkpoint", lambda ck, cfg, out, agent: {
+        "ds": scores[out.name], "rc": 90.0, "is": 0.5, "eval_s": 0.0, "infractions": {}})
+    over = _over(ppo={"n_timesteps": 0}, bc={"iterations": 2, "steps_per_iter": 30, "updates_per_iter": 1,
+                                              "first_updates": None, "batch_size": 8, "anneal_updates": 2},
+                 train={"eval_after_bc_iterations": True})
     train(over, tmp_path / "run", log=lambda _m: None)  # a mapping from code: validated, the rest is the recipe
     run = RunDir(tmp_path / "run")
+    assert [r.split(",")[0] for r in run.evals_csv.read_text().splitlines()[1:]] == ["bc_0", "bc_1", "bc_anneal"]
+    assert run.best.read_bytes() == run.bc_iteration(1).read_bytes()  # the best by DS, not the last
+    assert json.loads(run.bc_state.read_text())["history"][1]["ds"] == 70.0
     assert run.final.read_bytes() == run.bc_anneal.read_bytes()
-    assert run.final.read_bytes() != run.bc_iteration(0).read_bytes()
+    assert run.final.read_bytes() != run.bc_iteration(1).read_bytes()
     saved = run.read_config()
     assert saved["bc"]["label_median_ticks"] == 5 and saved["bc"]["brake_weight"] == 3.0  # the recipe's
     assert json.loads(run.bc_state.read_text())["anneal"]["updates"] == 2
