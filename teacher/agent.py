@@ -22,14 +22,14 @@ from pathlib import Path
 from typing import Any
 
 from teacher.bev import make_renderer, render_bev, roach_state
-from teacher.checkpoint import load_teacher
+from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
 from teacher.env import acc_to_control
 from tt_agents.base import Agent, Control
 from tt_envs.config import ConfigModel
 
 __all__ = ["RoachAgent", "RoachAgentConfig", "DEFAULT_CHECKPOINT"]
 
-DEFAULT_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "roach.zip"
+DEFAULT_CHECKPOINT = PACKAGED_CHECKPOINT
 
 
 class RoachAgentConfig(ConfigModel):

@@ -18,9 +18,11 @@ from typing import Any
 from teacher.bev import TeacherBevSpec
 from teacher.config import EnvConfig, RewardConfig, TeacherConfig, drop_removed
 
-__all__ = ["Teacher", "load_teacher", "read_checkpoint", "policy_state", "load_policy_weights", "load_model",
+__all__ = ["PACKAGED_CHECKPOINT", "Teacher", "load_teacher", "read_checkpoint", "policy_state", "load_policy_weights", "load_model",
            "checkpoint_meta", "parse_meta"]
 
+#: the shipped teacher (``thinktwice teacher ship`` writes it, the ``roach`` agent's default)
+PACKAGED_CHECKPOINT = Path(__file__).resolve().parent / "checkpoints" / "roach.zip"
 #: the raster's field of view (m) that a checkpoint without metadata is assumed to have (Roach's)
 ROACH_VIEW_M = 38.4
 

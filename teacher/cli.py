@@ -16,12 +16,12 @@ import numpy as np
 import typer
 import yaml
 
-from teacher.checkpoint import load_teacher
+from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
 from teacher.run_dir import RunDir
 from teacher.tools.curves import curve_lines
 from teacher.tools.diagnose import diagnose_suite
 from teacher.tools.select import select_checkpoint
-from teacher.tools.ship import PACKAGED_CHECKPOINT, ship
+from teacher.tools.ship import ship
 from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
 from tt_envs.fileio import atomic_write_bytes

@@ -19,12 +19,12 @@ import time
 from pathlib import Path
 from typing import Any
 
+from teacher.checkpoint import PACKAGED_CHECKPOINT
 from teacher.run_dir import RunDir
 from tt_envs.fileio import atomic_write_bytes
 
-__all__ = ["PACKAGED_CHECKPOINT", "PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "sha256_of", "suite_result", "ship"]
+__all__ = ["PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "sha256_of", "suite_result", "ship"]
 
-PACKAGED_CHECKPOINT = Path(__file__).resolve().parent.parent / "checkpoints" / "roach.zip"
 PACKAGED_PROVENANCE = PACKAGED_CHECKPOINT.with_name("roach.provenance.json")
 MAX_SHIPPED_BYTES = 20 * 1024 * 1024  # the project's limit on a shipped checkpoint
 

@@ -128,7 +128,7 @@ def test_cli_diagnoses_the_shipped_teacher_on_one_route(tmp_path):
     from typer.testing import CliRunner
 
     from teacher.cli import teacher_app
-    from teacher.tools.ship import PACKAGED_CHECKPOINT
+    from teacher.checkpoint import PACKAGED_CHECKPOINT
 
     out = tmp_path / "diag.json"
     res = CliRunner().invoke(teacher_app, ["diagnose", str(PACKAGED_CHECKPOINT), "--suite", "smoke", "--route", "0",

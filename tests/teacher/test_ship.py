@@ -51,7 +51,8 @@ def test_packaged_checkpoint_matches_its_provenance_and_drives():
     as the default ``roach`` agent (what ``thinktwice eval --agent roach`` uses) and drives."""
     import json
 
-    from teacher.tools.ship import MAX_SHIPPED_BYTES, PACKAGED_CHECKPOINT, PACKAGED_PROVENANCE, sha256_of
+    from teacher.checkpoint import PACKAGED_CHECKPOINT
+    from teacher.tools.ship import MAX_SHIPPED_BYTES, PACKAGED_PROVENANCE, sha256_of
     from tt_agents.registry import load_agent
 
     assert PACKAGED_CHECKPOINT.is_file() and PACKAGED_PROVENANCE.is_file()
