@@ -18,6 +18,8 @@ the value, α, β, the 256-d feature and the 6 conv maps (the distillation targe
 
 from __future__ import annotations
 
+from functools import partial
+
 from collections.abc import Sequence
 from typing import Any
 
@@ -211,8 +213,6 @@ class RoachPolicy(ActorCriticPolicy):
         self.action_net = self.action_dist.proba_distribution_net(self.mlp_extractor.latent_dim_pi)
         self.value_net = nn.Linear(self.mlp_extractor.latent_dim_vf, 1)
         if self.ortho_init:
-            from functools import partial
-
             module_gains = {
                 self.features_extractor: np.sqrt(2),
                 self.mlp_extractor: np.sqrt(2),

@@ -10,12 +10,13 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("tt_envs", "tt_agents", "teacher", "tt_cli")
+PACKAGES = ("tt_envs", "tt_agents", "teacher", "tt_data", "tt_cli")
 
 #: (module prefix, layer), most specific first; a module's layer is that of its longest prefix.
 LAYERS: tuple[tuple[str, int], ...] = (
     ("tt_cli", 5),
     ("teacher", 4),
+    ("tt_data", 4),
     ("tt_agents", 4),
     ("tt_agents.base", 2),
     ("tt_agents.sensor_interface", 2),
@@ -26,8 +27,9 @@ LAYERS: tuple[tuple[str, int], ...] = (
 )
 #: Within the agents layer, these packages must not import each other in this direction.
 FORBIDDEN_SAME_LAYER = (("tt_agents", "teacher"),)
-#: Heavy optional packages that may be imported inside a function (so importing a module stays cheap).
-LAZY_OK = ("torch", "stable_baselines3")
+#: Heavy packages that may be imported inside a function, so that importing a module stays cheap; a
+#: project module that imports one of them at its top (directly or through another) may be too.
+LAZY_OK = ("torch", "stable_baselines3", "tensorboard", "h5py", "hdf5plugin", "ray", "minari")
 
 
 def _layer(module: str) -> int:
@@ -71,8 +73,23 @@ def _is_type_checking(node: ast.If) -> bool:
     return (isinstance(t, ast.Name) and t.id == "TYPE_CHECKING") or (isinstance(t, ast.Attribute) and t.attr == "TYPE_CHECKING")
 
 
+def _heavy(mods: dict[str, Path]) -> set[str]:
+    """Project modules whose import loads a :data:`LAZY_OK` package (module-level imports, transitively)."""
+    top = {m: [n for n, _line, in_func in _imports(p, m) if not in_func] for m, p in mods.items()}
+    heavy = {m for m, names in top.items() if any(n.split(".")[0] in LAZY_OK for n in names)}
+    grew = True
+    while grew:
+        grew = False
+        for m, names in top.items():
+            if m not in heavy and any(n in heavy or any(n.startswith(h + ".") for h in heavy) for n in names):
+                heavy.add(m)
+                grew = True
+    return heavy
+
+
 def _violations() -> tuple[list[str], list[str]]:
     mods = _modules()
+    heavy = _heavy(mods)
     upward, lazy = [], []
     for mod, path in sorted(mods.items()):
         for name, line, in_func in _imports(path, mod):
@@ -84,7 +101,7 @@ def _violations() -> tuple[list[str], list[str]]:
                 for a, b in FORBIDDEN_SAME_LAYER:
                     if mod.split(".")[0] == a and top == b:
                         upward.append(f"{where}: {a} must not import {b} ({name})")
-            if in_func and top not in LAZY_OK:
+            if in_func and top not in LAZY_OK and name not in heavy:
                 lazy.append(f"{where}: {mod} imports {name} inside a function")
     return upward, lazy
 

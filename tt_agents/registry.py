@@ -6,7 +6,7 @@ model::
 
     from tt_agents.registry import register_agent, load_agent
     register_agent("roach", "teacher.agent:RoachAgent")
-    agent = load_agent("roach", config="ckpt/roach.pt")
+    agent = load_agent("roach", config="runs/roach/best.zip")
     agent = load_agent("my_pkg.my_agent:MyAgent", config={"foo": 1})   # a user's own agent
 """
 
@@ -26,7 +26,7 @@ __all__ = ["AgentLoadError", "RegisteredAgent", "agent_class", "agent_factory", 
 
 _REGISTRY: dict[str, str] = {
     "autopilot": "tt_agents.autopilot:Autopilot",
-    "roach": "tt_agents.roach:RoachAgent",
+    "roach": "teacher.agent:RoachAgent",
 }
 
 

@@ -237,7 +237,7 @@ def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridloc
     the ego's own braking makes its go plan later; the ego creeps into the turner's way, the turner
     stops for its nose and both stand for good (the route ends blocked, as it did before yield_until_clear).
     Yielding until the turner's forecast has left the corridor gets through the junction by 380 s."""
-    from teacher.diagnose import recipe_expert
+    from teacher.tools.diagnose import recipe_expert
     from tt_envs.leaderboard.benchmarks import load_benchmarks
     from tt_envs.leaderboard.runner import _scenario_kwargs, _world_for, suite_jobs
 

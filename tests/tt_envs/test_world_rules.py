@@ -268,3 +268,10 @@ def test_completion_rules_and_timeout(stop_geometry):
     assert w.timeout_s == float(int(w.route.length)) and make_world().config.rules.timeout_s(w.route.length) == float(
         int(0.8 * w.route.length + 5.0)
     )
+
+
+def test_a_town_that_cannot_hold_the_vehicles_asked_for_says_so_and_records_it():
+    w = World(WorldConfig(town="town01", vehicles=100000, pedestrians=0))
+    with pytest.warns(UserWarning, match=r"vehicles: 100000 requested but town01 has room for \d+"):
+        w.reset(0)
+    assert w.spawned["vehicles_requested"] == 100000 and 0 < w.spawned["vehicles"] == w.fleet.n < 100000

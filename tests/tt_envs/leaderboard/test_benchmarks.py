@@ -168,6 +168,9 @@ def test_bad_value_names_field_and_file(mini):
         (("rules", "route_window"), 2.5, "rules.route_window: must be an integer (got 2.5)"),
         (("rules", "wrong_way_heading_deg"), 200.0, "rules.wrong_way_heading_deg: must be <= 180.0 (got 200.0)"),
         (("rules", "stop_lookahead_m"), -1.0, "rules.stop_lookahead_m: must be >= 0.0 (got -1.0)"),
+        (("rules", "timeout_s_per_m"), float("inf"), "rules.timeout_s_per_m: Input should be a finite number (got inf)"),
+        (("rules", "penalties", "stop_sign"), float("nan"), "rules.penalties.stop_sign: "),
+        (("rules", "agent_step_limit_s"), -1.0, "rules.agent_step_limit_s: must be >= 0.0 (got -1.0)"),
     ],
 )
 def test_bad_values(mini, where, value, expect):
