@@ -33,12 +33,13 @@ from pydantic import Field, field_validator, model_validator
 from teacher.bev import TeacherBevSpec
 from tt_envs import constants as C
 from tt_envs.config import ConfigError, ConfigModel, deep_update
+from tt_envs.leaderboard.routes_io import HELD_OUT_TOWNS, TRAINING_TOWNS
 
 __all__ = ["TRAIN_TOWNS", "HELD_OUT_TOWNS", "DEFAULT_CONFIG", "REMOVED_KEYS", "PPOConfig", "PolicyConfig",
            "RewardConfig", "EnvConfig", "BCConfig", "TrainConfig", "TeacherConfig", "load_config", "drop_removed", "from_legacy", "LEGACY_ENV_ID"]
 
-TRAIN_TOWNS = ("town01", "town03", "town04", "town06")
-HELD_OUT_TOWNS = ("town05",)
+#: the towns the teacher trains in and the held-out test town (the benchmark's own lists)
+TRAIN_TOWNS = TRAINING_TOWNS
 DEFAULT_CONFIG = Path(__file__).resolve().parent / "configs" / "roach.yaml"
 
 #: keys of experiment switches that were removed (all were off in the recipe), by section; files written

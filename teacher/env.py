@@ -40,7 +40,7 @@ import numpy as np
 from gymnasium import spaces
 
 from teacher.bev import TeacherBevSpec, make_renderer
-from teacher.config import HELD_OUT_TOWNS, TRAIN_TOWNS, EnvConfig, RewardConfig
+from teacher.config import HELD_OUT_TOWNS, EnvConfig, RewardConfig
 import tt_envs  # noqa: F401  (registers the envs)
 from tt_envs import constants as C
 from tt_envs.envs.route_env import checked_action
@@ -324,10 +324,10 @@ class RoachEnvWrapper(gym.Wrapper):
         return out
 
     def _ran_stop(self) -> bool:
-        """The ego's centre passed the stop line of a stop sign of its route without a full stop in
-        its trigger area. (Own rule instead of ``TickEvents.stop_signs``: the world tests only the
-        point 20 m ahead, not the whole 20 m strip as CARLA's RunningStopTest, so a look-ahead that
-        crosses a short trigger area before the ego arrives reports a run stop.)"""
+        """Roach's stop-sign terminal: the ego passed, by up to 5 m along its route, the stop line of a
+        stop sign of its route without a full stop in its trigger area. It is the training signal the
+        recipe was tuned with, so it stays the teacher's own; the leaderboard's stop-sign infraction
+        (CARLA's RunningStopTest, in ``TickEvents.stop_signs``) is what evaluation scores."""
         w = self.world
         s_ego = float(w.route.s_along[min(int(w.route_index), len(w.route.s_along) - 1)])
         for s_stop, a, control in self._stops:
