@@ -22,6 +22,7 @@ __all__ = ["AgentLoadError", "RegisteredAgent", "agent_class", "agent_factory", 
 _REGISTRY: dict[str, str] = {
     "autopilot": "tt_agents.autopilot:Autopilot",
     "roach": "tt_agents.roach:RoachAgent",
+    "roach_eb": "tt_data.driver:RoachEBAgent",
 }
 
 

@@ -9,6 +9,8 @@
 ``merge``                   join the record folders of sharded ``eval`` runs
 ``routes generate|show|…``  the benchmark route / scenario files
 ``teacher train|select|…``  the Roach-like privileged teacher
+``collect``                 the demonstration dataset (teacher + emergency brake)
+``data stats|verify|…``     inspect, verify, draw and export a collection
 ==========================  ===================================================================
 """
 
@@ -20,6 +22,7 @@ from teacher.cli import teacher_app
 from tt_cli.leaderboard import drive, eval_, merge
 from tt_cli.routes import routes_app
 from tt_cli.sim import simulate, town_png, towns
+from tt_data.cli import collect_cmd, data_app
 
 __all__ = ["app"]
 
@@ -33,6 +36,8 @@ app.command()(drive)
 app.command()(merge)
 app.add_typer(routes_app, name="routes", help="Generate and draw the benchmark route files.")
 app.add_typer(teacher_app, name="teacher", help="Train, select, evaluate, ship and diagnose the Roach-like teacher.")
+app.command("collect")(collect_cmd)
+app.add_typer(data_app, name="data", help="Inspect, verify, draw and export a demonstration collection.")
 
 if __name__ == "__main__":
     app()

@@ -1,0 +1,153 @@
+"""``thinktwice collect`` and ``thinktwice data stats | verify | show | export-minari``."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+import typer
+
+__all__ = ["collect_cmd", "data_app"]
+
+data_app = typer.Typer(help="Inspect, verify, draw and export a demonstration collection.", no_args_is_help=True)
+
+
+def _fail(msg: str, code: int = 2) -> None:
+    typer.echo(f"error: {msg}", err=True)
+    raise typer.Exit(code)
+
+
+def collect_cmd(
+    out: Path = typer.Option(..., "--out", help="collection folder (episode files + index.json)"),
+    frames: int = typer.Option(..., "--frames", help="kept frames to collect (at least; whole episodes)"),
+    workers: int = typer.Option(1, "--workers", help="parallel workers"),
+    driver: str = typer.Option("roach_eb", "--driver", help="privileged agent that drives (roach_eb, autopilot, module:Class)"),
+    seed: int = typer.Option(0, "--seed", help="seed of the episode plan"),
+    resume: bool = typer.Option(False, "--resume", help="keep the finished episodes in --out and collect the rest"),
+    backend: str = typer.Option("process", "--backend", help="process (a local pool) or ray"),
+    ray_address: str | None = typer.Option(None, "--ray-address", help="Ray cluster address (default: ray.init() locally)"),
+    towns: str | None = typer.Option(None, "--towns", help="comma-separated towns (default: town01,town03,town04,town06)"),
+    allow_heldout: bool = typer.Option(False, "--allow-heldout", help="allow the held-out evaluation town (town05)"),
+    config: Path | None = typer.Option(None, "--config", help="JSON or YAML file of CollectConfig fields"),
+    set_: list[str] = typer.Option([], "--set", help="override a CollectConfig field, key=JSON value (repeatable)"),
+) -> None:
+    """Collect demonstration frames (teacher + emergency brake by default) into compact HDF5 episodes."""
+    from tt_data.collect import CollectError, collect
+    from tt_data.schema import CollectConfig
+    from tt_envs.config import ConfigError
+
+    base: dict = {}
+    if config is not None:
+        try:
+            text = config.read_text()
+        except OSError as e:
+            _fail(f"--config: cannot read {config}: {e}")
+        if config.suffix in (".yaml", ".yml"):
+            import yaml
+
+            base = yaml.safe_load(text) or {}
+        else:
+            base = json.loads(text)
+    for item in set_:
+        k, sep, v = item.partition("=")
+        if not sep:
+            _fail(f"--set: expected key=value, got {item!r}")
+        try:
+            base[k] = json.loads(v)
+        except json.JSONDecodeError:
+            base[k] = v
+    base.update(frames=frames, driver=driver, seed=seed, allow_heldout=allow_heldout or base.get("allow_heldout", False))
+    if towns:
+        base["towns"] = [t.strip() for t in towns.split(",") if t.strip()]
+    try:
+        cfg = CollectConfig.from_dict(base)
+    except ConfigError as e:
+        _fail(str(e))
+    t0 = time.perf_counter()
+
+    def progress(done: int, total: int, e: dict) -> None:
+        typer.echo(f"episode {e['episode']:5d} {e['town']} {e['route']:<22} {e['end']:<10} {e['frames']:4d} frames "
+                   f"({e['wall_s']:.1f} s)  total {done}/{total}  {time.perf_counter() - t0:.0f} s", err=True)
+
+    try:
+        doc = collect(cfg, out, workers=workers, resume=resume, backend=backend, ray_address=ray_address, progress=progress)
+    except (CollectError, ConfigError, FileNotFoundError) as e:
+        _fail(str(e))
+    dt = time.perf_counter() - t0
+    typer.echo(f"{doc['frames']} frames in {len(doc['episodes'])} episodes, {doc['bytes_per_frame'] / 1024:.1f} KiB/frame, "
+               f"{dt:.1f} s ({doc['frames'] / max(dt, 1e-9):.1f} frames/s) -> {out}")
+
+
+@data_app.command("stats")
+def stats_cmd(data: Path = typer.Argument(..., help="collection folder"),
+              as_json: bool = typer.Option(False, "--json", help="print JSON")) -> None:
+    """Frames, episodes, bytes per frame (by field), towns, drivers, drop counts."""
+    from tt_data.stats import collection_stats
+
+    try:
+        s = collection_stats(data)
+    except (FileNotFoundError, ValueError, OSError) as e:
+        _fail(str(e))
+    if as_json:
+        typer.echo(json.dumps(s, indent=1))
+        return
+    typer.echo(f"{data}: {s['frames']} frames ({s['rows']} rows) in {s['episodes']} episodes, towns {', '.join(s['towns'])}, "
+               f"drivers {', '.join(s['drivers'])}")
+    typer.echo(f"bytes per frame: {s['bytes_per_frame'] / 1024:.1f} KiB ({s['bytes'] / 2**20:.1f} MiB in all)")
+    for k, v in s["bytes_per_frame_by_field"].items():
+        typer.echo(f"  {k:<18} {v / 1024:8.2f} KiB")
+    typer.echo(f"episode ends: {s['episode_ends']}; dropped frames: {s['dropped_frames']}; "
+               f"emergency-brake frames: {s['emergency_brake_frames']}")
+
+
+@data_app.command("verify")
+def verify_cmd(data: Path = typer.Argument(..., help="collection folder"),
+               deep: bool = typer.Option(False, "--deep", help="also decode every chunk of every file")) -> None:
+    """Check every file's sha256 against the index (and, with --deep, decode everything)."""
+    from tt_data.stats import verify_collection
+
+    try:
+        problems = verify_collection(data, deep=deep)
+    except (FileNotFoundError, ValueError) as e:
+        _fail(str(e))
+    for p in problems:
+        typer.echo(p, err=True)
+    if problems:
+        _fail(f"{len(problems)} problem(s) in {data}", 1)
+    typer.echo(f"{data}: every file intact")
+
+
+@data_app.command("show")
+def show_cmd(data: Path = typer.Argument(..., help="collection folder"),
+             episode: int = typer.Option(0, "--episode", help="episode number"),
+             frame: int = typer.Option(0, "--frame", help="row in the episode"),
+             out: Path = typer.Option(Path("frame.png"), "--out", help="PNG to write")) -> None:
+    """Draw one frame: the 4 cameras with the future waypoints in the front one, the BEV, the LiDAR."""
+    from tt_data.show import draw_frame
+
+    try:
+        draw_frame(data, episode, frame, out)
+    except (FileNotFoundError, ValueError, IndexError, KeyError) as e:
+        _fail(str(e))
+    typer.echo(f"wrote {out}")
+
+
+@data_app.command("export-minari")
+def export_minari_cmd(data: Path = typer.Argument(..., help="collection folder"),
+                      name: str = typer.Argument(..., help="Minari dataset id, e.g. thinktwice/roach-eb-v0"),
+                      bev: bool = typer.Option(False, "--bev", help="also keep the BEV in the observations (large)"),
+                      minari_root: Path | None = typer.Option(None, "--minari-root", help="datasets folder (default: Minari's)")) -> None:
+    """Write a Minari dataset (measurements + executed control; see docs/dataset.md for what is kept)."""
+    from tt_data.minari_export import export_minari
+
+    try:
+        path = export_minari(data, name, with_bev=bev, root=minari_root)
+    except (FileNotFoundError, ValueError, ImportError) as e:
+        _fail(str(e))
+    typer.echo(f"wrote Minari dataset {name} -> {path}")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(data_app())

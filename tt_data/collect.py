@@ -1,0 +1,279 @@
+"""``thinktwice collect``: the episode plan, run serially, on a process pool or on Ray, resumably.
+
+What gets collected is decided by the config alone: episode ``k`` is :func:`~tt_data.record.plan_episode`
+``(cfg, k)``, and the collection is the shortest *prefix* ``0 … K`` of the plan whose kept frames
+reach ``--frames``. Workers may finish episodes past ``K`` while the prefix completes; those files are
+removed, so a serial run, a run on 2 workers, a Ray run and a resumed run all hold the same episode
+files (byte for byte: :func:`tt_data.episode.EpisodeWriter` writes no timestamps).
+
+Crash safety: an episode file appears only complete (temp + rename); ``index.json`` is rewritten
+atomically after each one. A killed worker loses its current episode, nothing else; ``--resume``
+removes stray temporary files, keeps every finished episode of the same plan (the index entry, or the
+file's own metadata when the index missed it) and runs the rest. A resume with a different config is
+refused, naming the differing keys.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+import os
+import tempfile
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from pathlib import Path
+from typing import Any, Callable, Literal
+
+from tt_data.episode import EpisodeFile, ShardError, sha256_file
+from tt_data.index import episode_filename, read_index, write_index
+from tt_data.schema import CollectConfig
+
+__all__ = ["collect", "CollectError", "check_driver", "run_episode"]
+
+#: Never plan more than this many episodes (a plan whose episodes keep no frame would loop forever).
+MAX_EPISODES = 100_000
+
+
+class CollectError(ValueError):
+    """A collection that cannot start (bad driver, output folder, resume mismatch)."""
+
+
+def check_driver(name: str) -> None:
+    """A registered (or ``module:Class``) privileged agent, else a :class:`CollectError` listing them."""
+    from tt_agents.registry import AgentLoadError, agent_class, known_agents
+
+    try:
+        cls = agent_class(name)
+    except AgentLoadError as e:
+        raise CollectError(f"driver: {e}") from None
+    if not getattr(cls, "privileged", False):
+        priv = [n for n in known_agents() if getattr(_safe_class(n), "privileged", False)]
+        raise CollectError(f"driver: {name!r} is not a privileged agent; privileged agents: {', '.join(priv)}")
+
+
+def _safe_class(n: str):
+    from tt_agents.registry import agent_class
+
+    try:
+        return agent_class(n)
+    except Exception:  # noqa: BLE001
+        return None
+
+
+def run_episode(cfg_dict: dict, k: int, out_dir: str) -> dict:
+    """Worker entry point (picklable): record episode ``k`` into ``out_dir``; its index entry."""
+    import torch
+
+    torch.set_num_threads(1)
+    from tt_data.record import plan_episode, record_episode
+
+    cfg = CollectConfig.from_dict(cfg_dict)
+    return record_episode(cfg, plan_episode(cfg, k), Path(out_dir) / episode_filename(k))
+
+
+def _entry_from_file(path: Path) -> dict:
+    ep = EpisodeFile(path)
+    try:
+        m = ep.meta
+        e = {"episode": int(m["episode"]), "file": path.name, "town": m["town"], "route": m["route"], "driver": m["driver"],
+             "weather": f"{m['weather']}{m['daylight']}", "vehicles": m["vehicles"], "pedestrians": m["pedestrians"],
+             "rows": int(m["rows"]), "frames": int(m["frames"]), "dropped": m["dropped"], "end": m["end"],
+             "emergency_brake_frames": m["emergency_brake_frames"], "sha256": sha256_file(path), "bytes": path.stat().st_size}
+        _ = ep.rows
+        return e
+    finally:
+        ep.close()
+
+
+def _check_out(out: Path) -> None:
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".write-test.", dir=out)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as e:
+        raise CollectError(f"--out: cannot write to {out}: {e.strerror or e}") from None
+
+
+class _Serial:
+    def __init__(self, cfg: dict, out: str) -> None:
+        self.cfg, self.out, self.todo = cfg, out, []
+
+    def slots(self) -> int:
+        return 1
+
+    def submit(self, k: int) -> None:
+        self.todo.append(k)
+
+    def next_done(self) -> tuple[int, dict]:
+        k = self.todo.pop(0)
+        return k, run_episode(self.cfg, k, self.out)
+
+    def pending(self) -> int:
+        return len(self.todo)
+
+    def close(self) -> None:
+        self.todo.clear()
+
+
+class _Pool:
+    def __init__(self, cfg: dict, out: str, workers: int) -> None:
+        self.cfg, self.out, self.workers = cfg, out, workers
+        self.ex = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
+        self.fut: dict[Future, int] = {}
+
+    def slots(self) -> int:
+        return self.workers
+
+    def submit(self, k: int) -> None:
+        self.fut[self.ex.submit(run_episode, self.cfg, k, self.out)] = k
+
+    def next_done(self) -> tuple[int, dict]:
+        done, _ = wait(list(self.fut), return_when=FIRST_COMPLETED)
+        f = min(done, key=lambda x: self.fut[x])
+        k = self.fut.pop(f)
+        return k, f.result()
+
+    def pending(self) -> int:
+        return len(self.fut)
+
+    def close(self) -> None:
+        for f in self.fut:
+            f.cancel()
+        self.ex.shutdown(wait=True, cancel_futures=True)
+
+
+class _Ray:
+    def __init__(self, cfg: dict, out: str, workers: int, address: str | None) -> None:
+        try:
+            import ray
+        except ImportError:
+            raise CollectError("--backend ray: ray is not installed (pip install 'thinktwice-gym[ray]')") from None
+        self.ray = ray
+        if not ray.is_initialized():
+            ray.init(address=address) if address else ray.init()
+        self.remote = ray.remote(num_cpus=1)(run_episode)
+        self.cfg, self.out = cfg, out
+        self.workers = max(1, int(workers))
+        self.refs: dict[Any, int] = {}
+
+    def slots(self) -> int:
+        return self.workers
+
+    def submit(self, k: int) -> None:
+        self.refs[self.remote.remote(self.cfg, k, self.out)] = k
+
+    def next_done(self) -> tuple[int, dict]:
+        ready, _ = self.ray.wait(list(self.refs), num_returns=1)
+        r = ready[0]
+        k = self.refs.pop(r)
+        return k, self.ray.get(r)
+
+    def pending(self) -> int:
+        return len(self.refs)
+
+    def close(self) -> None:
+        for r in list(self.refs):
+            try:
+                self.ray.get(r)  # let in-flight episodes finish (their files are removed below)
+            except Exception:  # noqa: BLE001
+                pass
+        self.refs.clear()
+
+
+def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bool = False,
+            backend: Literal["process", "ray"] = "process", ray_address: str | None = None,
+            progress: Callable[[int, int, dict], None] | None = None) -> dict:
+    """Collect ``cfg.frames`` kept frames into ``out``; return the index document."""
+    out = Path(out)
+    check_driver(cfg.driver)
+    if backend not in ("process", "ray"):
+        raise CollectError(f"--backend: expected 'process' or 'ray', got {backend!r}")
+    if workers < 1:
+        raise CollectError(f"--workers: must be >= 1, got {workers}")
+    _check_out(out)
+    plan_cfg = cfg.plan_dict()
+    old = read_index(out)
+    existing = sorted(out.glob("ep_*.h5"))
+    if (old is not None or existing) and not resume:
+        raise CollectError(f"--out: {out} already holds a collection; pass --resume to continue it, or use a new folder")
+    if old is not None:
+        prev = dict(old.get("config") or {})
+        prev.pop("frames", None)
+        diff = sorted(k for k in set(prev) | set(plan_cfg) if prev.get(k) != plan_cfg.get(k))
+        if diff:
+            raise CollectError(f"--resume: {out} was collected with another config; differing keys: {', '.join(diff)}")
+        if int(old.get("frames", 0)) > cfg.frames and int((old.get("config") or {}).get("frames", 0)) > cfg.frames:
+            raise CollectError(f"--resume: {out} already holds {old['frames']} frames, more than --frames {cfg.frames}; "
+                               "a resume never drops finished episodes (ask for at least as many frames)")
+    for t in out.glob(".ep_*.tmp"):
+        t.unlink()
+    known = {e["file"]: e for e in (old or {}).get("episodes", [])}
+    done: dict[int, dict] = {}
+    for f in existing:
+        e = known.get(f.name)
+        if e is None or e.get("bytes") != f.stat().st_size:
+            try:
+                e = _entry_from_file(f)
+            except (ShardError, KeyError, OSError, ValueError):
+                f.unlink()  # not a finished episode of ours: redo it
+                continue
+        done[int(e["episode"])] = e
+    fields = _fields_doc(cfg)
+
+    def prefix() -> tuple[int | None, int]:
+        total, k = 0, 0
+        while k in done:
+            total += int(done[k]["frames"])
+            if total >= cfg.frames:
+                return k, total
+            k += 1
+        return None, total
+
+    def write(eps: list[dict]) -> dict:
+        return write_index(out, cfg.as_dict(), eps, fields, {"backend": backend, "workers": workers})
+
+    cfg_dict = cfg.as_dict()
+    K, _ = prefix()
+    be: Any = None
+    if K is None:
+        be = _Serial(cfg_dict, str(out)) if workers == 1 and backend == "process" else (
+            _Pool(cfg_dict, str(out), workers) if backend == "process" else _Ray(cfg_dict, str(out), workers, ray_address))
+        nxt = 0
+        try:
+            while K is None:
+                while be.pending() < be.slots():
+                    while nxt in done:
+                        nxt += 1
+                    if nxt >= MAX_EPISODES:
+                        break
+                    be.submit(nxt)
+                    nxt += 1
+                if be.pending() == 0:
+                    raise CollectError(f"collect: {MAX_EPISODES} episodes planned without reaching {cfg.frames} frames")
+                k, e = be.next_done()
+                done[k] = e
+                K, total = prefix()
+                write([done[j] for j in sorted(done) if K is None or j <= K])
+                if progress:
+                    progress(total, cfg.frames, e)
+        finally:
+            be.close()
+    # episodes past the prefix (finished by other workers, or by a larger earlier run) are not part of it
+    for j in [j for j in done if j > K]:
+        (out / done.pop(j)["file"]).unlink(missing_ok=True)
+    for t in out.glob(".ep_*.tmp"):
+        t.unlink()
+    return write([done[j] for j in sorted(done)])
+
+
+def _fields_doc(cfg: CollectConfig) -> list[dict]:
+    from tt_data import teacher_io
+    from tt_data.schema import frame_fields
+
+    tio = teacher_io.load(cfg.checkpoint)
+    return [{"name": f.name, "dtype": f.dtype, "shape": list(f.shape), "codec": f.codec, "doc": f.doc}
+            for f in frame_fields(cfg, tio.bev_shape, tio.map_shapes())]
+
+
+def config_from_json(path: str | Path) -> dict:
+    return json.loads(Path(path).read_text())

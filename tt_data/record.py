@@ -1,0 +1,308 @@
+"""Drive one planned episode at 10 Hz, save every ``frame_every``-th tick, apply the drop rules, write it.
+
+The episode plan (:func:`plan_episode`) is a pure function of ``(config, seed, episode number)``: town,
+route (a training-suite route with its scenarios, or a random route), weather × daylight, traffic
+density, world seed and steer-noise seed. :func:`record_episode` then depends on nothing else — not
+on which process runs it or what it ran before — so the same seed gives the same frames.
+
+Per tick (the order matters for the labels): the driver sees the world at tick ``t`` and returns
+the control; on a saved tick the frame stores the sensors, measurements and teacher outputs at ``t``
+and that executed control; then the world steps. The episode ends at the first collision or red
+light (like Roach's terminal events), when the ego is stuck (standing ``stuck_s``), at route
+completion, timeout, route deviation or ``episode_frames``.
+
+Drop rules (SPEC §7, :func:`drop_rules`): the last ``drop_before_infraction`` frames before a
+collision / red light, and the frames of the final standstill of a stuck episode after its first
+``stuck_keep_s``. Dropped frames stay in the file with ``keep = False`` (so the futures of the frames
+before them remain indexable) and each rule's count is in the episode's metadata.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tt_data import teacher_io
+from tt_data.driver import FrameLabels, labels_for
+from tt_data.episode import EpisodeWriter, encode_lidar, lidar_tables
+from tt_data.schema import CAMERAS, FUTURE_STEPS, MAP_LEVELS, SCHEMA_VERSION, CollectConfig, frame_fields, meas_dtype
+
+__all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "futures_from_poses", "downsample_labels"]
+
+#: Distance from the route that ends the episode (the envs' ROUTE_DEVIATION_M).
+ROUTE_DEVIATION_M = 30.0
+STANDING_MS = 0.1
+
+
+@dataclass(frozen=True)
+class EpisodePlan:
+    episode: int
+    town: str
+    route: str  # "train_town01/17" or "random"
+    seed: int  # world seed
+    noise_seed: int
+    weather: str
+    daylight: str
+    traffic_scale: float
+
+
+def plan_episode(cfg: CollectConfig, k: int) -> EpisodePlan:
+    """Episode ``k`` of the collection of ``cfg`` (every draw in a fixed order, whatever the branch)."""
+    rng = np.random.default_rng([int(cfg.seed) & 0xFFFFFFFF, int(k)])
+    town = cfg.towns[int(rng.integers(len(cfg.towns)))]
+    use_suite = bool(rng.random() < cfg.suite_route_share)
+    pick = float(rng.random())
+    weather = cfg.weathers[int(rng.integers(len(cfg.weathers)))]
+    daylight = cfg.daylights[int(rng.integers(len(cfg.daylights)))]
+    scale = float(rng.uniform(*cfg.traffic_scale))
+    seed = int(rng.integers(2**31 - 1))
+    noise_seed = int(rng.integers(2**31 - 1))
+    route = "random"
+    suite = _train_suite(town) if use_suite else None
+    if suite is not None:
+        ids = [r.id for r in suite.route_defs]
+        route = f"{suite.name}/{ids[min(int(pick * len(ids)), len(ids) - 1)]}"
+    return EpisodePlan(int(k), town, route, seed, noise_seed, weather, daylight, scale)
+
+
+def _train_suite(town: str):
+    from tt_envs.leaderboard.benchmarks import load_benchmarks
+
+    bench = load_benchmarks()
+    name = f"train_{town}"
+    return bench.suite(name) if name in bench.names() else None
+
+
+# --------------------------------------------------------------------------------------------------
+# pure helpers (tested on hand-made data)
+# --------------------------------------------------------------------------------------------------
+def drop_rules(rows: int, end: str, stuck_start_row: int | None, cfg: CollectConfig) -> tuple[np.ndarray, dict[str, int]]:
+    """``keep`` mask of an episode of ``rows`` frames that ended with ``end``, and the count per rule."""
+    keep = np.ones(rows, bool)
+    counts = {"before_collision": 0, "before_red_light": 0, "stuck": 0}
+    if end in ("collision", "red_light") and cfg.drop_before_infraction > 0:
+        lo = max(rows - cfg.drop_before_infraction, 0)
+        counts["before_" + end] = rows - lo
+        keep[lo:] = False
+    elif end == "stuck" and stuck_start_row is not None:
+        lo = min(stuck_start_row + int(round(cfg.stuck_keep_s / cfg.frame_dt)), rows)
+        counts["stuck"] = rows - lo
+        keep[lo:] = False
+    return keep, counts
+
+
+def futures_from_poses(pose: np.ndarray, steps: int = FUTURE_STEPS) -> tuple[np.ndarray, np.ndarray]:
+    """``(rows, 3)`` world poses -> ``waypoints`` (rows, steps, 2) in each frame's ego frame (x forward,
+    y right) and ``future_index`` (rows, steps) (-1 past the end, waypoints 0 there)."""
+    n = len(pose)
+    idx = np.arange(n)[:, None] + np.arange(1, steps + 1)[None, :]
+    valid = idx < n
+    fut = pose[np.minimum(idx, n - 1), :2]
+    d = fut - pose[:, None, :2]
+    c, s = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
+    wp = np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
+    wp[~valid] = 0.0
+    return wp.astype(np.float32), np.where(valid, idx, -1).astype(np.int32)
+
+
+def downsample_labels(depth: np.ndarray, semantic: np.ndarray, stride: int) -> tuple[np.ndarray, np.ndarray]:
+    """(N, H, W) depth / semantics -> (N, H/s, W/s): the nearest depth of each s×s block and the class
+    of that nearest pixel."""
+    n, H, W = depth.shape
+    s = int(stride)
+    if s == 1:
+        return depth.astype(np.float16), semantic.astype(np.uint8)
+    blk = depth.reshape(n, H // s, s, W // s, s).transpose(0, 1, 3, 2, 4).reshape(n, H // s, W // s, s * s)
+    a = blk.argmin(axis=-1)[..., None]
+    sb = semantic.reshape(n, H // s, s, W // s, s).transpose(0, 1, 3, 2, 4).reshape(n, H // s, W // s, s * s)
+    return np.take_along_axis(blk, a, -1)[..., 0].astype(np.float16), np.take_along_axis(sb, a, -1)[..., 0].astype(np.uint8)
+
+
+# --------------------------------------------------------------------------------------------------
+# per-process runtime: one World + SensorSuite per town (towns compile once per process)
+# --------------------------------------------------------------------------------------------------
+class _Runtime:
+    def __init__(self, cfg: CollectConfig) -> None:
+        self.cfg = cfg
+        self.worlds: dict[str, Any] = {}
+        self.suites: dict[str, Any] = {}
+        self.defaults: dict[str, tuple[int, int]] = {}
+        self.tio = teacher_io.load(cfg.checkpoint)
+
+    def get(self, town: str):
+        if town not in self.worlds:
+            from tt_envs.sensors.camera import default_rig
+            from tt_envs.sensors.lidar import LidarSpec
+            from tt_envs.sensors.suite import SensorSuite, SuiteConfig
+            from tt_envs.world import World, WorldConfig
+
+            c = self.cfg
+            w = World(WorldConfig(town=town, tick_hz=c.tick_hz, route_length=tuple(c.route_length)))
+            rig = {s.id: s for s in default_rig(c.camera_width, c.camera_height, c.camera_fov)}
+            lidar = LidarSpec(channels=c.lidar_channels, horizontal_resolution=c.lidar_horizontal_resolution)
+            self.suites[town] = SensorSuite(w, SuiteConfig(tuple(rig[k] for k in CAMERAS), ("rgb", "depth", "semantic"), lidar))
+            self.defaults[town] = (int(w.n_vehicles), int(w.n_pedestrians))
+            self.worlds[town] = w
+        return self.worlds[town], self.suites[town]
+
+
+_RUNTIMES: dict[str, _Runtime] = {}
+
+
+def runtime(cfg: CollectConfig) -> _Runtime:
+    import json
+
+    key = json.dumps(cfg.plan_dict(), sort_keys=True)
+    if key not in _RUNTIMES:
+        _RUNTIMES.clear()
+        _RUNTIMES[key] = _Runtime(cfg)
+    return _RUNTIMES[key]
+
+
+def calibration_of(suite) -> dict[str, dict[str, np.ndarray]]:
+    from tt_envs.sensors.camera import lidar2img
+
+    lid = suite.lidar.spec
+    cal = {sp.id: {"K": sp.K, "cam2ego": sp.cam2ego, "ego2img": sp.ego2img,
+                   "lidar2img": lidar2img(sp, (lid.x, lid.y, lid.z))} for sp in suite.config.cameras}
+    cal["lidar"] = lidar_tables(suite.lidar)
+    return cal
+
+
+# --------------------------------------------------------------------------------------------------
+# the episode
+# --------------------------------------------------------------------------------------------------
+def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> dict:
+    """Drive and write episode ``plan`` to ``path`` (atomically); return its index entry."""
+    from tt_agents.registry import load_agent
+    from tt_agents.sensor_interface import SensorInterface, global_plans
+    from tt_envs import constants as C
+    from tt_envs.sensors.weather import WeatherSpec
+
+    t_start = time.perf_counter()
+    rt = runtime(cfg)
+    world, suite = rt.get(plan.town)
+    dv, dp = rt.defaults[plan.town]
+    world.n_vehicles = int(cfg.vehicles) if cfg.vehicles is not None else int(round(dv * plan.traffic_scale))
+    world.n_pedestrians = int(cfg.pedestrians) if cfg.pedestrians is not None else int(round(dp * plan.traffic_scale))
+    keypoints, scenarios = None, None
+    if plan.route != "random":
+        sname, rid = plan.route.split("/")
+        s = _train_suite(plan.town)
+        keypoints = s.route(rid).keypoints
+        scenarios = [x.as_json() for x in s.scenario_defs.get(rid, [])] or None
+    world.reset(plan.seed, route_keypoints=keypoints, scenarios=scenarios)
+    suite.cameras.weather = WeatherSpec.from_names(plan.weather, plan.daylight)
+
+    agent = load_agent(cfg.driver, cfg.driver_config)
+    if not agent.privileged:
+        raise ValueError(f"driver: {cfg.driver!r} is not a privileged agent; the collection needs the world (privileged = True)")
+    sensors = SensorInterface(agent.sensors(), privileged=True)
+    agent.set_world(world)
+    agent.set_global_plan(*global_plans(world))
+    if hasattr(agent, "seed_noise"):
+        agent.seed_noise(plan.noise_seed)
+
+    tio = rt.tio
+    fields = frame_fields(cfg, tio.bev_shape, tio.map_shapes())
+    mdt = meas_dtype(fields)
+    tables = calibration_of(suite)
+    lid_tab = tables["lidar"]
+    rows: list[dict[str, Any]] = []
+    every, dt = int(cfg.frame_every), world.dt
+    stuck_ticks = int(math.ceil(cfg.stuck_s / dt))
+    standing, stand_start_tick = 0, None
+    end = None
+    writer = EpisodeWriter(path, fields, cfg.compression_level)
+    try:
+        while end is None:
+            ctrl = agent(sensors.read(world), float(world.time))
+            if world.frame % every == 0:
+                lab = getattr(agent, "last_labels", None)
+                if not (isinstance(lab, FrameLabels) and lab.frame == world.frame and lab.episode == world.episode):
+                    lab = labels_for(tio, world, False)
+                big, count = _big_row(suite, lab, cfg, lid_tab)
+                rows.append({**_meas_row(world, ctrl, lab, C), "lidar_count": count})
+                writer.append(big)
+            ev = world.step(ctrl.throttle, ctrl.steer, ctrl.brake)
+            if ev.speed < STANDING_MS:
+                if standing == 0:
+                    stand_start_tick = world.frame
+                standing += 1
+            else:
+                standing = 0
+            if ev.collisions:
+                end = "collision"
+            elif ev.red_lights:
+                end = "red_light"
+            elif ev.route_completed:
+                end = "completed"
+            elif standing >= stuck_ticks:
+                end = "stuck"
+            elif world.time >= world.timeout_s:
+                end = "timeout"
+            elif ev.route_distance_m >= ROUTE_DEVIATION_M:
+                end = "deviation"
+            elif len(rows) >= cfg.episode_frames and world.frame % every == 0:
+                end = "max_frames"
+        n = len(rows)
+        meas = np.zeros(n, mdt)
+        for name in mdt.names:
+            if name in rows[0]:
+                meas[name] = np.stack([np.asarray(r[name]) for r in rows])
+        wp, fi = futures_from_poses(meas["pose"])
+        meas["waypoints"], meas["future_index"] = wp, fi
+        stuck_row = None
+        if end == "stuck" and stand_start_tick is not None:
+            stuck_row = int(np.searchsorted(meas["tick"], stand_start_tick))
+        keep, dropped = drop_rules(n, end, stuck_row, cfg)
+        meas["keep"] = keep
+        meta = {
+            "schema_version": SCHEMA_VERSION, "episode": plan.episode, "plan": asdict(plan), "town": plan.town,
+            "route": plan.route, "route_length_m": float(world.route.length), "weather": plan.weather,
+            "daylight": plan.daylight, "vehicles": int(world.n_vehicles), "pedestrians": int(world.n_pedestrians),
+            "driver": cfg.driver, "teacher_checkpoint": Path(tio.path).name, "end": end, "rows": n,
+            "frames": int(keep.sum()), "dropped": dropped, "emergency_brake_frames": int(meas["emergency_brake"].sum()),
+            "config": cfg.plan_dict(),
+        }
+        digest, size = writer.finish(meas, tables, meta)
+    except BaseException:
+        writer.abort()
+        raise
+    return {"episode": plan.episode, "file": Path(path).name, "town": plan.town, "route": plan.route,
+            "driver": cfg.driver, "weather": f"{plan.weather}{plan.daylight}", "vehicles": meta["vehicles"],
+            "pedestrians": meta["pedestrians"], "rows": n, "frames": meta["frames"], "dropped": dropped, "end": end,
+            "emergency_brake_frames": meta["emergency_brake_frames"], "sha256": digest, "bytes": size,
+            "wall_s": round(time.perf_counter() - t_start, 3)}
+
+
+def _meas_row(world, ctrl, lab: FrameLabels, C) -> dict[str, Any]:
+    m = world.measurements()
+    e = world.ego
+    o = lab.out
+    return {
+        "tick": world.frame, "time": world.time, "pose": np.array([e.x, e.y, e.yaw]), "speed": m.speed,
+        "velocity": m.velocity, "target_point": m.target_point, "command": C.command_index(m.command),
+        "gnss": m.gnss, "imu": m.imu, "control": ctrl.as_array(), "emergency_brake": lab.emergency_brake,
+        "teacher_state": lab.state, "teacher_action": o["action"], "teacher_value": o["value"],
+        "teacher_alpha": o["alpha"], "teacher_beta": o["beta"], "label_alpha": lab.label_alpha,
+        "label_beta": lab.label_beta,
+    }
+
+
+def _big_row(suite, lab: FrameLabels, cfg: CollectConfig, lid_tab) -> tuple[dict[str, np.ndarray], int]:
+    im = suite.images()
+    rgb = np.stack([im[c]["rgb"] for c in CAMERAS])
+    depth, sem = downsample_labels(np.stack([im[c]["depth"] for c in CAMERAS]), np.stack([im[c]["semantic"] for c in CAMERAS]),
+                                   cfg.label_stride)
+    pts, n = suite.scan()
+    row = {"rgb": rgb, "depth": depth, "semantic": sem, "lidar": encode_lidar(pts, n, lid_tab), "bev": lab.bev,
+           "teacher_feature": lab.out["feature"].astype(np.float32)}
+    for k in MAP_LEVELS:
+        row[f"teacher_map{k}"] = lab.out[f"map{k}"].astype(np.float16)
+    return row, int(n)

@@ -1,0 +1,82 @@
+"""The one door from ``tt_data`` to the teacher package: load the checkpoint, render its BEV, run it.
+
+Everything ``tt_data`` needs from ``teacher`` goes through this module (the teacher's own module
+layout may change; only this file follows it). Outputs are plain numpy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tt_data.schema import MAP_LEVELS
+
+__all__ = ["DEFAULT_CHECKPOINT", "TeacherIO", "acc_to_control", "load"]
+
+DEFAULT_CHECKPOINT = Path(__file__).resolve().parent.parent / "teacher" / "checkpoints" / "roach.zip"
+
+
+def acc_to_control(acc: float, steer: float) -> tuple[float, float, float]:
+    """Roach's (acc, steer) -> (throttle, steer, brake)."""
+    from teacher.env import acc_to_control as f
+
+    return f(acc, steer)
+
+
+@dataclass
+class TeacherIO:
+    """A loaded teacher with one BEV renderer per town."""
+
+    teacher: Any
+    path: str
+
+    def __post_init__(self) -> None:
+        self._renderers: dict[str, Any] = {}
+
+    @property
+    def bev_shape(self) -> tuple[int, int, int]:
+        return tuple(self.teacher.bev_spec.shape)
+
+    def bev_and_state(self, world) -> tuple[np.ndarray, np.ndarray]:
+        """The teacher's BEV (15, S, S) uint8 and 6-d state of the world's current tick."""
+        from teacher.bev import make_renderer, render_bev, roach_state
+
+        key = world.cmap.name
+        if key not in self._renderers:
+            self._renderers[key] = make_renderer(world, self.teacher.bev_spec)
+        return render_bev(world, self._renderers[key]), np.asarray(roach_state(world), np.float32)
+
+    def outputs(self, bev: np.ndarray, state: np.ndarray) -> dict[str, np.ndarray]:
+        """Teacher outputs for one frame or a batch: ``action`` (2,), ``value`` (), ``alpha`` / ``beta``
+        (2,), ``feature`` (256,) and ``map2`` … ``map5`` (the distilled conv maps), deterministic."""
+        from teacher.policy import export_features
+
+        out = export_features(self.teacher.policy, bev, state, deterministic=True)
+        res = {k: np.asarray(out[k]) for k in ("action", "value", "alpha", "beta", "feature")}
+        for k in MAP_LEVELS:
+            res[f"map{k}"] = np.asarray(out["maps"][k])
+        return res
+
+    def map_shapes(self) -> dict[int, tuple[int, int, int]]:
+        shape = self.bev_shape
+        out = self.outputs(np.zeros(shape, np.uint8), np.zeros(6, np.float32))
+        return {k: tuple(out[f"map{k}"].shape) for k in MAP_LEVELS}
+
+
+def load(path: str | Path | None = None, torch_threads: int = 1) -> TeacherIO:
+    """The teacher of ``path`` (None: the shipped ``teacher/checkpoints/roach.zip``), cached per process."""
+    from teacher.checkpoint import load_teacher
+
+    p = Path(path) if path else DEFAULT_CHECKPOINT
+    if not p.is_file():
+        raise FileNotFoundError(f"teacher checkpoint {p} does not exist")
+    key = (str(p.resolve()), p.stat().st_mtime_ns)
+    if key not in _CACHE:
+        _CACHE[key] = TeacherIO(load_teacher(p, torch_threads=torch_threads), str(p))
+    return _CACHE[key]
+
+
+_CACHE: dict[tuple, TeacherIO] = {}
