@@ -1,0 +1,238 @@
+"""Collection end to end on a tiny config (64×32 cameras, 8×64 LiDAR, 5 vehicles, 12-frame episodes):
+labels, futures, the emergency brake, determinism across workers / Ray / resume, bad input."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tt_data.collect import CollectError, collect
+from tt_data.dataset import DemoDataset
+from tt_data.episode import EpisodeFile, ShardError
+from tt_data.index import read_index
+from tt_data.schema import CollectConfig
+from tt_data.stats import collection_stats, verify_collection
+
+ROOT = Path(__file__).resolve().parents[2]
+TINY = dict(towns=["town01"], camera_width=64, camera_height=32, lidar_channels=8, lidar_horizontal_resolution=64,
+            vehicles=5, pedestrians=2, episode_frames=12, route_length=(100.0, 200.0), seed=7)
+
+
+def tiny(**kw) -> CollectConfig:
+    return CollectConfig.from_dict({**TINY, **kw})
+
+
+def shas(root: Path) -> dict[str, str]:
+    return {e["file"]: e["sha256"] for e in read_index(root)["episodes"]}
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("serial")
+    collect(tiny(frames=30), out)
+    return out
+
+
+def test_collection_index_and_stats(serial):
+    doc = read_index(serial)
+    assert [e["file"] for e in doc["episodes"]] == ["ep_000000.h5", "ep_000001.h5", "ep_000002.h5"]
+    assert doc["frames"] >= 30 and doc["config"]["seed"] == 7 and doc["git_commit"]
+    assert all(len(e["sha256"]) == 64 for e in doc["episodes"])
+    s = collection_stats(serial)
+    assert s["episodes"] == 3 and s["frames"] == doc["frames"] and s["bytes_per_frame"] > 0
+    assert {"rgb", "lidar", "bev", "teacher_map2", "meas"} <= set(s["bytes_per_frame_by_field"])
+    assert verify_collection(serial, deep=True) == []
+
+
+def test_futures_equal_recorded_poses_in_the_ego_frame(serial):
+    from tt_envs.geometry import world_to_ego
+
+    for f in sorted(serial.glob("ep_*.h5")):
+        m = EpisodeFile(f).meas
+        n = len(m)
+        for t in range(n):
+            for k in range(4):
+                j = t + k + 1
+                if j < n:
+                    assert m["future_index"][t, k] == j
+                    exp = world_to_ego(m["pose"][j, :2][None], m["pose"][t, :2], m["pose"][t, 2])[0]
+                    np.testing.assert_allclose(m["waypoints"][t, k], exp, atol=1e-4)
+                    assert m["tick"][j] - m["tick"][t] == 5 * (k + 1)  # +0.5 s per step at 10 Hz
+                else:
+                    assert m["future_index"][t, k] == -1
+
+
+def test_teacher_outputs_equal_a_recomputation_from_the_stored_bev(serial):
+    from tt_data import teacher_io
+
+    tio = teacher_io.load(None)
+    ep = EpisodeFile(serial / "ep_000001.h5")
+    m = ep.meas
+    for r in (0, 5, len(m) - 1):
+        out = tio.outputs(ep.read("bev", r), m["teacher_state"][r])
+        np.testing.assert_allclose(m["teacher_alpha"][r], out["alpha"], rtol=1e-5)
+        np.testing.assert_allclose(m["teacher_beta"][r], out["beta"], rtol=1e-5)
+        np.testing.assert_allclose(m["teacher_value"][r], out["value"], rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(m["teacher_action"][r], out["action"], rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(ep.read("teacher_feature", r), out["feature"], rtol=1e-5, atol=1e-6)
+        for k in (2, 3, 4, 5):
+            np.testing.assert_array_equal(ep.read(f"teacher_map{k}", r), out[f"map{k}"].astype(np.float16))
+        if not m["emergency_brake"][r]:
+            np.testing.assert_array_equal(m["label_alpha"][r], m["teacher_alpha"][r])
+    # the executed control is the teacher's mapped action (steer up to the seeded noise)
+    acc, steer = m["teacher_action"][:, 0], m["teacher_action"][:, 1]
+    free = ~m["emergency_brake"]
+    np.testing.assert_allclose(m["control"][free, 0], np.clip(acc[free], 0, 1), atol=1e-6)
+    assert np.abs(m["control"][:, 1] - np.clip(steer, -1, 1)).max() < 0.06
+
+
+def test_emergency_brake_frames_carry_the_fixed_beta(tmp_path, monkeypatch):
+    from tt_agents.autopilot import Autopilot
+    from tt_data.record import plan_episode, record_episode
+
+    orig = Autopilot.control
+
+    def forced(self):  # the autopilot's hazard check fires on every other saved frame
+        c = orig(self)
+        if self.world.frame % 10 == 0:
+            self.debug["hazard"] = True
+        return c
+
+    monkeypatch.setattr(Autopilot, "control", forced)
+    cfg = tiny(frames=5)
+    e = record_episode(cfg, plan_episode(cfg, 0), tmp_path / "ep_000000.h5")
+    m = EpisodeFile(tmp_path / "ep_000000.h5").meas
+    eb = m["emergency_brake"]
+    np.testing.assert_array_equal(eb, m["tick"] % 10 == 0)
+    assert e["emergency_brake_frames"] == int(eb.sum()) > 0
+    np.testing.assert_array_equal(m["label_alpha"][eb, 0], np.float32(0.8))
+    np.testing.assert_array_equal(m["label_beta"][eb, 0], np.float32(5.5))
+    np.testing.assert_array_equal(m["label_alpha"][:, 1], m["teacher_alpha"][:, 1])  # steer labels stay the teacher's
+    np.testing.assert_array_equal(m["label_alpha"][~eb], m["teacher_alpha"][~eb])
+    np.testing.assert_array_equal(m["control"][eb][:, [0, 2]], np.tile([0.0, 1.0], (int(eb.sum()), 1)))
+    assert not np.allclose(m["teacher_alpha"][eb, 0], 0.8)  # the teacher's own output is kept beside the label
+
+
+def test_roach_eb_is_a_leaderboard_agent():
+    from tt_agents.registry import agent_class
+
+    cls = agent_class("roach_eb")
+    assert cls.privileged and cls.__name__ == "RoachEBAgent"
+
+
+def test_two_workers_give_the_same_files(serial, tmp_path):
+    collect(tiny(frames=30), tmp_path / "pool", workers=2)
+    assert shas(tmp_path / "pool") == shas(serial)
+    assert not list((tmp_path / "pool").glob(".*tmp"))
+
+
+def test_resume_gives_the_uninterrupted_files(serial, tmp_path):
+    out = tmp_path / "res"
+    collect(tiny(frames=12), out)  # a run stopped after its first episode
+    assert list(shas(out)) == ["ep_000000.h5"]
+    (out / ".ep_000001.h5.999.tmp").write_bytes(b"half an episode")  # a worker killed mid-episode
+    (out / "ep_000002.h5").write_bytes(b"not hdf5")  # garbage where an episode should be
+    collect(tiny(frames=30), out, resume=True)
+    assert shas(out) == shas(serial)
+    assert not list(out.glob(".*tmp"))
+    with pytest.raises(CollectError, match="already holds a collection"):
+        collect(tiny(frames=30), out)
+    with pytest.raises(CollectError, match="differing keys: camera_width"):
+        collect(tiny(frames=30, camera_width=128), out, resume=True)
+
+
+def test_ray_backend_gives_the_same_files(serial, tmp_path):
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        collect(tiny(frames=30), tmp_path / "ray", workers=2, backend="ray")
+    finally:
+        ray.shutdown()
+    assert shas(tmp_path / "ray") == shas(serial)
+
+
+def test_bad_input_is_a_clear_error_and_leaves_episodes_intact(serial, tmp_path):
+    data = tmp_path / "copy"
+    shutil.copytree(serial, data)
+    before = shas(data)
+    with pytest.raises(CollectError, match="unknown agent 'nope'.*roach_eb"):
+        collect(tiny(frames=40, driver="nope"), data, resume=True)
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    with pytest.raises(CollectError, match="cannot write"):
+        collect(tiny(frames=5), blocker / "sub")
+    assert shas(data) == before and verify_collection(data) == []
+    # a corrupt shard: verify names it, the loader names file and frame, other episodes still read
+    import h5py
+
+    p = data / "ep_000001.h5"
+    with h5py.File(p, "r") as h:
+        off = h["rgb"].id.get_chunk_info(3).byte_offset
+    raw = bytearray(p.read_bytes())
+    raw[off : off + 32] = bytes(32)
+    p.write_bytes(bytes(raw))
+    problems = verify_collection(data)
+    assert len(problems) == 1 and "ep_000001.h5" in problems[0] and "sha256" in problems[0]
+    ds = DemoDataset(data, "all")
+    i = next(i for i in range(len(ds)) if ds.locate(i) == (p, 3))
+    with pytest.raises(ShardError, match=r"ep_000001\.h5: frame 3: field 'rgb'"):
+        ds[i]
+    ds[0]
+    ds[len(ds) - 1]
+
+
+def test_cli_errors_and_stats(serial, tmp_path):
+    from typer.testing import CliRunner
+
+    from tt_cli.main import app
+
+    r = CliRunner()
+    res = r.invoke(app, ["collect", "--out", str(tmp_path / "x"), "--frames", "5", "--towns", "town01,town05"])
+    assert res.exit_code == 2 and "allow-heldout" in res.output
+    res = r.invoke(app, ["collect", "--out", str(tmp_path / "x"), "--frames", "5", "--driver", "nope"])
+    assert res.exit_code == 2 and "unknown agent 'nope'" in res.output
+    res = r.invoke(app, ["data", "stats", str(serial), "--json"])
+    assert res.exit_code == 0, res.output
+    s = json.loads(res.output)
+    assert {"frames", "episodes", "bytes_per_frame"} <= set(s) and s["episodes"] == 3
+    res = r.invoke(app, ["data", "verify", str(serial)])
+    assert res.exit_code == 0 and "intact" in res.output
+
+
+def test_dataset_split_futures_and_history(serial):
+    from tt_data.dataset import split_episodes
+
+    all_ = DemoDataset(serial, "all", history=True)
+    assert len(all_) == read_index(serial)["frames"]
+    tr, va = DemoDataset(serial, "train"), DemoDataset(serial, "val")
+    assert len(tr) + len(va) == len(all_) and len(va) > 0
+    assert {e.path.name for e in tr.episodes}.isdisjoint({e.path.name for e in va.episodes})
+    files = [f"ep_{k:06d}.h5" for k in range(50)]
+    t, v = split_episodes(files, 0.1)
+    assert len(v) == 5 and sorted(t + v) == files
+    path, row = all_.locate(4)
+    x = all_[4]
+    ep = EpisodeFile(path)
+    m = ep.meas
+    np.testing.assert_array_equal(x["future_valid"].numpy(), m["future_index"][row] >= 0)
+    np.testing.assert_array_equal(x["future_teacher_alpha"].numpy()[0], m["teacher_alpha"][row + 1])
+    np.testing.assert_array_equal(x["future_teacher_map2"].numpy()[1], ep.read("teacher_map2", row + 2))
+    np.testing.assert_array_equal(x["hist_rgb"].numpy(), ep.read("rgb", row - 1))
+    assert bool(x["history_valid"]) and x["speed"].shape == ()
+    pts, n = ep.lidar(row)
+    assert int(x["lidar_count"]) == n and x["lidar_points"].shape == (8 * 64, 4)
+    assert x["rgb"].shape == (4, 32, 64, 3) and x["depth"].shape == (4, 4, 8)
+    last = all_[len(all_) - 1]
+    assert not bool(last["future_valid"][-1])
+
+
+def test_dataset_imports_no_agent_code():
+    code = ("import sys, tt_data.dataset; bad = [m for m in sys.modules if m.split('.')[0] in ('tt_agents', 'teacher')]; "
+            "assert not bad, bad")
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
