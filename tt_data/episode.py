@@ -154,7 +154,9 @@ class EpisodeWriter:
             for name in sorted(calibration):
                 sub = g.create_group(name)
                 for k in sorted(calibration[name]):
-                    sub.create_dataset(k, data=np.asarray(calibration[name][k]), track_times=False)
+                    a = np.asarray(calibration[name][k])
+                    kw = _filter(self.level) if a.nbytes > 1024 else {}  # the LiDAR's per-ray tables
+                    sub.create_dataset(k, data=a, track_times=False, **kw)
             h.close()
             with open(self.tmp, "rb+") as fh:
                 os.fsync(fh.fileno())

@@ -266,7 +266,8 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
             "schema_version": SCHEMA_VERSION, "episode": plan.episode, "plan": asdict(plan), "town": plan.town,
             "route": plan.route, "route_length_m": float(world.route.length), "weather": plan.weather,
             "daylight": plan.daylight, "vehicles": int(world.n_vehicles), "pedestrians": int(world.n_pedestrians),
-            "driver": cfg.driver, "teacher_checkpoint": Path(tio.path).name, "end": end, "rows": n,
+            "driver": cfg.driver, "teacher_checkpoint": Path(tio.path).name, "bev_layout": tio.bev_layout(),
+            "tick_hz": float(cfg.tick_hz), "frame_every": int(cfg.frame_every), "end": end, "rows": n,
             "frames": int(keep.sum()), "dropped": dropped, "emergency_brake_frames": int(meas["emergency_brake"].sum()),
             "config": cfg.plan_dict(),
         }

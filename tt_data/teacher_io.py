@@ -40,6 +40,12 @@ class TeacherIO:
     def bev_shape(self) -> tuple[int, int, int]:
         return tuple(self.teacher.bev_spec.shape)
 
+    def bev_layout(self) -> dict:
+        """Size, resolution and ego row of the teacher's BEV (stored per episode, to draw it)."""
+        b = self.teacher.bev_spec.bev_config()
+        return {"size_px": int(b.size_px), "pixels_per_meter": float(b.pixels_per_meter),
+                "ego_from_bottom_px": int(b.ego_from_bottom_px)}
+
     def bev_and_state(self, world) -> tuple[np.ndarray, np.ndarray]:
         """The teacher's BEV (15, S, S) uint8 and 6-d state of the world's current tick."""
         from teacher.bev import make_renderer, render_bev, roach_state

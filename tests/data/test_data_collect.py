@@ -236,3 +236,56 @@ def test_dataset_imports_no_agent_code():
     code = ("import sys, tt_data.dataset; bad = [m for m in sys.modules if m.split('.')[0] in ('tt_agents', 'teacher')]; "
             "assert not bad, bad")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
+
+
+def test_show_draws_a_png(serial, tmp_path):
+    import cv2
+
+    from tt_data.show import draw_frame, project_waypoints
+
+    out = draw_frame(serial, 1, 3, tmp_path / "f.png")
+    img = cv2.imread(str(out))
+    assert img is not None and img.shape[0] > 300 and img.shape[1] > 1000
+    with pytest.raises(ValueError, match="no episode 9"):
+        draw_frame(serial, 9, 0, tmp_path / "g.png")
+    with pytest.raises(IndexError, match="rows 0..11"):
+        draw_frame(serial, 1, 99, tmp_path / "g.png")
+    # a point straight ahead on the ground lands on the front camera's centre column, below the horizon
+    cal = EpisodeFile(serial / "ep_000001.h5").calibration["front"]
+    (u, v), = project_waypoints(np.array([[10.0, 0.0]]), cal["ego2img"])
+    assert abs(u - 32.0) < 0.5 and v > 16.0
+
+
+def test_export_minari_loads_offline(serial, tmp_path, monkeypatch):
+    minari = pytest.importorskip("minari")
+    from tt_data.minari_export import export_minari
+
+    export_minari(serial, "thinktwice/test-v0", root=tmp_path)
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path))
+    ds = minari.load_dataset("thinktwice/test-v0")
+    doc = read_index(serial)
+    assert ds.total_episodes == 3 and ds.total_steps == doc["frames"]
+    ep = next(ds.iterate_episodes())
+    m = EpisodeFile(serial / "ep_000000.h5").meas
+    np.testing.assert_array_equal(ep.actions, m["control"][: len(ep.actions)])
+    k = len(ep.actions)
+    np.testing.assert_array_equal(ep.observations["speed"][:k, 0], m["speed"][:k])
+    # the final observation: the first dropped frame, or the last kept one repeated (this episode drops none)
+    assert len(ep.observations["speed"]) == k + 1 and ep.observations["speed"][k, 0] == m["speed"][min(k, len(m) - 1)]
+
+
+def test_autopilot_driver_frames_carry_the_teacher_labels(tmp_path):
+    from tt_data import teacher_io
+    from tt_data.record import plan_episode, record_episode
+
+    cfg = tiny(frames=5, driver="autopilot", episode_frames=8)
+    record_episode(cfg, plan_episode(cfg, 0), tmp_path / "ep_000000.h5")
+    ep = EpisodeFile(tmp_path / "ep_000000.h5")
+    m = ep.meas
+    assert ep.meta["driver"] == "autopilot" and not m["emergency_brake"].any()
+    tio = teacher_io.load(None)
+    out = tio.outputs(ep.read("bev", 4), m["teacher_state"][4])
+    np.testing.assert_allclose(m["teacher_alpha"][4], out["alpha"], rtol=1e-5)
+    np.testing.assert_array_equal(m["label_alpha"], m["teacher_alpha"])
+    # the autopilot drove: its control, not the teacher's mapped action
+    assert not np.allclose(m["control"][:, 0], np.clip(m["teacher_action"][:, 0], 0, 1), atol=1e-3)
