@@ -61,13 +61,20 @@ def _safe_class(n: str):
 
 def run_episode(cfg_dict: dict, k: int, out_dir: str) -> dict:
     """Worker entry point (picklable): record episode ``k`` into ``out_dir``; its index entry."""
+    import cv2
     import torch
 
-    torch.set_num_threads(1)
+    torch.set_num_threads(1)  # one core per worker: the teacher's convs, OpenCV's resizes
+    cv2.setNumThreads(1)
     from tt_data.record import plan_episode, record_episode
 
+    import resource
+
     cfg = CollectConfig.from_dict(cfg_dict)
-    return record_episode(cfg, plan_episode(cfg, k), Path(out_dir) / episode_filename(k))
+    e = record_episode(cfg, plan_episode(cfg, k), Path(out_dir) / episode_filename(k))
+    e["worker_pid"] = os.getpid()
+    e["worker_peak_rss_mb"] = round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1)  # Linux: KiB
+    return e
 
 
 def _entry_from_file(path: Path) -> dict:

@@ -132,7 +132,7 @@ class DemoDataset(Dataset):
                 dt, shape = m.dtype[f].base, m.dtype[f].shape
             else:
                 src = ep.read(f, slice(t + 1, t + 1 + nv)) if nv else None
-                ds = ep._file()[f]
+                ds = ep.dataset(f)
                 dt, shape = ds.dtype, ds.shape[1:]
             a = np.zeros((FUTURE_STEPS, *shape), dt)
             if nv:

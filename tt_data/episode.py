@@ -73,9 +73,13 @@ def encode_lidar(points: np.ndarray, count: int, tables: dict[str, np.ndarray]) 
     h = np.hypot(p[:, 0], p[:, 1])
     col = np.rint((np.arctan2(p[:, 1], p[:, 0]) + np.pi) * (H / (2.0 * np.pi))).astype(np.int64) % H
     slope = p[:, 2] / np.maximum(h, 1e-9)
-    ch = np.argmin(np.abs(slope[:, None] - tables["slope"][None, :]), axis=1)
+    asc = tables["slope"][::-1]  # channel slopes, top channel first -> ascending
+    j = np.clip(np.searchsorted(asc, slope), 1, C - 1) if C > 1 else np.zeros(len(slope), np.int64)
+    if C > 1:
+        j = np.where(np.abs(asc[j - 1] - slope) <= np.abs(asc[j] - slope), j - 1, j)
+    ch = C - 1 - j
     idx = ch * H + col
-    if len(np.unique(idx)) != len(idx):
+    if len(idx) and np.bincount(idx, minlength=C * H).max() > 1:
         raise ValueError("encode_lidar: two points fall on one ray (scan not on the LiDAR's ray grid, or max_points < rays)")
     h16 = np.zeros(C * H, np.float16)
     h16[idx] = h
@@ -84,20 +88,33 @@ def encode_lidar(points: np.ndarray, count: int, tables: dict[str, np.ndarray]) 
     return h16.view(np.uint16) ^ tables["ground16"].view(np.uint16)
 
 
+def _ray_table(tables: dict[str, np.ndarray]) -> np.ndarray:
+    """(4, rays) float32 per ray: the direction per metre of horizontal range (cos az, sin az, slope)
+    and ``-attenuation / cos(elev)`` (intensity = exp(that · h)); cached in ``tables``."""
+    t = tables.get("_rays")
+    if t is None:
+        C, H = len(tables["slope"]), len(tables["cos_az"])
+        t = np.empty((4, C * H), np.float32)
+        t[0] = np.tile(tables["cos_az"], C)
+        t[1] = np.tile(tables["sin_az"], C)
+        t[2] = np.repeat(tables["slope"], H)
+        t[3] = np.repeat(-float(tables["attenuation"]) * tables["inv_cos"], H)
+        tables["_rays"] = t
+    return t
+
+
 def decode_lidar(code: np.ndarray, tables: dict[str, np.ndarray]) -> tuple[np.ndarray, int]:
     """``(rays,)`` code -> ``(rays, 4)`` float32 ``[x, y, z, intensity]`` (sensor frame, ray order,
     rows past ``count`` zero) and ``count``."""
-    H = len(tables["cos_az"])
-    h16 = (np.asarray(code, np.uint16) ^ tables["ground16"].view(np.uint16)).view(np.float16)
-    idx = np.flatnonzero(h16)
-    h = h16[idx].astype(np.float64)
-    ch, col = np.divmod(idx, H)
-    out = np.zeros((len(h16), 4), np.float32)
+    bits = np.asarray(code, np.uint16) ^ tables["ground16"].view(np.uint16)
+    idx = np.flatnonzero(bits)  # ranges are positive: a float16 is 0 iff its bits are
     n = len(idx)
-    out[:n, 0] = h * tables["cos_az"][col]
-    out[:n, 1] = h * tables["sin_az"][col]
-    out[:n, 2] = h * tables["slope"][ch]
-    out[:n, 3] = np.exp(-float(tables["attenuation"]) * h * tables["inv_cos"][ch])
+    h = bits[idx].view(np.float16).astype(np.float32)
+    r = np.take(_ray_table(tables), idx, axis=1)  # (4, n), each row contiguous (fast multiply / SIMD exp)
+    r[:3] *= h
+    r[3] = np.exp(r[3] * h)
+    out = np.zeros((len(bits), 4), np.float32)
+    out[:n] = r.T
     return out, n
 
 
@@ -115,7 +132,7 @@ class EpisodeWriter:
     the episode. :meth:`abort` (or an exception inside a ``with`` block) removes the temporary file.
     """
 
-    def __init__(self, path: str | os.PathLike, fields: list[FieldSpec], level: int = 5) -> None:
+    def __init__(self, path: str | os.PathLike, fields: list[FieldSpec], level: int = 3, capacity: int = 0) -> None:
         self.path = Path(path)
         self.fields = [f for f in fields if f.codec == "blosc"]
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -123,8 +140,9 @@ class EpisodeWriter:
         self.level = int(level)
         self.rows = 0
         self._h = h5py.File(self.tmp, "w", libver="earliest")
+        self.capacity = int(capacity)  # rows allocated up front (no resize per frame); trimmed at finish
         for f in self.fields:
-            self._h.create_dataset(f.name, shape=(0, *f.shape), maxshape=(None, *f.shape), dtype=f.dtype,
+            self._h.create_dataset(f.name, shape=(self.capacity, *f.shape), maxshape=(None, *f.shape), dtype=f.dtype,
                                    chunks=(1, *f.shape), track_times=False, fletcher32=True, **_filter(self.level))
 
     def append(self, arrays: dict[str, np.ndarray]) -> None:
@@ -137,7 +155,8 @@ class EpisodeWriter:
                 raise ValueError(f"EpisodeWriter: field {f.name!r} is {a.dtype}{a.shape}, schema says {f.dtype}{f.shape}")
         for f in self.fields:
             ds = self._h[f.name]
-            ds.resize(self.rows + 1, axis=0)
+            if self.rows >= ds.shape[0]:
+                ds.resize(self.rows + 1, axis=0)
             ds[self.rows] = arrays[f.name]
         self.rows += 1
 
@@ -147,6 +166,9 @@ class EpisodeWriter:
             raise ValueError(f"EpisodeWriter: meas has {len(meas)} rows, {self.rows} frames were appended")
         try:
             h = self._h
+            for f in self.fields:
+                if h[f.name].shape[0] != self.rows:
+                    h[f.name].resize(self.rows, axis=0)
             h.attrs["meta"] = json.dumps(meta, sort_keys=True)
             h.create_dataset("meas", data=meas, chunks=(max(1, min(len(meas), 64)),), maxshape=(None,),
                              track_times=False, fletcher32=True, **_filter(self.level))
@@ -185,9 +207,9 @@ class EpisodeWriter:
 
 
 def write_episode(path: str | os.PathLike, fields: list[FieldSpec], meas: np.ndarray, arrays: dict[str, np.ndarray],
-                  calibration: dict[str, dict[str, np.ndarray]], meta: dict[str, Any], level: int = 5) -> tuple[str, int]:
+                  calibration: dict[str, dict[str, np.ndarray]], meta: dict[str, Any], level: int = 3) -> tuple[str, int]:
     """Write a whole episode at once (``arrays``: ``(rows, *shape)`` per ``blosc`` field); ``(sha256, bytes)``."""
-    w = EpisodeWriter(path, fields, level)
+    w = EpisodeWriter(path, fields, level, capacity=len(meas))
     try:
         for i in range(len(meas)):
             w.append({f.name: arrays[f.name][i] for f in w.fields})
@@ -210,11 +232,15 @@ class EpisodeFile:
         self._meas: np.ndarray | None = None
         self._calib: dict | None = None
         self._meta: dict | None = None
+        self._ds: dict[str, h5py.Dataset] = {}
 
     def _file(self) -> h5py.File:
         if self._h is None or self._pid != os.getpid():
+            self._ds = {}
             try:
-                self._h = h5py.File(self.path, "r", rdcc_nbytes=1 << 20)
+                # no chunk cache: a chunk is one frame, a random read never reuses it, and a loader
+                # holding thousands of files open would hold thousands of caches
+                self._h = h5py.File(self.path, "r", rdcc_nbytes=0)
             except FileNotFoundError:
                 raise ShardError(f"{self.path}: episode file missing") from None
             except OSError as e:
@@ -228,7 +254,19 @@ class EpisodeFile:
         self._h = None
 
     def __getstate__(self) -> dict:  # never pickle an open HDF5 handle
-        return {"path": self.path, "_h": None, "_pid": -1, "_meas": self._meas, "_calib": self._calib, "_meta": self._meta}
+        return {"path": self.path, "_h": None, "_pid": -1, "_meas": self._meas, "_calib": self._calib, "_meta": self._meta,
+                "_ds": {}}
+
+    def dataset(self, field: str) -> h5py.Dataset:
+        """The HDF5 dataset of ``field`` (looked up once per open: a lookup costs ~0.2 ms)."""
+        h = self._file()
+        ds = self._ds.get(field)
+        if ds is None:
+            try:
+                ds = self._ds[field] = h[field]
+            except (KeyError, OSError, ValueError) as e:
+                raise self._err("-", field, e) from None
+        return ds
 
     def _err(self, frame: Any, field: str, e: Exception) -> ShardError:
         return ShardError(f"{self.path}: frame {frame}: field {field!r}: cannot read ({type(e).__name__}: {e})")
@@ -267,8 +305,9 @@ class EpisodeFile:
 
     def read(self, field: str, frame: int | slice) -> np.ndarray:
         """One frame (or a slice of frames) of a big field."""
+        ds = self.dataset(field)
         try:
-            return self._file()[field][frame]
+            return ds[frame]
         except (KeyError, OSError, ValueError, RuntimeError) as e:
             raise self._err(frame, field, e) from None
 

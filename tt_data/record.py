@@ -218,7 +218,7 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
     stuck_ticks = int(math.ceil(cfg.stuck_s / dt))
     standing, stand_start_tick = 0, None
     end = None
-    writer = EpisodeWriter(path, fields, cfg.compression_level)
+    writer = EpisodeWriter(path, fields, cfg.compression_level, capacity=cfg.episode_frames)
     try:
         while end is None:
             ctrl = agent(sensors.read(world), float(world.time))

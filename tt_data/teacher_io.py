@@ -56,8 +56,28 @@ class TeacherIO:
         return render_bev(world, self._renderers[key]), np.asarray(roach_state(world), np.float32)
 
     def outputs(self, bev: np.ndarray, state: np.ndarray) -> dict[str, np.ndarray]:
-        """Teacher outputs for one frame or a batch: ``action`` (2,), ``value`` (), ``alpha`` / ``beta``
-        (2,), ``feature`` (256,) and ``map2`` … ``map5`` (the distilled conv maps), deterministic."""
+        """Teacher outputs for one frame: ``action`` (2,) — the Beta mode —, ``value`` (), ``alpha`` /
+        ``beta`` (2,), ``feature`` (256,) and ``map2`` … ``map5`` (the distilled conv maps).
+
+        The per-tick path of the driver: the policy's ``forward_all`` on exactly the input
+        :func:`teacher.policy.export_features` builds for one frame, without its per-call train/eval
+        toggling (the loaded policy is in eval mode already); :meth:`outputs_reference` is that
+        function itself, and the tests check the two agree.
+        """
+        import torch as th
+
+        pol = self.teacher.policy
+        with th.inference_mode():
+            b = th.from_numpy(np.ascontiguousarray(bev))[None].to(pol.device).float() / 255.0
+            s = th.from_numpy(np.asarray(state, np.float32))[None].to(pol.device)
+            out = pol.forward_all(b, s, deterministic=True)
+        res = {k: out[k][0].cpu().numpy() for k in ("action", "value", "alpha", "beta", "feature")}
+        for k in MAP_LEVELS:
+            res[f"map{k}"] = out["maps"][k][0].cpu().numpy()
+        return res
+
+    def outputs_reference(self, bev: np.ndarray, state: np.ndarray) -> dict[str, np.ndarray]:
+        """:meth:`outputs` through the teacher's public :func:`teacher.policy.export_features`."""
         from teacher.policy import export_features
 
         out = export_features(self.teacher.policy, bev, state, deterministic=True)

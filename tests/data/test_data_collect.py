@@ -75,7 +75,7 @@ def test_teacher_outputs_equal_a_recomputation_from_the_stored_bev(serial):
     ep = EpisodeFile(serial / "ep_000001.h5")
     m = ep.meas
     for r in (0, 5, len(m) - 1):
-        out = tio.outputs(ep.read("bev", r), m["teacher_state"][r])
+        out = tio.outputs_reference(ep.read("bev", r), m["teacher_state"][r])  # teacher.policy.export_features
         np.testing.assert_allclose(m["teacher_alpha"][r], out["alpha"], rtol=1e-5)
         np.testing.assert_allclose(m["teacher_beta"][r], out["beta"], rtol=1e-5)
         np.testing.assert_allclose(m["teacher_value"][r], out["value"], rtol=1e-5, atol=1e-6)
