@@ -4,7 +4,7 @@ teacher outputs), saved frames/s over W workers, peak RSS per worker, bytes per 
     python perf/bench_collect.py --frames 480 --workers 2 [--out /tmp/bench_collect] [--towns town03]
 
 Prints two rates: end to end (including the workers' start: imports, town compilation, checkpoint
-load) and steady (kept frames / episode wall time, summed over the workers running in parallel).
+load) and steady (kept frames / episode wall time less the one-off town set-up, times the workers).
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ def main() -> None:
     doc = collect(cfg, out, workers=a.workers, backend=a.backend, progress=lambda d, n, e: eps.append(e))
     wall = time.perf_counter() - t0
     kept = {e["file"] for e in doc["episodes"]}
-    ep_wall = sum(e["wall_s"] for e in eps)
+    ep_wall = sum(e["wall_s"] - e.get("setup_s", 0.0) for e in eps)  # steady: without compiling the towns
     ep_frames = sum(e["frames"] for e in eps)
     rss: dict[int, float] = {}
     for e in eps:
@@ -51,7 +51,7 @@ def main() -> None:
     st = collection_stats(out)
     res = {
         "workers": a.workers, "frames": doc["frames"], "episodes": len(doc["episodes"]), "episodes_run": len(eps),
-        "wall_s": round(wall, 1), "frames_per_s_end_to_end": round(doc["frames"] / wall, 2),
+        "wall_s": round(wall, 1), "setup_s": round(sum(e.get("setup_s", 0.0) for e in eps), 1), "frames_per_s_end_to_end": round(doc["frames"] / wall, 2),
         "frames_per_s_steady": round(ep_frames / ep_wall * min(a.workers, len(eps)), 2),
         "frames_per_s_per_worker": round(ep_frames / ep_wall, 2),
         "peak_rss_mb_per_worker": sorted(rss.values()),

@@ -161,9 +161,12 @@ class EpisodeWriter:
         self.rows += 1
 
     def finish(self, meas: np.ndarray, calibration: dict[str, dict[str, np.ndarray]], meta: dict[str, Any]) -> tuple[str, int]:
-        """Write the ``meas`` table, calibration and metadata, fsync, rename; return ``(sha256, bytes)``."""
-        if len(meas) != self.rows:
-            raise ValueError(f"EpisodeWriter: meas has {len(meas)} rows, {self.rows} frames were appended")
+        """Write the ``meas`` table, calibration and metadata, fsync, rename; return ``(sha256, bytes)``.
+
+        ``meas`` may be shorter than the frames appended: the file keeps only its first ``len(meas)``."""
+        if len(meas) > self.rows:
+            raise ValueError(f"EpisodeWriter: meas has {len(meas)} rows, only {self.rows} frames were appended")
+        self.rows = len(meas)
         try:
             h = self._h
             for f in self.fields:

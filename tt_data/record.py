@@ -13,8 +13,9 @@ completion, timeout, route deviation or ``episode_frames``.
 
 Drop rules (SPEC §7, :func:`drop_rules`): the last ``drop_before_infraction`` frames before a
 collision / red light, and the frames of the final standstill of a stuck episode after its first
-``stuck_keep_s``. Dropped frames stay in the file with ``keep = False`` (so the futures of the frames
-before them remain indexable) and each rule's count is in the episode's metadata.
+``stuck_keep_s``. The first 4 dropped frames stay in the file with ``keep = False`` (they are the
+futures of the last kept frames, read by index), the rest are not stored; each rule's count is in the
+episode's metadata (``dropped``), with ``recorded`` (frames recorded) and ``rows`` (frames stored).
 """
 
 from __future__ import annotations
@@ -187,6 +188,7 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
     t_start = time.perf_counter()
     rt = runtime(cfg)
     world, suite = rt.get(plan.town)
+    setup_s = time.perf_counter() - t_start  # this process's first episode in a town compiles it
     dv, dp = rt.defaults[plan.town]
     world.n_vehicles = int(cfg.vehicles) if cfg.vehicles is not None else int(round(dv * plan.traffic_scale))
     world.n_pedestrians = int(cfg.pedestrians) if cfg.pedestrians is not None else int(round(dp * plan.traffic_scale))
@@ -250,24 +252,28 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
                 end = "deviation"
             elif len(rows) >= cfg.episode_frames and world.frame % every == 0:
                 end = "max_frames"
-        n = len(rows)
+        recorded = len(rows)
+        ticks = np.array([r["tick"] for r in rows], np.int64)
+        stuck_row = None
+        if end == "stuck" and stand_start_tick is not None:
+            stuck_row = int(np.searchsorted(ticks, stand_start_tick))
+        keep, dropped = drop_rules(recorded, end, stuck_row, cfg)
+        # dropped frames are stored only as far as the kept ones need them as futures
+        kept_rows = np.flatnonzero(keep)
+        n = min(recorded, (int(kept_rows[-1]) + 1 if len(kept_rows) else 0) + FUTURE_STEPS)
         meas = np.zeros(n, mdt)
         for name in mdt.names:
             if name in rows[0]:
-                meas[name] = np.stack([np.asarray(r[name]) for r in rows])
+                meas[name] = np.stack([np.asarray(r[name]) for r in rows[:n]])
         wp, fi = futures_from_poses(meas["pose"])
         meas["waypoints"], meas["future_index"] = wp, fi
-        stuck_row = None
-        if end == "stuck" and stand_start_tick is not None:
-            stuck_row = int(np.searchsorted(meas["tick"], stand_start_tick))
-        keep, dropped = drop_rules(n, end, stuck_row, cfg)
-        meas["keep"] = keep
+        meas["keep"] = keep[:n]
         meta = {
             "schema_version": SCHEMA_VERSION, "episode": plan.episode, "plan": asdict(plan), "town": plan.town,
             "route": plan.route, "route_length_m": float(world.route.length), "weather": plan.weather,
             "daylight": plan.daylight, "vehicles": int(world.n_vehicles), "pedestrians": int(world.n_pedestrians),
             "driver": cfg.driver, "teacher_checkpoint": Path(tio.path).name, "bev_layout": tio.bev_layout(),
-            "tick_hz": float(cfg.tick_hz), "frame_every": int(cfg.frame_every), "end": end, "rows": n,
+            "tick_hz": float(cfg.tick_hz), "frame_every": int(cfg.frame_every), "end": end, "rows": n, "recorded": recorded,
             "frames": int(keep.sum()), "dropped": dropped, "emergency_brake_frames": int(meas["emergency_brake"].sum()),
             "config": cfg.plan_dict(),
         }
@@ -279,7 +285,7 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
             "driver": cfg.driver, "weather": f"{plan.weather}{plan.daylight}", "vehicles": meta["vehicles"],
             "pedestrians": meta["pedestrians"], "rows": n, "frames": meta["frames"], "dropped": dropped, "end": end,
             "emergency_brake_frames": meta["emergency_brake_frames"], "sha256": digest, "bytes": size,
-            "wall_s": round(time.perf_counter() - t_start, 3)}
+            "wall_s": round(time.perf_counter() - t_start, 3), "setup_s": round(setup_s, 3)}
 
 
 def _meas_row(world, ctrl, lab: FrameLabels, C) -> dict[str, Any]:

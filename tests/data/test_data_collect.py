@@ -1,4 +1,4 @@
-"""Collection end to end on a tiny config (64×32 cameras, 8×64 LiDAR, 5 vehicles, 12-frame episodes):
+"""Collection end to end on a tiny config (64×32 cameras, 8×64 LiDAR, 10-40 % of town01 traffic, 12-frame episodes):
 labels, futures, the emergency brake, determinism across workers / Ray / resume, bad input."""
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from tt_data.stats import collection_stats, verify_collection
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = dict(towns=["town01"], camera_width=64, camera_height=32, lidar_channels=8, lidar_horizontal_resolution=64,
-            vehicles=5, pedestrians=2, episode_frames=12, route_length=(100.0, 200.0), seed=7)
+            traffic_scale=(0.1, 0.4), episode_frames=12, route_length=(100.0, 200.0), seed=7)  # traffic varies per episode
 
 
 def tiny(**kw) -> CollectConfig:
@@ -289,3 +289,28 @@ def test_autopilot_driver_frames_carry_the_teacher_labels(tmp_path):
     np.testing.assert_array_equal(m["label_alpha"], m["teacher_alpha"])
     # the autopilot drove: its control, not the teacher's mapped action
     assert not np.allclose(m["control"][:, 0], np.clip(m["teacher_action"][:, 0], 0, 1), atol=1e-3)
+
+
+def test_a_collision_drops_the_last_10_frames_and_stores_only_the_needed_futures(tmp_path, monkeypatch):
+    from tt_data.record import plan_episode, record_episode
+    from tt_envs.events import Collision
+    from tt_envs.world import World
+
+    orig = World.step
+
+    def step(self, *a):  # a collision on the tick after the frame at tick 100 (row 20)
+        ev = orig(self, *a)
+        if self.frame == 101:
+            ev.collisions.append(Collision("vehicle", 0, ev.x, ev.y))
+        return ev
+
+    monkeypatch.setattr(World, "step", step)
+    cfg = tiny(frames=5, episode_frames=30)
+    e = record_episode(cfg, plan_episode(cfg, 0), tmp_path / "ep_000000.h5")
+    ep = EpisodeFile(tmp_path / "ep_000000.h5")
+    m = ep.meas
+    assert e["end"] == "collision" and ep.meta["recorded"] == 21 and e["dropped"]["before_collision"] == 10
+    assert e["rows"] == len(m) == 15 and e["frames"] == 11  # rows 11..14 stored only as futures of row 10
+    np.testing.assert_array_equal(m["keep"], np.arange(15) < 11)
+    np.testing.assert_array_equal(m["future_index"][10], [11, 12, 13, 14])
+    assert ep.read("rgb", slice(None)).shape[0] == 15
