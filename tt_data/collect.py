@@ -222,7 +222,9 @@ def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bo
             try:
                 e = _entry_from_file(f)
             except (ShardError, KeyError, OSError, ValueError):
-                f.unlink()  # not a finished episode of ours: redo it
+                e = None
+            if e is None or f.name != episode_filename(e["episode"]) or e["driver"] != cfg.driver:
+                f.unlink()  # not a finished episode of this plan: redo it
                 continue
         done[int(e["episode"])] = e
     fields = _fields_doc(cfg)
@@ -265,9 +267,12 @@ def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bo
                     progress(total, cfg.frames, e)
         finally:
             be.close()
-    # episodes past the prefix (finished by other workers, or by a larger earlier run) are not part of it
+    # episodes past the prefix (finished by other workers meanwhile, or while the pool shut down) are not part of it
     for j in [j for j in done if j > K]:
-        (out / done.pop(j)["file"]).unlink(missing_ok=True)
+        done.pop(j)
+    for f in out.glob("ep_*.h5"):
+        if f.stem[3:].isdigit() and int(f.stem[3:]) > K:
+            f.unlink()
     for t in out.glob(".ep_*.tmp"):
         t.unlink()
     return write([done[j] for j in sorted(done)])

@@ -138,8 +138,14 @@ def test_resume_gives_the_uninterrupted_files(serial, tmp_path):
     assert list(shas(out)) == ["ep_000000.h5"]
     (out / ".ep_000001.h5.999.tmp").write_bytes(b"half an episode")  # a worker killed mid-episode
     (out / "ep_000002.h5").write_bytes(b"not hdf5")  # garbage where an episode should be
-    collect(tiny(frames=30), out, resume=True)
+    shutil.copy(out / "ep_000000.h5", out / "ep_000001.h5")  # another episode's file under this name
+    from tt_data.record import plan_episode, record_episode
+
+    cfg = tiny(frames=30)
+    record_episode(cfg, plan_episode(cfg, 5), out / "ep_000005.h5")  # finished by a worker after the prefix was full
+    collect(cfg, out, resume=True)
     assert shas(out) == shas(serial)
+    assert sorted(p.name for p in out.glob("ep_*")) == sorted(shas(serial))
     assert not list(out.glob(".*tmp"))
     with pytest.raises(CollectError, match="already holds a collection"):
         collect(tiny(frames=30), out)
