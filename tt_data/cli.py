@@ -11,6 +11,9 @@ import typer
 
 __all__ = ["collect_cmd", "data_app"]
 
+#: Average bytes per kept frame the default config must stay under (issue 31).
+BUDGET_BYTES_PER_FRAME = 150_000
+
 data_app = typer.Typer(help="Inspect, verify, draw and export a demonstration collection.", no_args_is_help=True)
 
 
@@ -95,7 +98,9 @@ def stats_cmd(data: Path = typer.Argument(..., help="collection folder"),
         return
     typer.echo(f"{data}: {s['frames']} frames ({s['rows']} rows) in {s['episodes']} episodes, towns {', '.join(s['towns'])}, "
                f"drivers {', '.join(s['drivers'])}")
-    typer.echo(f"bytes per frame: {s['bytes_per_frame'] / 1024:.1f} KiB ({s['bytes'] / 2**20:.1f} MiB in all)")
+    budget = "within" if s["bytes_per_frame"] <= BUDGET_BYTES_PER_FRAME else "OVER"
+    typer.echo(f"bytes per frame: {s['bytes_per_frame'] / 1024:.1f} KiB ({s['bytes'] / 2**20:.1f} MiB in all; {budget} the "
+               f"{BUDGET_BYTES_PER_FRAME // 1000} KB budget of the default config)")
     for k, v in s["bytes_per_frame_by_field"].items():
         typer.echo(f"  {k:<18} {v / 1024:8.2f} KiB")
     typer.echo(f"episode ends: {s['episode_ends']}; dropped frames: {s['dropped_frames']}; "
