@@ -320,3 +320,13 @@ def test_a_collision_drops_the_last_10_frames_and_stores_only_the_needed_futures
     np.testing.assert_array_equal(m["keep"], np.arange(15) < 11)
     np.testing.assert_array_equal(m["future_index"][10], [11, 12, 13, 14])
     assert ep.read("rgb", slice(None)).shape[0] == 15
+
+
+def test_dataset_in_dataloader_workers(serial):
+    import torch
+
+    ds = DemoDataset(serial, "all", fields=("rgb", "lidar"), future_fields=("teacher_alpha",))
+    ds[0]  # files opened in the parent: the workers must reopen their own handles
+    dl = torch.utils.data.DataLoader(ds, batch_size=8, num_workers=2, shuffle=True)
+    n = sum(len(b["rgb"]) for b in dl)
+    assert n == len(ds)
