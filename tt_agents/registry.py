@@ -27,6 +27,7 @@ __all__ = ["AgentLoadError", "RegisteredAgent", "agent_class", "agent_factory", 
 _REGISTRY: dict[str, str] = {
     "autopilot": "tt_agents.autopilot:Autopilot",
     "roach": "teacher.agent:RoachAgent",
+    "roach_eb": "tt_data.driver:RoachEBAgent",
 }
 
 

@@ -1,0 +1,101 @@
+"""The one door from ``tt_data`` to the teacher package: load the checkpoint, render its BEV, run it.
+
+Everything ``tt_data`` needs from ``teacher`` goes through this module (the teacher's own module
+layout may change; only this file follows it). Outputs are plain numpy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from teacher.bev import make_renderer, render_bev, roach_state
+from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
+from teacher.env import acc_to_control
+from tt_data.schema import MAP_LEVELS
+
+__all__ = ["DEFAULT_CHECKPOINT", "TeacherIO", "acc_to_control", "load"]
+
+#: the shipped teacher, the default driver and labeller
+DEFAULT_CHECKPOINT = PACKAGED_CHECKPOINT
+
+
+@dataclass
+class TeacherIO:
+    """A loaded teacher with one BEV renderer per town."""
+
+    teacher: Any
+    path: str
+
+    def __post_init__(self) -> None:
+        self._renderers: dict[str, Any] = {}
+
+    @property
+    def bev_shape(self) -> tuple[int, int, int]:
+        return tuple(self.teacher.bev_spec.shape)
+
+    def bev_layout(self) -> dict:
+        """Size, resolution and ego row of the teacher's BEV (stored per episode, to draw it)."""
+        b = self.teacher.bev_spec.bev_config()
+        return {"size_px": int(b.size_px), "pixels_per_meter": float(b.pixels_per_meter),
+                "ego_from_bottom_px": int(b.ego_from_bottom_px)}
+
+    def bev_and_state(self, world) -> tuple[np.ndarray, np.ndarray]:
+        """The teacher's BEV (15, S, S) uint8 and 6-d state of the world's current tick."""
+        key = world.cmap.name
+        if key not in self._renderers:
+            self._renderers[key] = make_renderer(world, self.teacher.bev_spec)
+        return render_bev(world, self._renderers[key]), np.asarray(roach_state(world), np.float32)
+
+    def outputs(self, bev: np.ndarray, state: np.ndarray) -> dict[str, np.ndarray]:
+        """Teacher outputs for one frame: ``action`` (2,) — the Beta mode —, ``value`` (), ``alpha`` /
+        ``beta`` (2,), ``feature`` (256,) and ``map2`` … ``map5`` (the distilled conv maps).
+
+        The per-tick path of the driver: the policy's ``forward_all`` on exactly the input
+        :func:`teacher.policy.export_features` builds for one frame, without its per-call train/eval
+        toggling (the loaded policy is in eval mode already); :meth:`outputs_reference` is that
+        function itself, and the tests check the two agree.
+        """
+        import torch as th
+
+        pol = self.teacher.policy
+        with th.inference_mode():
+            b = th.from_numpy(np.ascontiguousarray(bev))[None].to(pol.device).float() / 255.0
+            s = th.from_numpy(np.asarray(state, np.float32))[None].to(pol.device)
+            out = pol.forward_all(b, s, deterministic=True)
+        res = {k: out[k][0].cpu().numpy() for k in ("action", "value", "alpha", "beta", "feature")}
+        for k in MAP_LEVELS:
+            res[f"map{k}"] = out["maps"][k][0].cpu().numpy()
+        return res
+
+    def outputs_reference(self, bev: np.ndarray, state: np.ndarray) -> dict[str, np.ndarray]:
+        """:meth:`outputs` through the teacher's public :func:`teacher.policy.export_features`."""
+        from teacher.policy import export_features
+
+        out = export_features(self.teacher.policy, bev, state, deterministic=True)
+        res = {k: np.asarray(out[k]) for k in ("action", "value", "alpha", "beta", "feature")}
+        for k in MAP_LEVELS:
+            res[f"map{k}"] = np.asarray(out["maps"][k])
+        return res
+
+    def map_shapes(self) -> dict[int, tuple[int, int, int]]:
+        shape = self.bev_shape
+        out = self.outputs(np.zeros(shape, np.uint8), np.zeros(6, np.float32))
+        return {k: tuple(out[f"map{k}"].shape) for k in MAP_LEVELS}
+
+
+def load(path: str | Path | None = None, torch_threads: int = 1) -> TeacherIO:
+    """The teacher of ``path`` (None: the shipped ``teacher/checkpoints/roach.zip``), cached per process."""
+    p = Path(path) if path else DEFAULT_CHECKPOINT
+    if not p.is_file():
+        raise FileNotFoundError(f"teacher checkpoint {p} does not exist")
+    key = (str(p.resolve()), p.stat().st_mtime_ns)
+    if key not in _CACHE:
+        _CACHE[key] = TeacherIO(load_teacher(p, torch_threads=torch_threads), str(p))
+    return _CACHE[key]
+
+
+_CACHE: dict[tuple, TeacherIO] = {}
