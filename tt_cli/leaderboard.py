@@ -32,6 +32,8 @@ def eval_(
     resume: bool = typer.Option(False, help="skip the records already in --out"),
     shard: str | None = typer.Option(None, help="run shard i/n of the records, e.g. 0/4"),
     benchmarks: Path | None = typer.Option(None, help="benchmarks.yaml to use (default: the project's)"),
+    backend: str = typer.Option("process", help="process (a local pool of --workers) or ray"),
+    ray_address: str | None = typer.Option(None, help="Ray cluster address (default: ray.init() locally)"),
 ) -> None:
     """Score an agent on a suite under CARLA Leaderboard 1.0 rules."""
     sh = None
@@ -49,7 +51,7 @@ def eval_(
         results = run_suite(
             factory, suite, repetitions=repetitions, workers=workers, out=out, resume=resume, shard=sh,
             benchmarks_path=benchmarks, progress=lambda k, n: bar.update(task, completed=k, total=n),
-            log=lambda msg: bar.console.print(f"[yellow]{msg}[/yellow]"),
+            log=lambda msg: bar.console.print(f"[yellow]{msg}[/yellow]"), backend=backend, ray_address=ray_address,
         )
     _print_results(results, time.perf_counter() - t0)
 

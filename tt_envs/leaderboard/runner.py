@@ -358,6 +358,44 @@ class _Workers:
             conn.close()
 
 
+def _ray_job(agent: AgentFactory, bench_path: str | None, suite_name: str, job: Job) -> dict:
+    """One record in a Ray worker (the same pure function of the job as a process-pool worker)."""
+    return evaluate_route(agent, load_benchmarks(bench_path).suite(suite_name), job)
+
+
+class _RayWorkers:
+    """Records as Ray tasks (``ray.init()`` locally, or ``address`` of a running cluster); at most
+    ``n`` in flight. A task whose worker dies is a crashed route, as with the process pool."""
+
+    def __init__(self, n: int, agent: AgentFactory, bench_path: str | None, suite_name: str, address: str | None) -> None:
+        try:
+            import ray
+        except ImportError:
+            raise RuntimeError("--backend ray: ray is not installed (pip install 'thinktwice-gym[ray]')") from None
+        self.ray = ray
+        if not ray.is_initialized():
+            ray.init(address=address) if address else ray.init()
+        self.n = n
+        self.args = (agent, bench_path, suite_name)
+        self.task = ray.remote(num_cpus=1, max_retries=0)(_ray_job)
+
+    def run(self, jobs: list[Job], done: Callable[[Job, dict], None], died: Callable[[Job, str], None]) -> None:
+        queue, refs = list(jobs), {}
+        while queue or refs:
+            while queue and len(refs) < self.n:
+                job = queue.pop(0)
+                refs[self.task.remote(*self.args, job)] = job
+            ready, _ = self.ray.wait(list(refs), num_returns=1)
+            job = refs.pop(ready[0])
+            try:
+                rec = self.ray.get(ready[0])
+            except (self.ray.exceptions.WorkerCrashedError, self.ray.exceptions.NodeDiedError,
+                    self.ray.exceptions.RayActorError) as e:
+                died(job, f"the Ray worker running this route died: {type(e).__name__}")
+                continue
+            done(job, rec)
+
+
 def run_suite(
     agent: AgentFactory,
     suite_name: str,
@@ -370,11 +408,17 @@ def run_suite(
     benchmarks_path: str | Path | None = None,
     progress: Callable[[int, int], None] | None = None,
     log: Callable[[str], None] | None = None,
+    backend: str = "process",
+    ray_address: str | None = None,
 ) -> dict:
     """Evaluate the agents ``agent()`` builds on a suite; return (and with ``out``, write) the LB 1.0
     results. ``agent`` is picklable (``workers > 1`` sends it to worker processes), e.g.
     :func:`tt_agents.registry.agent_factory`. ``log`` gets one line per notable event (records moved
-    aside, crashed workers)."""
+    aside, crashed workers). ``backend="ray"`` runs the records as Ray tasks (``ray_address``: an
+    existing cluster; default a local ``ray.init()``), with ``workers`` of them in flight; the records
+    equal the process pool's."""
+    if backend not in ("process", "ray"):
+        raise ValueError(f"backend: expected 'process' or 'ray', got {backend!r}")
     say = log or (lambda _msg: None)
     bench = load_benchmarks(benchmarks_path)
     suite = bench.suite(suite_name)
@@ -418,7 +462,9 @@ def run_suite(
         finished(job, crashed_record(suite, job, agent, reason))
 
     path = str(bench.path) if bench.path is not None else None
-    if workers <= 1 or len(todo) <= 1:
+    if backend == "ray" and todo:
+        _RayWorkers(max(1, workers), agent, path, suite.name, ray_address).run(todo, finished, died)
+    elif workers <= 1 or len(todo) <= 1:
         for job in todo:
             finished(job, evaluate_route(agent, suite, job))
     else:

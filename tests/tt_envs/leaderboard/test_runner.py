@@ -120,6 +120,16 @@ def test_parallel_equals_serial(serial, tmp_path):
     assert _strip(par) == _strip(res)
 
 
+def test_ray_backend_equals_serial(serial, tmp_path):
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        par = run_suite(agent_factory("autopilot"), "smoke", workers=2, out=tmp_path, backend="ray")
+    finally:
+        ray.shutdown()
+    assert _strip(par) == _strip(serial[1])
+
+
 def test_resume_after_kill_gives_same_result(serial, tmp_path):
     out, res = serial
     # simulate a run killed after its first record: copy one record only, then resume
