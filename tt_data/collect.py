@@ -32,6 +32,7 @@ from tt_data.episode import EpisodeFile, ShardError, sha256_file
 from tt_data.index import episode_filename, read_index, write_index
 from tt_data.record import plan_episode, record_episode
 from tt_data.schema import CollectConfig, frame_fields
+from tt_envs.parallel import init_ray
 
 __all__ = ["collect", "CollectError", "check_driver", "run_episode"]
 
@@ -151,12 +152,9 @@ class _Pool:
 class _Ray:
     def __init__(self, cfg: dict, out: str, workers: int, address: str | None) -> None:
         try:
-            import ray
-        except ImportError:
-            raise CollectError("--backend ray: ray is not installed (pip install 'thinktwice-gym[ray]')") from None
-        self.ray = ray
-        if not ray.is_initialized():
-            ray.init(address=address) if address else ray.init()
+            self.ray = ray = init_ray(address)
+        except RuntimeError as e:
+            raise CollectError(str(e)) from None
         self.remote = ray.remote(num_cpus=1)(run_episode)
         self.cfg, self.out = cfg, out
         self.workers = max(1, int(workers))

@@ -46,6 +46,7 @@ import numpy as np
 from tt_agents.base import Agent, AgentFactory, validate_sensors
 from tt_agents.sensor_interface import SensorInterface, global_plans
 from tt_envs.fileio import atomic_write_bytes
+from tt_envs.parallel import init_ray
 from tt_envs.leaderboard.benchmarks import Suite, load_benchmarks
 from tt_envs.leaderboard.routes_io import check_planned_route, plan_route_def
 from tt_envs.leaderboard.scoring import FAIL_CRASHED, FAIL_SETUP, RouteScorer, aggregate, summary_markdown
@@ -368,13 +369,7 @@ class _RayWorkers:
     ``n`` in flight. A task whose worker dies is a crashed route, as with the process pool."""
 
     def __init__(self, n: int, agent: AgentFactory, bench_path: str | None, suite_name: str, address: str | None) -> None:
-        try:
-            import ray
-        except ImportError:
-            raise RuntimeError("--backend ray: ray is not installed (pip install 'thinktwice-gym[ray]')") from None
-        self.ray = ray
-        if not ray.is_initialized():
-            ray.init(address=address) if address else ray.init()
+        self.ray = ray = init_ray(address)
         self.n = n
         self.args = (agent, bench_path, suite_name)
         self.task = ray.remote(num_cpus=1, max_retries=0)(_ray_job)
