@@ -5,12 +5,9 @@ Each tick:
 
 1. the teacher's BEV and state are rendered from the world and the teacher gives (acc, steer) — the
    Beta mode — and its α, β, value, feature and conv maps (:mod:`tt_data.teacher_io`);
-2. an :class:`~tt_agents.autopilot.Autopilot` runs alongside on the same world and its control is
-   discarded; its privileged forecast of vehicles, pedestrians, red lights and stop signs decides the
-   brake (:func:`emergency_brake`): its own emergency brake (``debug["hazard"]``), or its binding
-   constraint is one of those hazards within Roach's hazard reach (:data:`EB_REACH_M`) while it
-   plans to slow down — the hazards the teacher's own misses come from (rear-ending slow leads,
-   lights);
+2. an :class:`~tt_agents.autopilot.Autopilot` runs alongside on the same world; its privileged
+   forecast sets ``debug["hazard"]`` (the expert's emergency-brake rule, one implementation for both);
+   its control is discarded;
 3. on a hazard the executed control is throttle 0 / brake 1 and the frame's acc Beta *label* becomes
    α 0.8, β 5.5; the executed steer is the teacher's plus N(0, ``steer_noise_std``²) noise from a
    seeded generator. The teacher's own outputs are kept unchanged next to the labels.
@@ -31,27 +28,11 @@ from tt_agents.base import Agent, Control
 from tt_data import teacher_io
 from tt_envs.config import ConfigModel
 
-__all__ = ["RoachEBAgent", "RoachEBConfig", "FrameLabels", "EB_ALPHA", "EB_BETA", "EB_REACH_M", "emergency_brake",
-           "labels_for"]
+__all__ = ["RoachEBAgent", "RoachEBConfig", "FrameLabels", "EB_ALPHA", "EB_BETA", "labels_for"]
 
 #: The acc Beta label of an emergency-brake frame (SPEC §7): mode 0, i.e. full brake.
 EB_ALPHA = 0.8
 EB_BETA = 5.5
-#: The autopilot's constraint reasons that are hazards, and how close (m, to where the ego must stop)
-#: one brakes: Roach's hazard distances (SPEC §7: vehicle 8, pedestrian 6, red light / stop sign 5).
-EB_REACH_M: dict[str, float] = {
-    "obstacle_vehicle": 8.0, "conflict_vehicle": 8.0,
-    "obstacle_pedestrian": 6.0, "conflict_pedestrian": 6.0,
-    "red_light": 5.0, "stop_sign": 5.0,
-}
-
-
-def emergency_brake(debug: dict) -> bool:
-    """Whether the autopilot's view of this tick (its ``debug``) calls for the emergency brake."""
-    if debug.get("hazard", False):
-        return True
-    reach = EB_REACH_M.get(str(debug.get("reason", "")))
-    return reach is not None and float(debug.get("distance", np.inf)) <= reach and float(debug.get("a_des", 0.0)) < 0.0
 
 
 class RoachEBConfig(ConfigModel):
@@ -124,7 +105,7 @@ class RoachEBAgent(Agent):
         if self.world is None:
             raise RuntimeError("roach_eb: privileged agent without a world; call set_world(world) first")
         self.autopilot.run_step(input_data, timestamp)
-        hazard = emergency_brake(self.autopilot.debug)
+        hazard = bool(self.autopilot.debug.get("hazard", False))
         lab = labels_for(self.tio, self.world, hazard, (self.cfg.eb_alpha, self.cfg.eb_beta))
         self.last_labels = lab
         acc, steer = (float(v) for v in lab.out["action"])

@@ -98,9 +98,10 @@ def test_emergency_brake_frames_carry_the_fixed_beta(tmp_path, monkeypatch):
 
     orig = Autopilot.control
 
-    def forced(self):  # the autopilot's hazard check fires on every other saved frame, and only there
+    def forced(self):  # the autopilot's hazard check fires on every other saved frame
         c = orig(self)
-        self.debug = {**self.debug, "hazard": self.world.frame % 10 == 0, "reason": "forced_by_the_test"}
+        if self.world.frame % 10 == 0:
+            self.debug["hazard"] = True
         return c
 
     monkeypatch.setattr(Autopilot, "control", forced)
@@ -116,23 +117,6 @@ def test_emergency_brake_frames_carry_the_fixed_beta(tmp_path, monkeypatch):
     np.testing.assert_array_equal(m["label_alpha"][~eb], m["teacher_alpha"][~eb])
     np.testing.assert_array_equal(m["control"][eb][:, [0, 2]], np.tile([0.0, 1.0], (int(eb.sum()), 1)))
     assert not np.allclose(m["teacher_alpha"][eb, 0], 0.8)  # the teacher's own output is kept beside the label
-
-
-@pytest.mark.parametrize(
-    "debug, brake",
-    [({"hazard": True, "reason": "speed_limit", "distance": 50.0, "a_des": 1.0}, True),
-     ({"hazard": False, "reason": "red_light", "distance": 4.0, "a_des": -2.0}, True),
-     ({"hazard": False, "reason": "red_light", "distance": 4.0, "a_des": 0.5}, False),   # already stopping there
-     ({"hazard": False, "reason": "red_light", "distance": 12.0, "a_des": -2.0}, False),  # beyond Roach's reach
-     ({"hazard": False, "reason": "obstacle_vehicle", "distance": 7.5, "a_des": -0.1}, True),
-     ({"hazard": False, "reason": "obstacle_pedestrian", "distance": 7.5, "a_des": -3.0}, False),
-     ({"hazard": False, "reason": "stop_sign", "distance": 2.0, "a_des": -1.0}, True),
-     ({"hazard": False, "reason": "route_end", "distance": 1.0, "a_des": -5.0}, False)],
-)
-def test_the_emergency_brake_rule(debug, brake):
-    from tt_data.driver import emergency_brake
-
-    assert emergency_brake(debug) is brake
 
 
 def test_roach_eb_is_a_leaderboard_agent():
