@@ -30,7 +30,8 @@ AGENT_FILE = textwrap.dedent('''
      (["eval", "--agent", "no/such/file.py:Agent", "--suite", "smoke"], "error: agent: no agent file 'no/such/file.py'"),
      (["eval", "--agent", "autopilot", "--suite", "smoke", "--config", "{bad json"], "--config: not valid JSON"),
      (["simulate", "--town", "nope"], "unknown town 'nope'"),
-     (["simulate", "--seconds", "-5"], "--seconds: must be > 0, got -5.0")],
+     (["simulate", "--seconds", "-5"], "--seconds: must be > 0, got -5.0"),
+     (["drive", "--agent", "autopilot", "--suite", "smoke", "--route", "0", "--benchmarks", "no_such.yaml"], "no_such.yaml")],
 )
 def test_bad_input_is_one_clear_line_and_exit_2(argv, message, capsys):
     assert main(argv) == 2
