@@ -1,4 +1,7 @@
-"""``thinktwice collect`` and ``thinktwice data stats | verify | show | export-minari``."""
+"""``thinktwice collect`` and ``thinktwice data stats | verify | show | export-minari``.
+
+Errors are raised, not printed: :func:`tt_cli.main.main` turns each into one ``error: ...`` line and
+exit 2, as for every other command."""
 
 from __future__ import annotations
 
@@ -10,12 +13,11 @@ from pathlib import Path
 import typer
 import yaml
 
-from tt_data.collect import CollectError, collect
+from tt_data.collect import collect
 from tt_data.minari_export import export_minari
 from tt_data.schema import CollectConfig
 from tt_data.show import draw_frame
 from tt_data.stats import collection_stats, verify_collection
-from tt_envs.config import ConfigError
 
 __all__ = ["collect_cmd", "data_app"]
 
@@ -23,11 +25,6 @@ __all__ = ["collect_cmd", "data_app"]
 BUDGET_BYTES_PER_FRAME = 150_000
 
 data_app = typer.Typer(help="Inspect, verify, draw and export a demonstration collection.", no_args_is_help=True)
-
-
-def _fail(msg: str, code: int = 2) -> None:
-    typer.echo(f"error: {msg}", err=True)
-    raise typer.Exit(code)
 
 
 def collect_cmd(
@@ -51,7 +48,7 @@ def collect_cmd(
         try:
             text = config.read_text()
         except OSError as e:
-            _fail(f"--config: cannot read {config}: {e}")
+            raise ValueError(f"--config: cannot read {config}: {e.strerror or e}") from e
         if config.suffix in (".yaml", ".yml"):
             base = yaml.safe_load(text) or {}
         else:
@@ -59,7 +56,7 @@ def collect_cmd(
     for item in set_:
         k, sep, v = item.partition("=")
         if not sep:
-            _fail(f"--set: expected key=value, got {item!r}")
+            raise ValueError(f"--set: expected key=value, got {item!r}")
         try:
             base[k] = json.loads(v)
         except json.JSONDecodeError:
@@ -67,20 +64,14 @@ def collect_cmd(
     base.update(frames=frames, driver=driver, seed=seed, allow_heldout=allow_heldout or base.get("allow_heldout", False))
     if towns:
         base["towns"] = [t.strip() for t in towns.split(",") if t.strip()]
-    try:
-        cfg = CollectConfig.from_dict(base)
-    except ConfigError as e:
-        _fail(str(e))
+    cfg = CollectConfig.from_dict(base)
     t0 = time.perf_counter()
 
     def progress(done: int, total: int, e: dict) -> None:
         typer.echo(f"episode {e['episode']:5d} {e['town']} {e['route']:<22} {e['end']:<10} {e['frames']:4d} frames "
                    f"({e['wall_s']:.1f} s)  total {done}/{total}  {time.perf_counter() - t0:.0f} s", err=True)
 
-    try:
-        doc = collect(cfg, out, workers=workers, resume=resume, backend=backend, ray_address=ray_address, progress=progress)
-    except (CollectError, ConfigError, FileNotFoundError) as e:
-        _fail(str(e))
+    doc = collect(cfg, out, workers=workers, resume=resume, backend=backend, ray_address=ray_address, progress=progress)
     dt = time.perf_counter() - t0
     typer.echo(f"{doc['frames']} frames in {len(doc['episodes'])} episodes, {doc['bytes_per_frame'] / 1024:.1f} KiB/frame, "
                f"{dt:.1f} s ({doc['frames'] / max(dt, 1e-9):.1f} frames/s) -> {out}")
@@ -91,10 +82,7 @@ def stats_cmd(data: Path = typer.Argument(..., help="collection folder"),
               as_json: bool = typer.Option(False, "--json", help="print JSON")) -> None:
     """Frames, episodes, bytes per frame (by field), towns, drivers, drop counts."""
 
-    try:
-        s = collection_stats(data)
-    except (FileNotFoundError, ValueError, OSError) as e:
-        _fail(str(e))
+    s = collection_stats(data)
     if as_json:
         typer.echo(json.dumps(s, indent=1))
         return
@@ -114,14 +102,12 @@ def verify_cmd(data: Path = typer.Argument(..., help="collection folder"),
                deep: bool = typer.Option(False, "--deep", help="also decode every chunk of every file")) -> None:
     """Check every file's sha256 against the index (and, with --deep, decode everything)."""
 
-    try:
-        problems = verify_collection(data, deep=deep)
-    except (FileNotFoundError, ValueError) as e:
-        _fail(str(e))
+    problems = verify_collection(data, deep=deep)
     for p in problems:
         typer.echo(p, err=True)
     if problems:
-        _fail(f"{len(problems)} problem(s) in {data}", 1)
+        typer.echo(f"error: {len(problems)} problem(s) in {data}", err=True)
+        raise typer.Exit(1)
     typer.echo(f"{data}: every file intact")
 
 
@@ -132,10 +118,7 @@ def show_cmd(data: Path = typer.Argument(..., help="collection folder"),
              out: Path = typer.Option(Path("frame.png"), "--out", help="PNG to write")) -> None:
     """Draw one frame: the 4 cameras with the future waypoints in the front one, the BEV, the LiDAR."""
 
-    try:
-        draw_frame(data, episode, frame, out)
-    except (FileNotFoundError, ValueError, IndexError, KeyError) as e:
-        _fail(str(e))
+    draw_frame(data, episode, frame, out)
     typer.echo(f"wrote {out}")
 
 
@@ -146,10 +129,7 @@ def export_minari_cmd(data: Path = typer.Argument(..., help="collection folder")
                       minari_root: Path | None = typer.Option(None, "--minari-root", help="datasets folder (default: Minari's)")) -> None:
     """Write a Minari dataset (measurements + executed control; see docs/dataset.md for what is kept)."""
 
-    try:
-        path = export_minari(data, name, with_bev=bev, root=minari_root)
-    except (FileNotFoundError, ValueError, ImportError) as e:
-        _fail(str(e))
+    path = export_minari(data, name, with_bev=bev, root=minari_root)
     typer.echo(f"wrote Minari dataset {name} -> {path}")
 
 

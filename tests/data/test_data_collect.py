@@ -193,22 +193,24 @@ def test_bad_input_is_a_clear_error_and_leaves_episodes_intact(serial, tmp_path)
     ds[len(ds) - 1]
 
 
-def test_cli_errors_and_stats(serial, tmp_path):
-    from typer.testing import CliRunner
+def test_cli_errors_and_stats(serial, tmp_path, capsys):
+    from tt_cli.main import main
 
-    from tt_cli.main import app
+    def run(argv):
+        code = main(argv)
+        out = capsys.readouterr()
+        return code, out.out + out.err
 
-    r = CliRunner()
-    res = r.invoke(app, ["collect", "--out", str(tmp_path / "x"), "--frames", "5", "--towns", "town01,town05"])
-    assert res.exit_code == 2 and "allow-heldout" in res.output
-    res = r.invoke(app, ["collect", "--out", str(tmp_path / "x"), "--frames", "5", "--driver", "nope"])
-    assert res.exit_code == 2 and "unknown agent 'nope'" in res.output
-    res = r.invoke(app, ["data", "stats", str(serial), "--json"])
-    assert res.exit_code == 0, res.output
-    s = json.loads(res.output)
+    code, output = run(["collect", "--out", str(tmp_path / "x"), "--frames", "5", "--towns", "town01,town05"])
+    assert code == 2 and "allow-heldout" in output
+    code, output = run(["collect", "--out", str(tmp_path / "x"), "--frames", "5", "--driver", "nope"])
+    assert code == 2 and "unknown agent 'nope'" in output
+    code, output = run(["data", "stats", str(serial), "--json"])
+    assert code == 0, output
+    s = json.loads(output)
     assert {"frames", "episodes", "bytes_per_frame"} <= set(s) and s["episodes"] == 3
-    res = r.invoke(app, ["data", "verify", str(serial)])
-    assert res.exit_code == 0 and "intact" in res.output
+    code, output = run(["data", "verify", str(serial)])
+    assert code == 0 and "intact" in output
 
 
 def test_dataset_split_futures_and_history(serial):
