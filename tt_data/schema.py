@@ -39,7 +39,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from tt_envs.config import ConfigModel
 from tt_envs.sensors.weather import DAYLIGHTS, WEATHERS
@@ -113,29 +113,14 @@ class CollectConfig(ConfigModel):
     stuck_keep_s: float = Field(3.0, ge=0.0, description="of that final standstill, the first seconds are kept")
     compression_level: int = Field(3, ge=1, le=9, description="Blosc zstd level (3: 2.5 ms less per frame than 5 for ~1.5 KiB more)")
 
-    @field_validator("towns")
+    @field_validator("towns", "weathers", "daylights")
     @classmethod
-    def _towns(cls, v: list[str]) -> list[str]:
-        known = town_names()
-        bad = [t for t in v if t not in known]
+    def _known_names(cls, v: list[str], info: ValidationInfo) -> list[str]:
+        what, known = {"towns": ("or no town", town_names()), "weathers": ("weather", WEATHERS),
+                       "daylights": ("daylight", DAYLIGHTS)}[info.field_name]
+        bad = [x for x in v if x not in known]
         if bad or not v:
-            raise ValueError(f"unknown or no town(s) {bad}; known: {', '.join(known)}")
-        return v
-
-    @field_validator("weathers")
-    @classmethod
-    def _weathers(cls, v: list[str]) -> list[str]:
-        bad = [w for w in v if w not in WEATHERS]
-        if bad or not v:
-            raise ValueError(f"unknown weather(s) {bad}; known: {', '.join(WEATHERS)}")
-        return v
-
-    @field_validator("daylights")
-    @classmethod
-    def _daylights(cls, v: list[str]) -> list[str]:
-        bad = [d for d in v if d not in DAYLIGHTS]
-        if bad or not v:
-            raise ValueError(f"unknown daylight(s) {bad}; known: {', '.join(DAYLIGHTS)}")
+            raise ValueError(f"unknown {what}(s) {bad}; known: {', '.join(known)}")
         return v
 
     @model_validator(mode="after")
