@@ -21,7 +21,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from teacher.bev import make_renderer, render_bev, roach_state
 from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
 from teacher.env import acc_to_control
 from tt_agents.base import Agent, Control
@@ -70,7 +69,6 @@ class RoachAgent(Agent):
         self.deterministic = c.deterministic
         self.teacher = load_teacher(path, torch_threads=c.torch_threads)
         self.checkpoint = path
-        self._renderers: dict[str, Any] = {}
         self.last_output: dict | None = None
 
     def sensors(self) -> list[dict]:
@@ -82,12 +80,7 @@ class RoachAgent(Agent):
             raise RuntimeError("roach: privileged agent without a world; call set_world(world) first")
         from teacher.policy import export_features  # torch: imported on first use
 
-        w = self.world
-        key = w.cmap.name
-        if key not in self._renderers:
-            self._renderers[key] = make_renderer(w, self.teacher.bev_spec)
-        bev = render_bev(w, self._renderers[key])
-        state = roach_state(w)
+        bev, state = self.teacher.observe(self.world)
         out = export_features(self.teacher.policy, bev, state, deterministic=self.deterministic)
         out.pop("maps")
         self.last_output = out

@@ -15,7 +15,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from teacher.bev import TeacherBevSpec
+import numpy as np
+
+from teacher.bev import TeacherBevSpec, make_renderer, render_bev, roach_state
+from tt_envs.sensors.bev import BevRenderer
 from teacher.config import EnvConfig, RewardConfig, TeacherConfig, drop_removed
 
 __all__ = ["PACKAGED_CHECKPOINT", "Teacher", "load_teacher", "read_checkpoint", "policy_state", "load_policy_weights", "load_model",
@@ -37,6 +40,15 @@ class Teacher:
     reward: RewardConfig | None = None
     meta: dict = field(default_factory=dict)
     path: str = ""
+    _renderers: dict[str, BevRenderer] = field(default_factory=dict, repr=False)
+
+    def observe(self, world) -> tuple[np.ndarray, np.ndarray]:
+        """The teacher's inputs for the world's current tick: its BEV (15, S, S) uint8, drawn with one
+        renderer per town, and the 6-d state."""
+        renderer = self._renderers.get(world.cmap.name)
+        if renderer is None:
+            renderer = self._renderers[world.cmap.name] = make_renderer(world, self.bev_spec)
+        return render_bev(world, renderer), roach_state(world)
 
 
 _CACHE: dict[tuple, Teacher] = {}

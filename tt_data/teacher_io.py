@@ -12,7 +12,6 @@ from typing import Any
 
 import numpy as np
 
-from teacher.bev import make_renderer, render_bev, roach_state
 from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
 from teacher.env import acc_to_control
 from tt_data.schema import MAP_LEVELS
@@ -25,13 +24,10 @@ DEFAULT_CHECKPOINT = PACKAGED_CHECKPOINT
 
 @dataclass
 class TeacherIO:
-    """A loaded teacher with one BEV renderer per town."""
+    """A loaded teacher (its BEV renderers, one per town, live on the shared :class:`~teacher.checkpoint.Teacher`)."""
 
     teacher: Any
     path: str
-
-    def __post_init__(self) -> None:
-        self._renderers: dict[str, Any] = {}
 
     @property
     def bev_shape(self) -> tuple[int, int, int]:
@@ -45,10 +41,7 @@ class TeacherIO:
 
     def bev_and_state(self, world) -> tuple[np.ndarray, np.ndarray]:
         """The teacher's BEV (15, S, S) uint8 and 6-d state of the world's current tick."""
-        key = world.cmap.name
-        if key not in self._renderers:
-            self._renderers[key] = make_renderer(world, self.teacher.bev_spec)
-        return render_bev(world, self._renderers[key]), np.asarray(roach_state(world), np.float32)
+        return self.teacher.observe(world)
 
     def outputs(self, bev: np.ndarray, state: np.ndarray) -> dict[str, np.ndarray]:
         """Teacher outputs for one frame: ``action`` (2,) — the Beta mode —, ``value`` (), ``alpha`` /
