@@ -212,17 +212,7 @@ def evaluate_route(agent: AgentFactory, suite: Suite, job: Job, on_tick: Callabl
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
     world = _world_for(suite, route.town)
     rec = drive_record(world, agent, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
-    rec["meta"].update(
-        {
-            "seed": job.seed,
-            "repetition": job.repetition,
-            "suite": suite.name,
-            "suite_digest": suite.digest(),
-            "agent": agent.name,
-            "agent_config_digest": agent_config_digest(agent.config),
-            "traffic": dict(world.spawned),
-        }
-    )
+    rec["meta"].update(_provenance(suite, job, agent), traffic=dict(world.spawned))
     return rec
 
 
@@ -232,9 +222,14 @@ def crashed_record(suite: Suite, job: Job, agent: AgentFactory, reason: str) -> 
     scorer = RouteScorer(suite.rules_for(), plan_route_def(route), route.id, job.index)
     rec = scorer.finish(status_override=FAIL_SIMULATION)
     rec["meta"]["error"] = reason
-    rec["meta"].update({"seed": job.seed, "repetition": job.repetition, "suite": suite.name, "suite_digest": suite.digest(),
-                        "agent": agent.name, "agent_config_digest": agent_config_digest(agent.config)})
+    rec["meta"].update(_provenance(suite, job, agent))
     return rec
+
+
+def _provenance(suite: Suite, job: Job, agent: AgentFactory) -> dict[str, Any]:
+    """What a record was made under; resume and merge compare these."""
+    return {"seed": job.seed, "repetition": job.repetition, "suite": suite.name, "suite_digest": suite.digest(),
+            "agent": agent.name, "agent_config_digest": agent_config_digest(agent.config)}
 
 
 def agent_config_digest(config: Any) -> str:
