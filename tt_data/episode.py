@@ -141,8 +141,9 @@ class EpisodeWriter:
         self.rows = 0
         self._h = h5py.File(self.tmp, "w", libver="earliest")
         self.capacity = int(capacity)  # rows allocated up front (no resize per frame); trimmed at finish
+        self._ds = {}
         for f in self.fields:
-            self._h.create_dataset(f.name, shape=(self.capacity, *f.shape), maxshape=(None, *f.shape), dtype=f.dtype,
+            self._ds[f.name] = self._h.create_dataset(f.name, shape=(self.capacity, *f.shape), maxshape=(None, *f.shape), dtype=f.dtype,
                                    chunks=(1, *f.shape), track_times=False, fletcher32=True, **_filter(self.level))
 
     def append(self, arrays: dict[str, np.ndarray]) -> None:
@@ -154,7 +155,7 @@ class EpisodeWriter:
             if a.shape != f.shape or a.dtype != np.dtype(f.dtype):
                 raise ValueError(f"EpisodeWriter: field {f.name!r} is {a.dtype}{a.shape}, schema says {f.dtype}{f.shape}")
         for f in self.fields:
-            ds = self._h[f.name]
+            ds = self._ds[f.name]  # held: an h5py name lookup per field and frame costs more than the write
             if self.rows >= ds.shape[0]:
                 ds.resize(self.rows + 1, axis=0)
             ds[self.rows] = arrays[f.name]

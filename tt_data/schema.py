@@ -111,7 +111,7 @@ class CollectConfig(ConfigModel):
     drop_before_infraction: int = Field(10, ge=0, description="frames dropped before a collision / red light")
     stuck_s: float = Field(30.0, gt=0.0, description="standing (< 0.1 m/s) this long ends the episode as stuck")
     stuck_keep_s: float = Field(3.0, ge=0.0, description="of that final standstill, the first seconds are kept")
-    compression_level: int = Field(3, ge=1, le=9, description="Blosc zstd level (3: 2.5 ms less per frame than 5 for ~1.5 KiB more)")
+    compression_level: int = Field(1, ge=1, le=9, description="Blosc zstd level (1: 2 ms less per frame than 3 for ~5 KiB more)")
 
     @field_validator("towns", "weathers", "daylights")
     @classmethod
