@@ -14,7 +14,6 @@ from typing import Optional
 
 import numpy as np
 import typer
-import yaml
 
 from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
 from teacher.run_dir import RunDir
@@ -24,26 +23,12 @@ from teacher.tools.select import select_checkpoint
 from teacher.tools.ship import ship
 from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
+from tt_envs.config import parse_set_options
 from tt_envs.fileio import atomic_write_bytes
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.runner import run_suite
 
 teacher_app = typer.Typer(help="The Roach-like PPO teacher (privileged BEV expert).", no_args_is_help=True)
-
-
-def _parse_set(values: list[str] | None) -> dict:
-    """``--set a.b=1 --set c=[1,2]`` → nested dict (values parsed as YAML; validated by the config models)."""
-    out: dict = {}
-    for item in values or []:
-        if "=" not in item:
-            raise typer.BadParameter(f"--set: expected key=value, got {item!r}")
-        key, val = item.split("=", 1)
-        cur = out
-        parts = key.split(".")
-        for p in parts[:-1]:
-            cur = cur.setdefault(p, {})
-        cur[parts[-1]] = yaml.safe_load(val)
-    return out
 
 
 @teacher_app.command("train")
@@ -59,7 +44,7 @@ def train_cmd(
     """Train the teacher: BC warm start (DAgger from the autopilot), then PPO; resumable."""
     from teacher.pipeline import train  # torch
 
-    over = _parse_set(set_)
+    over = parse_set_options(set_)
     if n_envs is not None:
         over.setdefault("ppo", {})["n_envs"] = int(n_envs)
     if no_bc:

@@ -10,13 +10,14 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("tt_envs", "tt_agents", "teacher", "tt_data", "tt_cli")
+PACKAGES = ("tt_envs", "tt_agents", "teacher", "tt_data", "students", "tt_cli")
 
 #: (module prefix, layer), most specific first; a module's layer is that of its longest prefix.
 LAYERS: tuple[tuple[str, int], ...] = (
     ("tt_cli", 5),
     ("teacher", 4),
     ("tt_data", 4),
+    ("students", 4),
     ("tt_agents", 4),
     ("tt_agents.base", 2),
     ("tt_agents.sensor_interface", 2),
@@ -26,7 +27,7 @@ LAYERS: tuple[tuple[str, int], ...] = (
     ("tt_envs", 0),
 )
 #: Within the agents layer, these packages must not import each other in this direction.
-FORBIDDEN_SAME_LAYER = (("tt_agents", "teacher"),)
+FORBIDDEN_SAME_LAYER = (("tt_agents", "teacher"), ("tt_agents", "students"), ("tt_data", "students"), ("teacher", "students"))
 #: Heavy packages that may be imported inside a function, so that importing a module stays cheap; a
 #: project module that imports one of them at its top (directly or through another) may be too.
 LAZY_OK = ("torch", "stable_baselines3", "tensorboard", "h5py", "hdf5plugin", "ray", "minari")

@@ -11,6 +11,7 @@
 ``teacher train|select|…``  the Roach-like privileged teacher
 ``collect``                 the demonstration dataset (teacher + emergency brake)
 ``data stats|verify|…``     inspect, verify, draw and export a collection
+``student train|curves|…``  the students (TCP): train, plot, ship
 ==========================  ===================================================================
 """
 
@@ -26,6 +27,7 @@ from teacher.cli import teacher_app
 from tt_cli.leaderboard import drive, eval_, merge
 from tt_cli.routes import routes_app
 from tt_cli.sim import simulate, town_png, towns
+from students.cli import student_app
 from tt_data.cli import collect_cmd, data_app
 
 __all__ = ["app", "main"]
@@ -48,6 +50,7 @@ app.add_typer(routes_app, name="routes", help="Generate and draw the benchmark r
 app.add_typer(teacher_app, name="teacher", help="Train, select, evaluate, ship and diagnose the Roach-like teacher.")
 app.command("collect")(collect_cmd)
 app.add_typer(data_app, name="data", help="Inspect, verify, draw and export a demonstration collection.")
+app.add_typer(student_app, name="student", help="Train, plot and ship the students (TCP).")
 
 
 

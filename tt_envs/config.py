@@ -16,9 +16,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
+import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-__all__ = ["ConfigError", "ConfigModel", "deep_update"]
+__all__ = ["ConfigError", "ConfigModel", "deep_update", "parse_set_options"]
 
 C = TypeVar("C", bound="ConfigModel")
 
@@ -78,3 +79,20 @@ def deep_update(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict[str, A
     for k, v in over.items():
         out[k] = deep_update(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), Mapping) else v
     return out
+
+
+def parse_set_options(values: "list[str] | None") -> dict[str, Any]:
+    """``--set a.b=1 --set c=[1,2]`` → ``{"a": {"b": 1}, "c": [1, 2]}`` (values parsed as YAML; the
+    config models validate them)."""
+    out: dict[str, Any] = {}
+    for item in values or []:
+        if "=" not in item:
+            raise ConfigError(f"--set: expected key=value, got {item!r}")
+        key, val = item.split("=", 1)
+        cur = out
+        parts = key.split(".")
+        for part in parts[:-1]:
+            cur = cur.setdefault(part, {})
+        cur[parts[-1]] = yaml.safe_load(val)
+    return out
+

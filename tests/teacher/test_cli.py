@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 from typer.testing import CliRunner
 
-from teacher.cli import _parse_set, teacher_app
+from teacher.cli import teacher_app
+from tt_envs.config import parse_set_options
 
 
 def test_help_lists_the_commands():
@@ -16,12 +17,12 @@ def test_help_lists_the_commands():
 
 
 def test_set_overrides_are_parsed_as_yaml_and_validated_before_training(tmp_path):
-    assert _parse_set(["bc.iterations=3", "env.towns=[town01]", "ppo.target_kl=null"]) == {
+    assert parse_set_options(["bc.iterations=3", "env.towns=[town01]", "ppo.target_kl=null"]) == {
         "bc": {"iterations": 3}, "env": {"towns": ["town01"]}, "ppo": {"target_kl": None}}
     res = CliRunner().invoke(teacher_app, ["train", "--out", str(tmp_path / "run"), "--set", "bc.iterations=zero"])
     assert res.exit_code != 0 and "bc.iterations" in str(res.exception) and not (tmp_path / "run").exists()
     res = CliRunner().invoke(teacher_app, ["train", "--out", str(tmp_path / "run"), "--set", "bc.iterations"])
-    assert res.exit_code == 2 and "key=value" in res.output
+    assert res.exit_code != 0 and "key=value" in str(res.exception)
 
 
 def test_curves_prints_the_evaluations_and_the_ppo_log(tmp_path):

@@ -1,0 +1,92 @@
+"""Student cost on this machine: agent inference ms per step on one core (camera crop, route planners,
+network, PID), and training samples/s of one optimizer step on a synthetic batch.
+
+    python perf/bench_student.py [--model tcp] [--preset cpu] [--checkpoint PATH] [--steps 200] [--core 0]
+
+Without ``--checkpoint`` a freshly initialised network of the preset is timed (same cost).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+
+import numpy as np
+import torch
+
+from students.checkpoint import build_model, save_model
+from students.config import config_for
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--model", default="tcp")
+    p.add_argument("--preset", default="cpu")
+    p.add_argument("--checkpoint", default=None)
+    p.add_argument("--steps", type=int, default=200)
+    p.add_argument("--train-steps", type=int, default=10)
+    p.add_argument("--core", type=int, default=None, help="pin to this CPU core")
+    a = p.parse_args()
+    if a.core is not None:
+        os.sched_setaffinity(0, {a.core})
+    torch.set_num_threads(1)
+    cfg = config_for(a.model, a.preset)
+    ck = a.checkpoint
+    if ck is None:
+        torch.manual_seed(0)
+        ck = save_model(os.path.join(tempfile.mkdtemp(), "m.pt"), a.model, cfg, build_model(a.model, cfg))
+    from tt_agents.registry import load_agent
+    from tt_envs.sensors.measurements import location_to_gnss
+    from tt_envs.constants import RoadOption
+
+    agent = load_agent(a.model, {"checkpoint": str(ck), "torch_threads": 1})
+    H, W = agent.cfg.model.image.source_hw
+    xs = np.arange(0.0, 400.0, 2.0)
+    lat, lon, alt = location_to_gnss(xs, np.zeros_like(xs))
+    agent.set_global_plan([({"lat": float(la), "lon": float(lo), "z": 0.0}, RoadOption.LANEFOLLOW) for la, lo in zip(lat, lon)], [])
+    rng = np.random.default_rng(0)
+    img = rng.integers(0, 255, (H, W, 4), dtype=np.uint8)
+    times = []
+    for i in range(a.steps):
+        g = location_to_gnss(0.1 * i, 0.0)
+        data = {"rgb_front": (i, img), "gps": (i, np.array([float(g[0]), float(g[1]), 0.0])),
+                "imu": (i, np.array([0, 0, 0, 0, 0, 0, np.pi / 2])), "speed": (i, {"speed": 1.0})}
+        t = time.perf_counter()
+        agent.run_step(data, 0.1 * i)
+        times.append(time.perf_counter() - t)
+    ms = np.array(times[10:]) * 1000
+    # training step (forward + backward + AdamW) at the preset's batch on all threads this process may use
+    torch.set_num_threads(cfg.train.torch_threads or max(1, os.cpu_count() or 1))
+    net = build_model(a.model, cfg).train()
+    opt = torch.optim.AdamW(net.parameters(), lr=1e-4)
+    from students.train import loss_for
+
+    B = cfg.train.batch_size
+    h, w = cfg.model.image.out_hw
+    batch = {"image": torch.randint(0, 255, (B, 3, h, w), dtype=torch.uint8), "speed": torch.rand(B) * 8,
+             "target_point": torch.randn(B, 2) * 10, "command": torch.randint(0, 6, (B,)),
+             "label_alpha": torch.rand(B, 2) * 50 + 1, "label_beta": torch.rand(B, 2) * 50 + 1, "teacher_value": torch.randn(B),
+             "teacher_feature": torch.rand(B, 256) * 10, "waypoints": torch.randn(B, 4, 2), "future_valid": torch.ones(B, 4, dtype=torch.bool),
+             "future_label_alpha": torch.rand(B, 4, 2) * 50 + 1, "future_label_beta": torch.rand(B, 4, 2) * 50 + 1,
+             "future_teacher_feature": torch.rand(B, 4, 256) * 10}
+    loss = loss_for(a.model)
+    tt = []
+    for i in range(a.train_steps + 2):
+        t = time.perf_counter()
+        total, _ = loss(net(batch["image"], batch["speed"], batch["target_point"], batch["command"]), batch, cfg.loss)
+        opt.zero_grad()
+        total.backward()
+        opt.step()
+        tt.append(time.perf_counter() - t)
+    print(json.dumps({"model": a.model, "preset": a.preset, "params_M": round(sum(p.numel() for p in net.parameters()) / 1e6, 2),
+                      "input_hw": [h, w], "inference_ms_mean": round(float(ms.mean()), 2),
+                      "inference_ms_p95": round(float(np.percentile(ms, 95)), 2),
+                      "train_threads": torch.get_num_threads(), "train_batch": B,
+                      "train_samples_per_s_model_only": round(B / float(np.mean(tt[2:])), 1)}, indent=1))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,61 @@
+"""A student's model file: its config and weights, the one thing an agent loads.
+
+``save_model`` writes ``{"format", "model", "config", "state_dict", "meta"}`` with ``torch.save``
+(atomically); ``load_model`` rebuilds the network in eval mode from the stored config alone, so a
+checkpoint outlives changes of the defaults. The training state (optimizer, schedule, RNG, position in
+the data) lives in a separate file of the run folder (:mod:`students.train`).
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from students.config import MODELS, PACKAGED_DIR, ConfigModel
+from tt_envs.fileio import atomic_write_bytes
+
+__all__ = ["FORMAT", "PACKAGED_DIR", "save_model", "load_model", "build_model"]
+
+FORMAT = "thinktwice-student/1"
+
+
+def build_model(name: str, cfg: ConfigModel) -> torch.nn.Module:
+    if name == "tcp":
+        from students.tcp.model import TCP
+
+        return TCP(cfg.model)  # type: ignore[attr-defined]
+    raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
+
+
+def save_model(path: str | Path, name: str, cfg: ConfigModel, model: torch.nn.Module, meta: dict | None = None) -> Path:
+    m = getattr(model, "module", model)  # a DDP wrapper
+    buf = io.BytesIO()
+    torch.save({"format": FORMAT, "model": name, "config": cfg.as_dict(), "state_dict": m.state_dict(), "meta": meta or {}}, buf)
+    p = Path(path)
+    atomic_write_bytes(p, buf.getvalue())
+    return p
+
+
+def load_model(path: str | Path, expect: str | None = None, device: str = "cpu") -> tuple[str, ConfigModel, torch.nn.Module, dict[str, Any]]:
+    """(model name, config, network in eval mode, meta) of a student file; clear errors for a missing
+    file, a file that is not a student checkpoint, or one of another model than ``expect``."""
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"checkpoint: {p} does not exist")
+    try:
+        d = torch.load(p, map_location=device, weights_only=True)
+    except Exception as e:  # noqa: BLE001 - corrupt / not a torch file
+        raise ValueError(f"checkpoint: {p} is not a readable student checkpoint ({type(e).__name__}: {e})") from e
+    if not isinstance(d, dict) or d.get("format") != FORMAT:
+        raise ValueError(f"checkpoint: {p} is not a student checkpoint (format {d.get('format') if isinstance(d, dict) else None!r}, expected {FORMAT!r})")
+    name = d["model"]
+    if expect is not None and name != expect:
+        raise ValueError(f"checkpoint: {p} holds a {name!r} model, not {expect!r}")
+    cfg = MODELS[name].from_dict(d["config"])
+    net = build_model(name, cfg)
+    net.load_state_dict(d["state_dict"])
+    net.to(device).eval()
+    return name, cfg, net, d.get("meta", {})

@@ -1,0 +1,54 @@
+"""``thinktwice student train|curves|ship``."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from students.config import config_for
+from tt_envs.config import parse_set_options
+
+student_app = typer.Typer(help="Train, plot and ship the students (TCP).", no_args_is_help=True)
+
+
+@student_app.command("train")
+def train_cmd(
+    model: str = typer.Option("tcp", "--model", "-m", help="tcp"),
+    data: Path = typer.Option(..., "--data", "-d", help="a collection folder (thinktwice collect --out DATA)"),
+    out: Path = typer.Option(..., "--out", "-o", help="the run folder"),
+    preset: str = typer.Option("cpu", "--preset", "-p", help="cpu (this 2-core machine) or paper (SPEC sizes, a GPU)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="override a config value, e.g. --set train.epochs=3"),
+    resume: bool = typer.Option(False, "--resume", help="continue the run in --out (its stored config; --preset / --set ignored)"),
+    steps: Optional[int] = typer.Option(None, "--steps", help="stop this session after N optimizer steps (resume later)"),
+) -> None:
+    """Train a student; resumable, DDP under torchrun, TensorBoard logs in OUT/tb."""
+    from students.train import train  # torch
+
+    cfg = config_for(model, preset, parse_set_options(set_))
+    train(model, cfg, data, out, resume=resume, session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]))
+
+
+@student_app.command("curves")
+def curves_cmd(run: Path = typer.Argument(..., help="a student run folder"),
+               out: Path = typer.Option(Path("curves.png"), "--out", "-o")) -> None:
+    """Loss curves (and closed-loop DS) of a run to a PNG."""
+    from students.tools import curves  # torch, matplotlib
+
+    typer.echo(str(curves(run, out)))
+
+
+@student_app.command("ship")
+def ship_cmd(
+    run: Path = typer.Argument(..., help="the run folder the checkpoint comes from"),
+    eval_: list[Path] = typer.Option(..., "--eval", "-e", help="leaderboard folder(s) that scored this checkpoint"),
+    checkpoint: Optional[Path] = typer.Option(None, "--checkpoint", help="default RUN/best.pt"),
+    note: str = typer.Option("", "--note"),
+) -> None:
+    """Copy the checkpoint into the package (students/checkpoints/) with its provenance file."""
+    from students.tools import ship  # torch
+
+    prov = ship(run, eval_, checkpoint=checkpoint, note=note)
+    typer.echo(f"shipped {prov['checkpoint']} ({prov['bytes'] / 2**20:.1f} MiB, sha256 {prov['sha256'][:12]})")

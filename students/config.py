@@ -1,0 +1,160 @@
+"""Typed configs of the student framework: training (shared by every student) and TCP's model, loss
+and closed-loop control. Defaults are the shipped recipe; :data:`PRESETS` are named overrides.
+
+Every value comes from SPEC §8 (TCP) or the released TCP code where the SPEC is silent (noted per
+field). ``StudentConfig.from_dict`` refuses an unknown key with the key's dotted name.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from tt_envs.config import ConfigModel, deep_update
+
+__all__ = ["PACKAGED_DIR", "TrainConfig", "ImageConfig", "TCPModelConfig", "TCPLossConfig", "TCPControlConfig", "TCPConfig",
+           "PRESETS", "MODELS", "config_for"]
+
+#: where shipped student checkpoints live (package data): ``<model>.pt`` + ``<model>.provenance.json``
+PACKAGED_DIR = Path(__file__).resolve().parent / "checkpoints"
+#: the front camera as ``thinktwice collect`` stores it by default (tt_data.schema)
+STORED_CAMERA_HW = (192, 384)
+
+
+class TrainConfig(ConfigModel):
+    """The training loop (:mod:`students.train`)."""
+
+    seed: int = 0
+    epochs: int = Field(60, ge=1, description="passes over the training split (TCP: 60)")
+    batch_size: int = Field(32, ge=1, description="global batch (split over DDP processes)")
+    lr: float = Field(1e-4, gt=0.0, description="AdamW learning rate (TCP: 1e-4)")
+    weight_decay: float = Field(1e-7, ge=0.0, description="AdamW weight decay (TCP: 1e-7)")
+    schedule: Literal["step", "cosine"] = Field("step", description="TCP: lr x 0.5 every 30 epochs (step)")
+    step_epochs: int = Field(30, ge=1)
+    step_gamma: float = Field(0.5, gt=0.0, le=1.0)
+    grad_clip: float | None = Field(None, gt=0.0)
+    val_fraction: float = Field(0.1, ge=0.0, lt=1.0, description="share of episodes held out (episode-level split)")
+    split_seed: int = 0
+    num_workers: int = Field(1, ge=0, description="DataLoader worker processes per training process")
+    torch_threads: int = Field(0, ge=0, description="intra-op threads per process (0: the cores left after the loader workers)")
+    wall_budget_s: float | None = Field(None, gt=0.0, description="stop (after a checkpoint) once this much training time is spent")
+    checkpoint_every_steps: int = Field(500, ge=1, description="also checkpoint every N optimizer steps (resume mid-epoch)")
+    log_every_steps: int = Field(25, ge=1)
+    max_train_batches: int | None = Field(None, ge=1, description="cap per epoch (tests, smoke runs)")
+    max_val_batches: int | None = Field(None, ge=1)
+    closed_loop_every: int = Field(0, ge=0, description="closed-loop check every K epochs (0: never)")
+    closed_loop_suite: str = Field("teacher_val", description="a suite in the training towns (never town05)")
+    amp: Literal["auto", "off", "bf16", "fp16"] = Field("auto", description="auto: fp16 on CUDA, off on CPU")
+
+
+class ImageConfig(ConfigModel):
+    """Which pixels of the stored front camera the network sees: a crop, then an area downscale. The
+    agent declares its camera at ``source_hw``, so it sees what the collection stored."""
+
+    source_hw: tuple[int, int] = Field(STORED_CAMERA_HW, description="(height, width) of the collection's cameras")
+    crop: tuple[int, int, int, int] = Field((0, 0, 192, 384), description="(top, left, height, width) in the stored image")
+    scale: float = Field(1.0, gt=0.0, le=1.0, description="downscale factor after the crop (cv2 INTER_AREA)")
+
+    @model_validator(mode="after")
+    def _check(self) -> "ImageConfig":
+        t, l, h, w = self.crop
+        H, W = self.source_hw
+        if t < 0 or l < 0 or h < 32 or w < 32 or t + h > H or l + w > W:
+            raise ValueError(f"crop: {self.crop} is not inside the stored {W}x{H} front image (height, width >= 32)")
+        oh, ow = self.out_hw
+        if oh % 32 or ow % 32:
+            raise ValueError(f"crop/scale: the network input {ow}x{oh} must be a multiple of 32 on both sides")
+        return self
+
+    @property
+    def out_hw(self) -> tuple[int, int]:
+        _, _, h, w = self.crop
+        return int(round(h * self.scale)), int(round(w * self.scale))
+
+
+class TCPModelConfig(ConfigModel):
+    """SPEC §8's network; hidden sizes from the released TCP model."""
+
+    backbone_depth: Literal[18, 34] = 34
+    backbone_width: int = Field(64, ge=8, description="channels of the first ResNet stage (torchvision: 64)")
+    norm: Literal["batch", "group"] = "batch"
+    image: ImageConfig = Field(default_factory=ImageConfig)
+    image_embed: int = Field(1000, ge=8, description="pooled image feature -> this (TCP: ResNet's 1000-d fc)")
+    measurement_hidden: int = Field(128, ge=8, description="[speed/12, target point, command] -> 128 -> 128")
+    hidden: int = Field(256, ge=8, description="GRU / joint feature width; 256 = the teacher's feature, distilled")
+    waypoints: int = Field(4, ge=1, le=4, description="ego waypoints at +0.5 ... s")
+    future_steps: int = Field(3, ge=0, le=4, description="future control steps after the current one")
+    dropout: float = Field(0.5, ge=0.0, lt=1.0)
+    min_concentration: float = Field(1e-3, ge=0.0, description="added to the Beta head's alpha, beta")
+
+
+class TCPLossConfig(ConfigModel):
+    """SPEC §8's weights (TCP's train.py)."""
+
+    action: float = 1.0
+    speed: float = 0.05
+    value: float = 0.001
+    feature: float = 0.05
+    future_action: float = 1.0
+    future_feature: float = 0.05
+    waypoint: float = 1.0
+
+
+class TCPControlConfig(ConfigModel):
+    """The closed-loop controller (SPEC §8; thresholds the SPEC leaves out from TCP's config)."""
+
+    turn_kp: float = 0.75
+    turn_ki: float = 0.75
+    turn_kd: float = 0.3
+    turn_n: int = Field(40, ge=1)
+    speed_kp: float = 5.0
+    speed_ki: float = 0.5
+    speed_kd: float = 1.0
+    speed_n: int = Field(40, ge=1)
+    aim_dist: float = Field(4.0, gt=0.0, description="steer toward the waypoint pair midpoint nearest this distance (m)")
+    angle_thresh: float = Field(0.3, ge=0.0, description="TCP: aim at the target point when it and the last segment disagree by more")
+    dist_thresh: float = Field(10.0, ge=0.0, description="... and the target point is nearer than this (m)")
+    brake_speed: float = Field(0.4, ge=0.0, description="brake when the desired speed is below (m/s)")
+    brake_ratio: float = Field(1.1, gt=0.0, description="brake when speed / desired speed is above")
+    clip_delta: float = Field(0.25, gt=0.0, description="speed error fed to the PID at most (m/s)")
+    max_throttle: float = Field(0.75, gt=0.0, le=1.0)
+    control_weight: float = Field(0.5, ge=0.0, le=1.0, description="share of the control head in the fused control (SPEC: 0.5)")
+    brake_cut: float = Field(0.5, ge=0.0, le=1.0, description="throttle 0 when the fused brake exceeds this (TCP)")
+
+
+class TCPConfig(ConfigModel):
+    model: TCPModelConfig = Field(default_factory=TCPModelConfig)
+    loss: TCPLossConfig = Field(default_factory=TCPLossConfig)
+    control: TCPControlConfig = Field(default_factory=TCPControlConfig)
+    train: TrainConfig = Field(default_factory=TrainConfig)
+
+
+MODELS: dict[str, type[ConfigModel]] = {"tcp": TCPConfig}
+
+#: Named overrides of a model's defaults. ``paper``: SPEC §8's sizes (ResNet-34, the whole stored
+#: front image) for a GPU; ``cpu``: what trains on this project's 2-core machine in 2 h (README).
+PRESETS: dict[str, dict[str, dict]] = {
+    "tcp": {
+        "paper": {},
+        "cpu": {
+            "model": {"backbone_depth": 18, "backbone_width": 24, "norm": "group", "image_embed": 256,
+                      "image": {"crop": (32, 64, 128, 256), "scale": 1.0}},
+            "train": {"epochs": 10, "batch_size": 32, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
+                      "torch_threads": 2, "num_workers": 1, "closed_loop_every": 3},
+        },
+    },
+}
+
+
+def config_for(model: str, preset: str = "cpu", overrides: dict | None = None) -> ConfigModel:
+    """The typed config of ``model`` under ``preset`` plus ``overrides`` (nested dict)."""
+    if model not in MODELS:
+        raise ValueError(f"model: unknown {model!r}; known: {', '.join(MODELS)}")
+    if preset not in PRESETS[model]:
+        raise ValueError(f"preset: {preset!r} is not a preset of {model!r}; known: {', '.join(PRESETS[model])}")
+    d = deep_update({}, PRESETS[model][preset])
+    if overrides:
+        d = deep_update(d, overrides)
+    return MODELS[model].from_dict(d)

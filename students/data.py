@@ -1,0 +1,84 @@
+"""What a student reads from a demonstration collection (``thinktwice collect``), as training batches.
+
+:class:`TCPFrames` wraps :class:`tt_data.dataset.DemoDataset`, reading only the fields TCP needs, and
+crops the front camera in the loader's worker processes (:func:`front_image`, the same function the
+agent applies to its camera, so training and driving see the same pixels). A collection without a
+field the model needs is refused up front, naming the field and the file.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Iterable
+
+import cv2
+import numpy as np
+import torch
+from torch.utils.data import Dataset
+
+from students.config import ImageConfig
+from tt_data.dataset import DemoDataset
+
+__all__ = ["TCPFrames", "front_image", "TCP_MEAS", "TCP_FUTURES"]
+
+#: per-frame values TCP trains on (``meas`` fields of tt_data.schema)
+TCP_MEAS = ("speed", "target_point", "command", "label_alpha", "label_beta", "teacher_value", "waypoints", "future_index")
+#: teacher outputs of the next frames (by index into the episode)
+TCP_FUTURES = ("label_alpha", "label_beta", "teacher_feature")
+
+
+def front_image(rgb: np.ndarray, cfg: ImageConfig) -> np.ndarray:
+    """``(H, W, 3)`` uint8 RGB front camera → the network's ``(3, h, w)`` uint8 (crop, then area downscale)."""
+    t, l, h, w = cfg.crop
+    img = rgb[t : t + h, l : l + w]
+    if cfg.scale != 1.0:
+        oh, ow = cfg.out_hw
+        img = cv2.resize(img, (ow, oh), interpolation=cv2.INTER_AREA)
+    return np.ascontiguousarray(img.transpose(2, 0, 1))
+
+
+def _check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> None:
+    if not ds.episodes:
+        return
+    ep = ds.episodes[0]
+    names = set(ep.meas.dtype.names)
+    for f in meas:
+        if f not in names:
+            raise ValueError(f"dataset: field {f!r} missing from {ep.path} (collected with an older schema?)")
+    for f in big:
+        try:
+            ep.dataset(f)
+        except Exception as e:  # noqa: BLE001 - ShardError / KeyError: name the field
+            raise ValueError(f"dataset: field {f!r} missing from {ep.path}") from e
+
+
+class TCPFrames(Dataset):
+    """Item ``i``: ``image`` (3, h, w) uint8, ``speed``, ``target_point``, ``command``, the labels
+    (``label_alpha`` / ``label_beta`` (2,), ``teacher_value``, ``teacher_feature`` (256,), ``waypoints``
+    (4, 2)), ``future_valid`` (4,) and ``future_label_alpha`` / ``future_label_beta`` / ``future_teacher_feature``."""
+
+    def __init__(self, root: str | Path, split: str, image: ImageConfig, *, val_fraction: float = 0.1, split_seed: int = 0) -> None:
+        root = Path(root)
+        if not root.is_dir():
+            raise FileNotFoundError(f"--data: {root} is not a folder (collect one with `thinktwice collect --out {root}`)")
+        self.base = DemoDataset(root, split, val_fraction=val_fraction, split_seed=split_seed,  # type: ignore[arg-type]
+                                fields=("rgb", "teacher_feature"), future_fields=TCP_FUTURES)
+        _check_fields(self.base, TCP_MEAS, ("rgb", "teacher_feature"))
+        if self.base.episodes:
+            ep = self.base.episodes[0]
+            hw = tuple(ep.dataset("rgb").shape[2:4])
+            if hw != tuple(image.source_hw):
+                raise ValueError(f"model.image.source_hw: {tuple(image.source_hw)} but {ep.path} stores {hw[1]}x{hw[0]} cameras "
+                                 f"(--set model.image.source_hw=[{hw[0]},{hw[1]}] and a crop inside it)")
+        self.image = image
+
+    def __len__(self) -> int:
+        return len(self.base)
+
+    def __getitem__(self, i: int) -> dict[str, torch.Tensor]:
+        x = self.base[i]
+        out = {k: x[k] for k in ("speed", "target_point", "command", "label_alpha", "label_beta", "teacher_value",
+                                 "teacher_feature", "waypoints", "future_valid", *(f"future_{f}" for f in TCP_FUTURES))}
+        out["command"] = out["command"].long()
+        out["image"] = torch.from_numpy(front_image(x["rgb"][0].numpy(), self.image))
+        return out

@@ -1,0 +1,153 @@
+"""TCP's network (SPEC §8), layer for layer as the released ``TCP/model.py``, on our ResNet.
+
+Inputs: the front camera ``image`` (N, 3, H, W) uint8 (RGB, cropped as :class:`~students.config.ImageConfig`
+says), ``speed`` (N,) m/s, ``target_point`` (N, 2) in the ego frame (x forward, y right, m) and
+``command`` (N,) int in 0..5. Outputs (:meth:`TCP.forward`, a dict):
+
+* trajectory branch: ``waypoints`` (N, 4, 2) — a GRUCell unrolled over the 4 waypoints (0.5 s apart),
+  each step fed the previous waypoint and the target point —, ``value_traj`` and ``feature_traj``;
+* control branch: a spatial attention over the image map guided by the measurements gives
+  ``alpha`` / ``beta`` (N, 2) of the Beta over (acc, steer) now (an exp head, see :class:`_BetaHead`), ``value_ctrl``, ``feature_ctrl``;
+  then a GRU over ``future_steps`` steps, each attending to the image map with the trajectory branch's
+  hidden state of that step, predicts ``future_alpha`` / ``future_beta`` (N, F, 2) and
+  ``future_feature`` (N, F, 256);
+* ``speed`` (N,) from the pooled image feature (TCP's auxiliary speed head).
+
+The 256-d features are distilled from the teacher's feature (``hidden`` must equal its size).
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from students.backbone import ResNet
+from students.config import TCPModelConfig
+
+__all__ = ["TCP", "N_COMMANDS", "SPEED_SCALE", "IMAGENET_MEAN", "IMAGENET_STD"]
+
+N_COMMANDS = 6
+SPEED_SCALE = 12.0  # SPEC §8: speed / 12
+IMAGENET_MEAN = (0.485, 0.456, 0.406)
+IMAGENET_STD = (0.229, 0.224, 0.225)
+
+
+def _mlp(*sizes: int, last_relu: bool = True, dropout_at: int | None = None, p: float = 0.0) -> nn.Sequential:
+    layers: list[nn.Module] = []
+    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:])):
+        layers.append(nn.Linear(a, b))
+        if dropout_at == i and p > 0:
+            layers.append(nn.Dropout(p))
+        if i < len(sizes) - 2 or last_relu:
+            layers.append(nn.ReLU(inplace=True))
+    return nn.Sequential(*layers)
+
+
+#: bound of the Beta head's log-concentration (α, β ∈ (e⁻¹⁰, e¹⁰) + floor), reached smoothly (tanh)
+LOG_CONCENTRATION_MAX = 10.0
+
+
+class _BetaHead(nn.Module):
+    """256 → (α, β) > 0 per action dimension, as ``exp`` of a clamped linear output.
+
+    Departure from TCP's softplus heads: our teacher's Betas are sharp (α + β of the steer label: median
+    1202, 95th percentile 4739 on a 1249-frame collection; acc: 45 / 376), and a softplus output must grow
+    linearly to reach them, which the KL's gradients do not manage in a training run; on a log scale the
+    same concentrations are 7–8.5. The log is bounded by a tanh rather than a clamp, which would stop
+    the gradient of a head that overshoots.
+    """
+
+    def __init__(self, hidden: int, floor: float) -> None:
+        super().__init__()
+        self.alpha = nn.Linear(hidden, 2)
+        self.beta = nn.Linear(hidden, 2)
+        self.floor = float(floor)
+
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        m = LOG_CONCENTRATION_MAX
+        return (torch.exp(m * torch.tanh(self.alpha(x) / m)) + self.floor, torch.exp(m * torch.tanh(self.beta(x) / m)) + self.floor)
+
+
+class TCP(nn.Module):
+    def __init__(self, cfg: TCPModelConfig) -> None:
+        super().__init__()
+        self.cfg = cfg
+        h, m = cfg.hidden, cfg.measurement_hidden
+        self.backbone = ResNet(cfg.backbone_depth, cfg.backbone_width, cfg.norm)
+        C = self.backbone.channels
+        H, W = cfg.image.out_hw
+        self.map_hw = (H // 32, W // 32)
+        S = self.map_hw[0] * self.map_hw[1]
+        self.register_buffer("mean", torch.tensor(IMAGENET_MEAN).view(1, 3, 1, 1) * 255.0, persistent=False)
+        self.register_buffer("std", torch.tensor(IMAGENET_STD).view(1, 3, 1, 1) * 255.0, persistent=False)
+        self.image_fc = nn.Linear(C, cfg.image_embed)
+        self.measurements = _mlp(1 + 2 + N_COMMANDS, m, m)
+        # trajectory branch
+        self.join_traj = _mlp(cfg.image_embed + m, 512, 512, h)
+        self.speed_branch = _mlp(cfg.image_embed, 256, 256, 1, last_relu=False, dropout_at=1, p=cfg.dropout)
+        self.value_branch_traj = _mlp(h, 256, 256, 1, last_relu=False)
+        self.decoder_traj = nn.GRUCell(input_size=4, hidden_size=h)
+        self.output_traj = _mlp(h, 256, 2, last_relu=False)
+        # control branch
+        self.init_att = _mlp(m, 256, S, last_relu=False)
+        self.join_ctrl = _mlp(C + m, 512, 512, h)
+        self.value_branch_ctrl = _mlp(h, 256, 256, 1, last_relu=False)
+        self.policy_head = _mlp(h, 256, 256, dropout_at=1, p=cfg.dropout)
+        self.dist = _BetaHead(256, cfg.min_concentration)
+        self.decoder_ctrl = nn.GRUCell(input_size=h + 4, hidden_size=h)
+        self.wp_att = _mlp(h + h, 256, S, last_relu=False)
+        self.merge = _mlp(C + h, 512, h)
+        self.output_ctrl = _mlp(h, 256, h)
+
+    def measurement_vector(self, speed: torch.Tensor, target_point: torch.Tensor, command: torch.Tensor) -> torch.Tensor:
+        """SPEC §8's [speed / 12, target point (2), command one-hot (6)]."""
+        onehot = F.one_hot(command.long().clamp(0, N_COMMANDS - 1), N_COMMANDS).to(target_point.dtype)
+        return torch.cat([speed.view(-1, 1).to(target_point.dtype) / SPEED_SCALE, target_point, onehot], dim=1)
+
+    def forward(self, image: torch.Tensor, speed: torch.Tensor, target_point: torch.Tensor,
+                command: torch.Tensor) -> dict[str, torch.Tensor]:
+        x = (image.float() - self.mean) / self.std
+        fmap = self.backbone(x)  # (N, C, h, w)
+        N = fmap.shape[0]
+        if tuple(fmap.shape[2:]) != self.map_hw:
+            raise ValueError(f"TCP: image {tuple(image.shape[2:])} gives a {tuple(fmap.shape[2:])} map, the config expects {self.map_hw}")
+        flat = fmap.flatten(2)  # (N, C, S)
+        emb = self.image_fc(flat.mean(2))
+        tp = target_point.float()
+        meas = self.measurements(self.measurement_vector(speed, tp, command))
+        out: dict[str, torch.Tensor] = {"speed": self.speed_branch(emb).squeeze(1)}
+
+        # --- trajectory branch
+        j_traj = self.join_traj(torch.cat([emb, meas], 1))
+        out["value_traj"], out["feature_traj"] = self.value_branch_traj(j_traj).squeeze(1), j_traj
+        z, wp = j_traj, torch.zeros(N, 2, dtype=j_traj.dtype, device=j_traj.device)
+        wps, hid = [], []
+        for _ in range(self.cfg.waypoints):
+            z = self.decoder_traj(torch.cat([wp, tp], 1), z)
+            wp = wp + self.output_traj(z)
+            wps.append(wp)
+            hid.append(z)
+        out["waypoints"] = torch.stack(wps, 1)
+
+        # --- control branch
+        att = torch.softmax(self.init_att(meas), dim=1)  # (N, S)
+        feat = torch.einsum("ncs,ns->nc", flat, att)
+        j_ctrl = self.join_ctrl(torch.cat([feat, meas], 1))
+        out["value_ctrl"], out["feature_ctrl"] = self.value_branch_ctrl(j_ctrl).squeeze(1), j_ctrl
+        a, b = self.dist(self.policy_head(j_ctrl))
+        out["alpha"], out["beta"] = a, b
+        x_c, h_c = j_ctrl, torch.zeros_like(j_ctrl)
+        fa, fb, ff = [], [], []
+        for i in range(self.cfg.future_steps):
+            h_c = self.decoder_ctrl(torch.cat([x_c, a, b], 1), h_c)
+            att = torch.softmax(self.wp_att(torch.cat([h_c, hid[min(i, len(hid) - 1)]], 1)), dim=1)
+            feat = torch.einsum("ncs,ns->nc", flat, att)
+            x_c = x_c + self.output_ctrl(self.merge(torch.cat([h_c, feat], 1)))
+            a, b = self.dist(self.policy_head(x_c))
+            fa.append(a)
+            fb.append(b)
+            ff.append(x_c)
+        if fa:
+            out["future_alpha"], out["future_beta"], out["future_feature"] = torch.stack(fa, 1), torch.stack(fb, 1), torch.stack(ff, 1)
+        return out

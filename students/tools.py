@@ -1,0 +1,105 @@
+"""``thinktwice student curves`` and ``ship``: a run's learning curves, and a checkpoint into the package.
+
+``ship`` copies ``RUN/best.pt`` (or ``--checkpoint``) to ``students/checkpoints/<model>.pt`` and writes
+``<model>.provenance.json``: the data index hash, the config, the sessions' commands and commits, the
+training wall time, the per-epoch metrics and the leaderboard results of each ``--eval`` folder, which
+must have scored these very bytes (the teacher's rule, :func:`teacher.tools.ship.suite_result`).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from students.config import PACKAGED_DIR
+from students.train import RunFolder
+from teacher.tools.ship import sha256_of, suite_result
+from tt_envs.fileio import atomic_write_bytes
+
+__all__ = ["curves", "ship", "MAX_SHIPPED_BYTES"]
+
+MAX_SHIPPED_BYTES = 50 * 1024 * 1024
+
+
+def _rows(p: Path) -> list[dict[str, str]]:
+    return list(csv.DictReader(p.open())) if p.is_file() else []
+
+
+def curves(run: str | Path, out: str | Path) -> Path:
+    """Train loss per logged step, train / val loss per epoch (and closed-loop DS) to a PNG."""
+    rf = RunFolder(run)
+    log, met = _rows(rf.log), _rows(rf.metrics)
+    if not log and not met:
+        raise FileNotFoundError(f"{rf.root}: no train_log.csv or metrics.csv (not a student run folder?)")
+    has_cl = any(r.get("closed_loop_ds") for r in met)
+    fig, axes = plt.subplots(1, 3 if has_cl else 2, figsize=(15 if has_cl else 10, 4))
+    ax = axes[0]
+    if log:
+        ax.plot([int(r["step"]) for r in log], [float(r["loss"]) for r in log], lw=0.8, label="train (logged steps)")
+    ax.set_xlabel("step"), ax.set_ylabel("loss"), ax.set_yscale("log"), ax.legend()
+    ax = axes[1]
+    ep = [int(r["epoch"]) for r in met]
+    for key in ("train_loss", "val_loss", "val_action", "val_waypoint"):
+        if met and key in met[0]:
+            ax.plot(ep, [float(r[key]) for r in met], marker="o", label=key)
+    ax.set_xlabel("epoch"), ax.set_yscale("log"), ax.legend()
+    if has_cl:
+        pts = [(int(r["epoch"]), float(r["closed_loop_ds"])) for r in met if r.get("closed_loop_ds")]
+        axes[2].plot(*zip(*pts), marker="o")
+        axes[2].set_xlabel("epoch"), axes[2].set_ylabel("closed-loop DS")
+    fig.suptitle(str(rf.root))
+    fig.tight_layout()
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | None = None, dest: str | Path | None = None,
+         note: str = "") -> dict[str, Any]:
+    rf = RunFolder(run)
+    if not rf.config.is_file():
+        raise FileNotFoundError(f"{rf.root}: no config.json (not a student run folder)")
+    doc = json.loads(rf.config.read_text())
+    name = doc["model"]
+    src = Path(checkpoint) if checkpoint else rf.best
+    if not src.is_file():
+        raise FileNotFoundError(f"checkpoint: {src} does not exist")
+    size = src.stat().st_size
+    if size > MAX_SHIPPED_BYTES:
+        raise ValueError(f"checkpoint: {src} is {size / 2**20:.1f} MiB, over the {MAX_SHIPPED_BYTES / 2**20:.0f} MiB limit")
+    dest = Path(dest) if dest else PACKAGED_DIR / f"{name}.pt"
+    digest = sha256_of(src)
+    results = [suite_result(e, name) for e in evals]
+    for r in results:
+        if r["agent"] != name:
+            raise ValueError(f"--eval {r['folder']}: scored agent {r['agent']!r}, not {name!r}")
+        ac = r["agent_config"]
+        ck = ac.get("checkpoint") if isinstance(ac, dict) else ac
+        scored = Path(ck) if ck else dest
+        if not scored.is_file() or sha256_of(scored) != digest:
+            raise ValueError(f"--eval {r['folder']}: it scored {scored}, which is not {src} (missing or sha256 differ)")
+    sessions = json.loads(rf.sessions.read_text())["sessions"] if rf.sessions.is_file() else []
+    state_wall = sum(float(s.get("wall_s") or 0.0) for s in sessions)
+    prov = {
+        "checkpoint": dest.name, "sha256": digest, "bytes": size, "shipped": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+        "model": name, "source": {"run": str(rf.root), "checkpoint": str(src)},
+        "data": {"folder": doc.get("data"), "index_sha256": doc.get("data_index_sha256"),
+                 "train_frames": doc.get("train_frames"), "val_frames": doc.get("val_frames")},
+        "training": {"commands": [s.get("command") for s in sessions], "commits": [s.get("commit") for s in sessions],
+                     "seed": doc["config"]["train"]["seed"], "wall_time_s": round(state_wall, 1),
+                     "machine": "2-core CPU (the project's dev machine), no GPU", "metrics": _rows(rf.metrics)},
+        "evaluation": results, "config": doc["config"], "note": note,
+    }
+    atomic_write_bytes(dest, src.read_bytes())
+    atomic_write_bytes(dest.with_name(dest.stem + ".provenance.json"), json.dumps(prov, indent=1).encode())
+    return prov

@@ -1,0 +1,372 @@
+"""``thinktwice student train``: the training loop every student shares (CleanRL-style, top to bottom).
+
+A run folder ``RUN`` holds::
+
+    config.json        model, resolved config, data folder and the sha256 of its index.json
+    state.pt           the resumable state: weights, AdamW, step, position in the data, RNG, time spent
+    last.pt, best.pt   model files (:mod:`students.checkpoint`): the newest epoch, the lowest val loss
+    metrics.csv        one row per epoch: train / val loss and terms, lr, samples/s, wall, closed-loop DS
+    train_log.csv      one row per ``log_every_steps``
+    tb/                TensorBoard events (SB3's convention: ``tensorboard --logdir RUN/tb``)
+    sessions.json      command, commit, start and wall time of every session
+
+Determinism: the order of epoch ``e`` is ``randperm(n)`` under a generator seeded ``(seed, e)``; a
+global batch is the next ``batch_size`` indices (the last incomplete one dropped); process ``r`` of
+``N`` takes its contiguous share. Dropout draws from torch's global RNG, saved in ``state.pt``. So
+``--resume`` from any step reproduces the uninterrupted run exactly (a test checks the weights).
+
+The learning rate is a pure function of the step (``step``: ×gamma every ``step_epochs``; ``cosine``:
+to 0 over the run), set before each update, so nothing else needs saving.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+import math
+import resource
+import subprocess
+import sys
+import time
+from contextlib import nullcontext
+from pathlib import Path
+from typing import Any, Callable, Iterator
+
+import numpy as np
+import torch
+from torch.utils.data import DataLoader, Sampler
+
+from students.checkpoint import build_model, save_model
+from students.config import MODELS, ConfigModel
+from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
+from teacher.val_suites import TEACHER_BENCHMARKS
+from tt_agents.registry import agent_factory
+from tt_envs.fileio import atomic_write_bytes, atomic_write_json
+from tt_envs.leaderboard.benchmarks import load_benchmarks
+from tt_envs.leaderboard.runner import run_suite
+
+__all__ = ["train", "RunFolder", "EpochSampler", "frames_for", "loss_for", "lr_at", "ResumeError"]
+
+
+class ResumeError(ValueError):
+    pass
+
+
+def frames_for(name: str, cfg: ConfigModel, data: str | Path, split: str):
+    if name == "tcp":
+        from students.data import TCPFrames
+
+        t = cfg.train  # type: ignore[attr-defined]
+        return TCPFrames(data, split, cfg.model.image, val_fraction=t.val_fraction, split_seed=t.split_seed)  # type: ignore[attr-defined]
+    raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
+
+
+def loss_for(name: str) -> Callable:
+    if name == "tcp":
+        from students.tcp.loss import tcp_loss
+
+        return tcp_loss
+    raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
+
+
+class RunFolder:
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+        self.config = self.root / "config.json"
+        self.state = self.root / "state.pt"
+        self.last = self.root / "last.pt"
+        self.best = self.root / "best.pt"
+        self.metrics = self.root / "metrics.csv"
+        self.log = self.root / "train_log.csv"
+        self.tb = self.root / "tb"
+        self.sessions = self.root / "sessions.json"
+
+
+class EpochSampler(Sampler[int]):
+    """This process's indices of epoch ``epoch`` from global batch ``start_batch`` on (see module doc)."""
+
+    def __init__(self, n: int, batch_size: int, seed: int, epoch: int, start_batch: int, info: DistInfo,
+                 max_batches: int | None = None) -> None:
+        self.n, self.B, self.seed, self.epoch, self.start = n, batch_size, seed, epoch, start_batch
+        self.part = rank_slice(batch_size, info)
+        self.batches = batches_per_epoch(n, batch_size, max_batches)
+
+    def __iter__(self) -> Iterator[int]:
+        g = torch.Generator().manual_seed(int(self.seed) * 100_003 + int(self.epoch))
+        perm = torch.randperm(self.n, generator=g).tolist()
+        for b in range(self.start, self.batches):
+            yield from perm[b * self.B : (b + 1) * self.B][self.part]
+
+    def __len__(self) -> int:
+        return (self.batches - self.start) * (self.part.stop - self.part.start)
+
+
+def batches_per_epoch(n: int, batch_size: int, cap: int | None) -> int:
+    k = n // batch_size
+    return min(k, cap) if cap else k
+
+
+def lr_at(step: int, steps_per_epoch: int, t) -> float:
+    """Learning rate before optimizer step ``step`` (0-based)."""
+    if t.schedule == "cosine":
+        total = max(1, t.epochs * steps_per_epoch)
+        return t.lr * 0.5 * (1.0 + math.cos(math.pi * min(step, total) / total))
+    return t.lr * t.step_gamma ** ((step // max(1, steps_per_epoch)) // t.step_epochs)
+
+
+def _sha256(p: Path) -> str | None:
+    return hashlib.sha256(p.read_bytes()).hexdigest() if p.is_file() else None
+
+
+def _commit() -> str | None:
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True,
+                              cwd=Path(__file__).resolve().parent).stdout.strip()
+    except Exception:  # noqa: BLE001 - not a checkout
+        return None
+
+
+def _autocast(amp: str, device: str):
+    if amp == "off" or (amp == "auto" and not device.startswith("cuda")):
+        return nullcontext(), None
+    dtype = torch.bfloat16 if amp == "bf16" else torch.float16
+    kind = "cuda" if device.startswith("cuda") else "cpu"
+    scaler = torch.amp.GradScaler(kind) if dtype == torch.float16 and kind == "cuda" else None
+    return torch.autocast(kind, dtype=dtype), scaler
+
+
+def _to(batch: dict[str, torch.Tensor], device: str) -> dict[str, torch.Tensor]:
+    return {k: v.to(device, non_blocking=True) for k, v in batch.items()}
+
+
+def _forward(net, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    return net(batch["image"], batch["speed"], batch["target_point"], batch["command"])
+
+
+def _append_csv(path: Path, row: dict[str, Any]) -> None:
+    new = not path.is_file()
+    with path.open("a", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(row))
+        if new:
+            w.writeheader()
+        w.writerow(row)
+
+
+def _truncate_csv(path: Path, key: str, upto: float) -> None:
+    """Drop rows logged after the state being resumed (a session killed after its last checkpoint)."""
+    if not path.is_file():
+        return
+    rows = list(csv.DictReader(path.open()))
+    keep = [r for r in rows if float(r[key]) <= upto]
+    if len(keep) != len(rows) and rows:
+        with path.open("w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(keep)
+
+
+@torch.no_grad()
+def evaluate(net, loader, loss_fn, cfg, device: str, max_batches: int | None) -> dict[str, float]:
+    net.eval()
+    sums: dict[str, float] = {}
+    n = 0
+    for i, batch in enumerate(loader):
+        if max_batches and i >= max_batches:
+            break
+        batch = _to(batch, device)
+        total, parts = loss_fn(_forward(net, batch), batch, cfg.loss)
+        k = len(batch["speed"])
+        for name, v in {"loss": float(total), **parts}.items():
+            sums[name] = sums.get(name, 0.0) + v * k
+        n += k
+    net.train()
+    return {k: v / max(n, 1) for k, v in sums.items()}
+
+
+def closed_loop(name: str, model_file: Path, suite: str, log: Callable[[str], None]) -> dict[str, float]:
+    """DS / RC / IS of ``model_file`` on a validation suite of the training towns."""
+    bench = TEACHER_BENCHMARKS if suite in load_benchmarks(TEACHER_BENCHMARKS).suites else None
+    res = run_suite(agent_factory(name, {"checkpoint": str(model_file)}), suite, workers=1, benchmarks_path=bench, log=log)
+    sc = res["global_record"]["scores"]
+    return {"ds": float(sc["score_composed"]), "rc": float(sc["score_route"]), "is": float(sc["score_penalty"])}
+
+
+def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, resume: bool = False,
+          session_steps: int | None = None, command: str | None = None, log: Callable[[str], None] = print) -> dict[str, Any]:
+    """Train (or with ``resume`` continue) student ``name`` on the collection ``data`` into ``out``;
+    ``session_steps`` stops this session after that many optimizer steps (state saved). Returns the
+    last metrics row."""
+    info = init_distributed()
+    say = log if info.main else (lambda _m: None)
+    rf = RunFolder(out)
+    data = Path(data)
+    if resume:
+        if not rf.state.is_file():
+            raise ResumeError(f"--resume: {rf.state} does not exist (nothing to resume in {rf.root})")
+        doc = json.loads(rf.config.read_text())
+        if doc["model"] != name:
+            raise ResumeError(f"--resume: {rf.root} trains {doc['model']!r}, not {name!r}")
+        cfg = MODELS[name].from_dict(doc["config"])
+        if _sha256(data / "index.json") != doc.get("data_index_sha256"):
+            raise ResumeError(f"--resume: the index of {data} differs from the run's ({doc.get('data')})")
+    else:
+        if rf.state.is_file() or rf.config.is_file():
+            raise ResumeError(f"--out: {rf.root} already holds a run; pass --resume to continue it or choose another folder")
+    t = cfg.train  # type: ignore[attr-defined]
+    threads = t.torch_threads or max(1, (torch.get_num_threads() if info.world == 1 else 1) - t.num_workers)
+    torch.set_num_threads(threads)
+    train_set = frames_for(name, cfg, data, "train")
+    val_set = frames_for(name, cfg, data, "val")
+    if len(train_set) < t.batch_size:
+        raise ValueError(f"train.batch_size: {t.batch_size} exceeds the {len(train_set)} training frames of {data}")
+    if info.main and not resume:
+        rf.root.mkdir(parents=True, exist_ok=True)
+        atomic_write_json(rf.config, {"model": name, "config": cfg.as_dict(), "data": str(data.resolve()),
+                                      "data_index_sha256": _sha256(data / "index.json"),
+                                      "train_frames": len(train_set), "val_frames": len(val_set)})
+    barrier(info)
+
+    torch.manual_seed(t.seed)
+    net = build_model(name, cfg).to(info.device)
+    opt = torch.optim.AdamW(net.parameters(), lr=t.lr, weight_decay=t.weight_decay)
+    # progress; ``sums`` are the current epoch's running loss sums, so a resumed epoch reports the same means
+    st: dict[str, Any] = {"epoch": 0, "batch": 0, "step": 0, "elapsed_s": 0.0, "best_val": None, "sums": {}}
+    if resume:
+        s = torch.load(rf.state, map_location=info.device, weights_only=False)
+        net.load_state_dict(s["model"])
+        opt.load_state_dict(s["optimizer"])
+        torch.set_rng_state(s["rng"])
+        st = s["progress"]
+        _truncate_csv(rf.log, "step", st["step"])
+        _truncate_csv(rf.metrics, "step", st["step"])
+    ddp = torch.nn.parallel.DistributedDataParallel(net) if info.world > 1 else net
+    loss_fn = loss_for(name)
+    autocast, scaler = _autocast(t.amp, info.device)
+    spe = batches_per_epoch(len(train_set), t.batch_size, t.max_train_batches)
+    per_rank = t.batch_size // info.world
+    writer = None
+    if info.main:
+        from torch.utils.tensorboard import SummaryWriter
+
+        writer = SummaryWriter(str(rf.tb), purge_step=st["step"] + 1 if resume else None)
+    sessions = json.loads(rf.sessions.read_text()) if rf.sessions.is_file() else {"sessions": []}
+    session = {"command": command or " ".join(sys.argv), "commit": _commit(), "started": time.strftime("%Y-%m-%d %H:%M:%S"),
+               "from_step": st["step"], "world_size": info.world, "device": info.device, "threads": threads}
+    t0 = time.perf_counter()
+    elapsed0 = float(st["elapsed_s"])
+
+    def save_state() -> None:
+        st["elapsed_s"] = elapsed0 + time.perf_counter() - t0
+        if info.main:
+            buf = io.BytesIO()
+            torch.save({"model": net.state_dict(), "optimizer": opt.state_dict(), "rng": torch.get_rng_state(),
+                        "progress": dict(st)}, buf)
+            atomic_write_bytes(rf.state, buf.getvalue())
+            session["wall_s"] = round(time.perf_counter() - t0, 1)
+            session["to_step"] = st["step"]
+            atomic_write_json(rf.sessions, {"sessions": sessions["sessions"] + [session]})
+        barrier(info)
+
+    def budget_spent() -> bool:
+        return t.wall_budget_s is not None and elapsed0 + time.perf_counter() - t0 >= t.wall_budget_s
+
+    session_start_step = st["step"]
+    row: dict[str, Any] = {}
+    stopped = False
+    net.train()
+    while st["epoch"] < t.epochs and not stopped:
+        sampler = EpochSampler(len(train_set), t.batch_size, t.seed, st["epoch"], st["batch"], info, t.max_train_batches)
+        # the loaders get their own generator: creating one must not draw from torch's global RNG
+        # (dropout's), or a resumed session would diverge from the uninterrupted run
+        loader = DataLoader(train_set, batch_size=per_rank, sampler=sampler, num_workers=t.num_workers, drop_last=True,
+                            pin_memory=info.device.startswith("cuda"), generator=torch.Generator().manual_seed(t.seed))
+        sums: dict[str, float] = st["sums"]
+        seen, te = 0, time.perf_counter()
+        tl = time.perf_counter()
+        for batch in loader:
+            lr = lr_at(st["step"], spe, t)
+            for g in opt.param_groups:
+                g["lr"] = lr
+            batch = _to(batch, info.device)
+            with autocast:
+                total, parts = loss_fn(_forward(ddp, batch), batch, cfg.loss)
+            opt.zero_grad(set_to_none=True)
+            if scaler is not None:
+                scaler.scale(total).backward()
+                scaler.unscale_(opt)
+            else:
+                total.backward()
+            if t.grad_clip:
+                torch.nn.utils.clip_grad_norm_(net.parameters(), t.grad_clip)
+            if scaler is not None:
+                scaler.step(opt)
+                scaler.update()
+            else:
+                opt.step()
+            st["step"] += 1
+            st["batch"] += 1
+            seen += t.batch_size
+            loss_v = float(total.detach())
+            for k, v in {"loss": loss_v, **parts}.items():
+                sums[k] = sums.get(k, 0.0) + v
+            if info.main and st["step"] % t.log_every_steps == 0:
+                now = time.perf_counter()
+                sps = t.log_every_steps * t.batch_size / max(now - tl, 1e-9)
+                tl = now
+                rec = {"step": st["step"], "epoch": st["epoch"], "lr": lr, "loss": loss_v, **parts,
+                       "samples_per_s": round(sps, 2), "elapsed_s": round(elapsed0 + now - t0, 1)}
+                _append_csv(rf.log, rec)
+                for k in ("loss", *parts):
+                    writer.add_scalar(f"train/{k}", rec[k], st["step"])  # type: ignore[union-attr]
+                writer.add_scalar("train/lr", lr, st["step"])  # type: ignore[union-attr]
+                writer.add_scalar("train/samples_per_s", sps, st["step"])  # type: ignore[union-attr]
+                say(f"epoch {st['epoch']:3d} step {st['step']:6d}  loss {loss_v:.4f}  lr {lr:.2e}  {sps:6.1f} samples/s")
+            if st["step"] % t.checkpoint_every_steps == 0:
+                save_state()
+            if (session_steps is not None and st["step"] - session_start_step >= session_steps) or budget_spent():
+                stopped = True
+                break
+        if stopped and st["batch"] < spe:
+            break  # mid-epoch: the state is saved below; the epoch finishes on --resume
+        # --- end of epoch
+        train_means = {k: v / max(1, st["batch"]) for k, v in sums.items()}
+        ep_wall = time.perf_counter() - te
+        st["epoch"] += 1
+        st["batch"] = 0
+        st["sums"] = {}
+        if info.main:
+            vl = DataLoader(val_set, batch_size=per_rank, num_workers=t.num_workers, generator=torch.Generator().manual_seed(t.seed))
+            val = evaluate(net, vl, loss_fn, cfg,
+                           info.device, t.max_val_batches) if len(val_set) else {}
+            meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
+            save_model(rf.last, name, cfg, net, meta)
+            if val and (st["best_val"] is None or val["loss"] < st["best_val"]):
+                st["best_val"] = val["loss"]
+                save_model(rf.best, name, cfg, net, meta)
+            elif not val and not rf.best.exists():
+                save_model(rf.best, name, cfg, net, meta)
+            row = {"epoch": st["epoch"], "step": st["step"], "lr": lr_at(st["step"], spe, t),
+                   **{f"train_{k}": round(v, 6) for k, v in train_means.items()},
+                   **{f"val_{k}": round(v, 6) for k, v in val.items()},
+                   "samples_per_s": round(seen / max(ep_wall, 1e-9), 2), "epoch_wall_s": round(ep_wall, 1),
+                   "elapsed_s": round(elapsed0 + time.perf_counter() - t0, 1),
+                   "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)}
+            if t.closed_loop_every and st["epoch"] % t.closed_loop_every == 0:
+                row.update({f"closed_loop_{k}": v for k, v in closed_loop(name, rf.last, t.closed_loop_suite, say).items()})
+            _append_csv(rf.metrics, row)
+            for k, v in row.items():
+                if k.startswith(("val_", "closed_loop_")):
+                    writer.add_scalar(k.replace("_", "/", 1), v, st["step"])  # type: ignore[union-attr]
+            say(f"epoch {st['epoch']:3d} done: train {train_means.get('loss', float('nan')):.4f}  val {val.get('loss', float('nan')):.4f}"
+                f"  {row['samples_per_s']:.1f} samples/s")
+        save_state()
+        if budget_spent():
+            stopped = True
+    if stopped:
+        save_state()
+    if writer is not None:
+        writer.close()
+    shutdown(info)
+    return row

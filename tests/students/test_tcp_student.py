@@ -1,0 +1,279 @@
+"""The student framework and TCP (issue: student training framework and the TCP baseline)."""
+
+from __future__ import annotations
+
+import socket
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import torch
+
+from students.config import config_for
+from students.losses import beta_kl, masked_mean
+from students.tcp.control import PIDController, WaypointPID, fuse
+from tt_data.collect import collect
+from tt_data.schema import CollectConfig
+from tt_envs.config import ConfigError
+
+#: a tiny TCP on the tiny collection's 128 x 64 cameras (the 256-d feature is the teacher's)
+TINY = {"model": {"backbone_depth": 18, "backbone_width": 8, "norm": "group", "image_embed": 32, "measurement_hidden": 16,
+                  "dropout": 0.0, "image": {"source_hw": [64, 128], "crop": [0, 0, 64, 128]}},
+        "train": {"batch_size": 8, "epochs": 2, "num_workers": 0, "torch_threads": 1, "log_every_steps": 1,
+                  "checkpoint_every_steps": 2, "lr": 1e-3, "max_train_batches": 3, "val_fraction": 0.2}}
+
+
+def tiny_cfg(**train):
+    return config_for("tcp", "cpu", {**TINY, "train": {**TINY["train"], **train}})
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("demo")
+    collect(CollectConfig.from_dict(dict(towns=["town01"], camera_width=128, camera_height=64, lidar_channels=8,
+                                         lidar_horizontal_resolution=64, traffic_scale=(0.1, 0.4), episode_frames=24,
+                                         route_length=(150.0, 300.0), seed=3, frames=80)), out)
+    return out
+
+
+def _batch(demo: Path, n: int, cfg=None) -> dict[str, torch.Tensor]:
+    from students.data import TCPFrames
+
+    ds = TCPFrames(demo, "all", (cfg or tiny_cfg()).model.image)
+    return torch.utils.data.default_collate([ds[i] for i in range(n)])
+
+
+# --- losses -------------------------------------------------------------------------------------
+def test_beta_kl_equals_torch_distributions():
+    g = torch.Generator().manual_seed(0)
+    a1, b1, a2, b2 = (torch.rand(64, generator=g) * 50 + 0.05 for _ in range(4))
+    ref = torch.distributions.kl_divergence(torch.distributions.Beta(a1, b1), torch.distributions.Beta(a2, b2))
+    torch.testing.assert_close(beta_kl(a1, b1, a2, b2), ref, rtol=1e-4, atol=1e-4)
+    assert float(beta_kl(a1, b1, a1, b1).abs().max()) < 1e-4  # KL(p||p) = 0
+
+
+def test_masked_mean_ignores_masked_nan_and_counts_only_valid():
+    x = torch.tensor([[1.0, float("inf")], [3.0, float("nan")]], requires_grad=True)
+    m = torch.tensor([[True, False], [True, False]])
+    v = masked_mean(x, m)
+    assert float(v) == 2.0
+    v.backward()
+    assert torch.isfinite(x.grad).all() and x.grad[0, 1] == 0
+
+
+def test_tcp_loss_terms_on_hand_made_tensors():
+    from students.tcp.loss import tcp_loss
+
+    w = tiny_cfg().loss
+    N = 2
+    alpha, beta = torch.full((N, 2), 2.0), torch.full((N, 2), 3.0)
+    pred = {"alpha": alpha, "beta": beta, "speed": torch.tensor([1.0, 3.0]), "value_traj": torch.tensor([1.0, 1.0]),
+            "value_ctrl": torch.tensor([0.0, 0.0]), "feature_traj": torch.zeros(N, 256), "feature_ctrl": torch.ones(N, 256),
+            "future_alpha": torch.full((N, 3, 2), 2.0), "future_beta": torch.full((N, 3, 2), 3.0),
+            "future_feature": torch.zeros(N, 3, 256), "waypoints": torch.ones(N, 4, 2)}
+    valid = torch.tensor([[True, True, False, False], [True, True, True, True]])
+    batch = {"label_alpha": alpha, "label_beta": beta, "speed": torch.tensor([2.0, 2.0]), "teacher_value": torch.tensor([1.0, 1.0]),
+             "teacher_feature": torch.ones(N, 256), "future_valid": valid,
+             "future_label_alpha": torch.where(valid[..., None], torch.full((N, 4, 2), 2.0), torch.zeros(N, 4, 2)),
+             "future_label_beta": torch.where(valid[..., None], torch.full((N, 4, 2), 3.0), torch.zeros(N, 4, 2)),
+             "future_teacher_feature": torch.full((N, 4, 256), 2.0), "waypoints": torch.zeros(N, 4, 2)}
+    total, t = tcp_loss(pred, batch, w)
+    assert t["action"] == pytest.approx(0.0, abs=1e-6) and t["future_action"] == pytest.approx(0.0, abs=1e-6)
+    assert t["speed"] == pytest.approx(1.0 * 0.05)  # |1-2|, |3-2|
+    assert t["value"] == pytest.approx((0.0 + 1.0) * 0.001)  # traj exact, ctrl off by 1
+    assert t["feature"] == pytest.approx((1.0 + 0.0) * 0.05)
+    assert t["future_feature"] == pytest.approx(4.0 * 0.05)  # (0-2)² on every valid step
+    assert t["waypoint"] == pytest.approx(1.0)  # |1-0| on valid steps only
+    assert float(total) == pytest.approx(sum(t.values()), rel=1e-6)
+
+
+# --- control ------------------------------------------------------------------------------------
+def test_pid_controller_is_tcps():
+    pid = PIDController(1.0, 0.5, 0.2, n=4)
+    assert pid.step(1.0) == pytest.approx(1.0 + 0.5 * 0.25 + 0.2 * 1.0)  # window [0, 0, 0, 1]
+    assert pid.step(1.0) == pytest.approx(1.0 + 0.5 * 0.5 + 0.0)
+
+
+def test_waypoint_pid_on_synthetic_trajectories():
+    cfg = tiny_cfg().control
+    straight = np.array([[2.0, 0.0], [4.0, 0.0], [6.0, 0.0], [8.0, 0.0]])  # 4 m/s
+    th, st, br, dbg = WaypointPID(cfg).step(straight, 0.0, np.array([20.0, 0.0]))
+    assert dbg["desired_speed"] == pytest.approx(4.0) and th > 0 and st == pytest.approx(0.0) and br == 0.0
+    # 0.25 m/s of speed error at most: kp 5 x 0.25 + ki 0.5 x 0.25/40 -> clipped to max_throttle 0.75
+    assert th == pytest.approx(min(5.0 * 0.25 + 0.5 * 0.25 / 40 + 1.0 * 0.25, cfg.max_throttle))
+    right = np.array([[2.0, 0.2], [3.8, 0.9], [5.2, 2.2], [6.0, 3.8]])
+    _, st, _, _ = WaypointPID(cfg).step(right, 3.0, np.array([5.0, 6.0]))
+    assert st > 0.1  # positive steer = to the right (CARLA)
+    _, st, _, _ = WaypointPID(cfg).step(right * [1, -1], 3.0, np.array([5.0, -6.0]))
+    assert st < -0.1
+    _, _, br, dbg = WaypointPID(cfg).step(np.array([[0.05, 0], [0.1, 0], [0.15, 0], [0.2, 0]]), 0.0, np.array([20.0, 0.0]))
+    assert br == 1.0 and dbg["desired_speed"] < cfg.brake_speed
+    th, _, br, _ = WaypointPID(cfg).step(straight, 6.0, np.array([20.0, 0.0]))  # 6 / 4 > 1.1
+    assert br == 1.0 and th == 0.0
+
+
+def test_fuse_mixes_head_and_pid_half_and_half():
+    cfg = tiny_cfg().control
+    assert fuse((0.6, 0.2, 0.0), (0.4, 0.0, 0.0), cfg) == pytest.approx((0.5, 0.1, 0.0))
+    th, _, br = fuse((0.0, 0.0, 1.0), (0.0, 0.0, 1.0), cfg)
+    assert br == 1.0 and th == 0.0
+    assert fuse((1.0, 0.0, 0.0), (1.0, 0.0, 0.0), cfg)[0] == cfg.max_throttle
+
+
+# --- model --------------------------------------------------------------------------------------
+@pytest.mark.parametrize("preset,depth,hw", [("cpu", 18, (128, 256)), ("paper", 34, (192, 384))])
+def test_preset_shapes(preset, depth, hw):
+    from students.tcp.model import TCP
+
+    cfg = config_for("tcp", preset)
+    assert cfg.model.backbone_depth == depth and cfg.model.image.out_hw == hw
+    net = TCP(cfg.model).eval()
+    assert len(net.backbone.layer3) == {18: 2, 34: 6}[depth]
+    with torch.no_grad():
+        o = net(torch.zeros(2, 3, *hw, dtype=torch.uint8), torch.zeros(2), torch.zeros(2, 2), torch.zeros(2, dtype=torch.long))
+    assert o["waypoints"].shape == (2, 4, 2) and o["alpha"].shape == (2, 2) and o["feature_ctrl"].shape == (2, 256)
+    assert o["future_alpha"].shape == (2, 3, 2) and o["future_feature"].shape == (2, 3, 256) and o["speed"].shape == (2,)
+    assert (o["alpha"] > 0).all() and (o["beta"] > 0).all()
+
+
+def test_tiny_model_overfits_64_frames_and_every_head_gets_gradient(demo):
+    from students.tcp.loss import tcp_loss
+    from students.tcp.model import TCP
+
+    cfg = tiny_cfg()
+    b = _batch(demo, 64)
+    torch.manual_seed(0)
+    torch.set_num_threads(1)
+    net = TCP(cfg.model).train()
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
+    first = last = None
+    for step in range(800):
+        total, terms = tcp_loss(net(b["image"], b["speed"], b["target_point"], b["command"]), b, cfg.loss)
+        opt.zero_grad()
+        total.backward()
+        if step == 0:
+            first, first_terms = float(total), terms
+            dead = [n for n, p in net.named_parameters() if p.grad is None or float(p.grad.abs().sum()) == 0.0]
+            assert not dead, f"no gradient reaches {dead[:5]}"
+        opt.step()
+        last = float(total.detach())
+        if last < first / 10:
+            break
+    assert last < first / 10, (first, last, first_terms, terms)
+    assert terms["action"] < first_terms["action"] and terms["waypoint"] < first_terms["waypoint"] / 3
+
+
+def test_save_load_gives_identical_outputs_and_actions(demo, tmp_path):
+    from students.checkpoint import load_model, save_model
+    from students.tcp.model import TCP
+
+    cfg = tiny_cfg()
+    torch.manual_seed(1)
+    net = TCP(cfg.model).eval()
+    p = save_model(tmp_path / "m.pt", "tcp", cfg, net)
+    name, cfg2, net2, _ = load_model(p, expect="tcp")
+    assert name == "tcp" and cfg2 == cfg
+    b = _batch(demo, 4)
+    with torch.no_grad():
+        o1 = net(b["image"], b["speed"], b["target_point"], b["command"])
+        o2 = net2(b["image"], b["speed"], b["target_point"], b["command"])
+    for k in o1:
+        assert torch.equal(o1[k], o2[k]), k
+    with pytest.raises(ValueError, match="not 'thinktwice'"):
+        load_model(p, expect="thinktwice")
+    (tmp_path / "junk.pt").write_bytes(b"not torch")
+    with pytest.raises(ValueError, match="not a readable student checkpoint"):
+        load_model(tmp_path / "junk.pt")
+
+
+# --- training -----------------------------------------------------------------------------------
+def test_resume_equals_an_uninterrupted_run(demo, tmp_path):
+    from students.train import train
+
+    cfg = tiny_cfg()
+    cfg = cfg.replace(model=cfg.model.replace(dropout=0.5))  # dropout draws from the saved RNG
+    train("tcp", cfg, demo, tmp_path / "a", log=lambda m: None)
+    train("tcp", cfg, demo, tmp_path / "b", session_steps=4, log=lambda m: None)  # stops mid-epoch 2
+    assert not (tmp_path / "b" / "metrics.csv").read_text().count("\n2,")
+    train("tcp", cfg, demo, tmp_path / "b", resume=True, log=lambda m: None)
+    a = torch.load(tmp_path / "a" / "last.pt", weights_only=True)["state_dict"]
+    b = torch.load(tmp_path / "b" / "last.pt", weights_only=True)["state_dict"]
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    ma = (tmp_path / "a" / "metrics.csv").read_text().splitlines()
+    mb = (tmp_path / "b" / "metrics.csv").read_text().splitlines()
+    cols = ma[0].split(",")
+    same = [i for i, c in enumerate(cols) if c in ("epoch", "step", "lr") or c.startswith(("train_", "val_"))]
+    assert len(ma) == len(mb) == 3 and [[r.split(",")[i] for i in same] for r in ma] == [[r.split(",")[i] for i in same] for r in mb]
+    assert (tmp_path / "a" / "best.pt").is_file() and any((tmp_path / "a" / "tb").iterdir())
+    with pytest.raises(ValueError, match="already holds a run"):
+        train("tcp", cfg, demo, tmp_path / "a", log=lambda m: None)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_two_ddp_processes_give_the_first_step_gradients_of_one(demo, tmp_path):
+    import torch.multiprocessing as mp
+
+    from students.distributed import DistInfo
+    from students.gradcheck import first_step_gradients, worker
+
+    cfg = tiny_cfg()
+    batch = _batch(demo, 8)
+    torch.save(batch, tmp_path / "batch.pt")
+    one = first_step_gradients("tcp", cfg.as_dict(), batch, DistInfo())
+    mp.spawn(worker, args=(2, _free_port(), "tcp", cfg.as_dict(), str(tmp_path / "batch.pt"), str(tmp_path / "g.pt")), nprocs=2)
+    two = torch.load(tmp_path / "g.pt")
+    assert one.keys() == two.keys()
+    for k in one:
+        torch.testing.assert_close(two[k], one[k], rtol=1e-4, atol=1e-6, msg=k)
+
+
+# --- bad input ----------------------------------------------------------------------------------
+def test_bad_input_gives_clear_errors(demo, tmp_path):
+    import shutil
+
+    from students.train import train
+
+    with pytest.raises(ConfigError, match="train.epoch"):
+        config_for("tcp", "cpu", {"train": {"epoch": 3}})
+    with pytest.raises(ValueError, match="preset: 'huge'"):
+        config_for("tcp", "huge")
+    with pytest.raises(ValueError, match="model: unknown 'nope'"):
+        config_for("nope", "cpu")
+    with pytest.raises(FileNotFoundError, match="nowhere"):
+        train("tcp", tiny_cfg(), tmp_path / "nowhere", tmp_path / "r1", log=lambda m: None)
+    with pytest.raises(ValueError, match="source_hw"):  # the cpu preset expects 384 x 192 cameras
+        train("tcp", config_for("tcp", "cpu"), demo, tmp_path / "r2", log=lambda m: None)
+    broken = tmp_path / "broken"
+    shutil.copytree(demo, broken)
+    for f in sorted(broken.glob("*.h5")):
+        with h5py.File(f, "r+") as h:
+            del h["teacher_feature"]
+    with pytest.raises(ValueError, match="'teacher_feature' missing"):
+        train("tcp", tiny_cfg(), broken, tmp_path / "r3", log=lambda m: None)
+    with pytest.raises(ValueError, match="--resume"):
+        train("tcp", tiny_cfg(), demo, tmp_path / "r4", resume=True, log=lambda m: None)
+
+
+def test_cli_train_curves_and_bad_set_key(demo, tmp_path):
+    from tt_cli.main import main
+
+    run = tmp_path / "run"
+    sets = []
+    for sect, d in TINY.items():
+        for k, v in d.items():
+            if isinstance(v, dict):
+                sets += [f"--set={sect}.{k}.{kk}={list(vv) if isinstance(vv, (list, tuple)) else vv}" for kk, vv in v.items()]
+            else:
+                sets.append(f"--set={sect}.{k}={v}")
+    assert main(["student", "train", "--data", str(demo), "--out", str(run), *sets, "--set", "train.epochs=1"]) == 0
+    assert (run / "best.pt").is_file() and (run / "metrics.csv").is_file()
+    assert main(["student", "curves", str(run), "--out", str(tmp_path / "c.png")]) == 0
+    assert (tmp_path / "c.png").stat().st_size > 1000
+    assert main(["student", "train", "--data", str(demo), "--out", str(tmp_path / "x"), "--set", "train.nope=1"]) == 2
+    assert not (tmp_path / "x").exists()
