@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from students.config import PACKAGED_DIR
 from students.train import RunFolder
-from teacher.tools.ship import sha256_of, suite_result
+from teacher.tools.ship import scored_results, sha256_of
 from tt_envs.fileio import atomic_write_bytes
 
 __all__ = ["curves", "ship", "MAX_SHIPPED_BYTES"]
@@ -79,15 +79,7 @@ def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | N
         raise ValueError(f"checkpoint: {src} is {size / 2**20:.1f} MiB, over the {MAX_SHIPPED_BYTES / 2**20:.0f} MiB limit")
     dest = Path(dest) if dest else PACKAGED_DIR / f"{name}.pt"
     digest = sha256_of(src)
-    results = [suite_result(e, name) for e in evals]
-    for r in results:
-        if r["agent"] != name:
-            raise ValueError(f"--eval {r['folder']}: scored agent {r['agent']!r}, not {name!r}")
-        ac = r["agent_config"]
-        ck = ac.get("checkpoint") if isinstance(ac, dict) else ac
-        scored = Path(ck) if ck else dest
-        if not scored.is_file() or sha256_of(scored) != digest:
-            raise ValueError(f"--eval {r['folder']}: it scored {scored}, which is not {src} (missing or sha256 differ)")
+    results = scored_results(evals, name, src, digest, dest)
     sessions = json.loads(rf.sessions.read_text())["sessions"] if rf.sessions.is_file() else []
     state_wall = sum(float(s.get("wall_s") or 0.0) for s in sessions)
     prov = {

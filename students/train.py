@@ -43,7 +43,7 @@ from students.config import MODELS, ConfigModel
 from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
 from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
-from tt_envs.fileio import atomic_write_bytes, atomic_write_json
+from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.runner import run_suite
 
@@ -143,15 +143,6 @@ def _to(batch: dict[str, torch.Tensor], device: str) -> dict[str, torch.Tensor]:
 
 def _forward(net, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     return net(batch["image"], batch["speed"], batch["target_point"], batch["command"])
-
-
-def _append_csv(path: Path, row: dict[str, Any]) -> None:
-    new = not path.is_file()
-    with path.open("a", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(row))
-        if new:
-            w.writeheader()
-        w.writerow(row)
 
 
 def _truncate_csv(path: Path, key: str, upto: float) -> None:
@@ -317,7 +308,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                 tl = now
                 rec = {"step": st["step"], "epoch": st["epoch"], "lr": lr, "loss": loss_v, **parts,
                        "samples_per_s": round(sps, 2), "elapsed_s": round(elapsed0 + now - t0, 1)}
-                _append_csv(rf.log, rec)
+                append_csv_row(rf.log, rec)
                 for k in ("loss", *parts):
                     writer.add_scalar(f"train/{k}", rec[k], st["step"])  # type: ignore[union-attr]
                 writer.add_scalar("train/lr", lr, st["step"])  # type: ignore[union-attr]
@@ -355,7 +346,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                    "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)}
             if t.closed_loop_every and st["epoch"] % t.closed_loop_every == 0:
                 row.update({f"closed_loop_{k}": v for k, v in closed_loop(name, rf.last, t.closed_loop_suite, say).items()})
-            _append_csv(rf.metrics, row)
+            append_csv_row(rf.metrics, row)
             for k, v in row.items():
                 if k.startswith(("val_", "closed_loop_")):
                     writer.add_scalar(k.replace("_", "/", 1), v, st["step"])  # type: ignore[union-attr]

@@ -16,7 +16,6 @@ from the newest PPO checkpoint or the last finished DAgger iteration, with the r
 
 from __future__ import annotations
 
-import csv
 import subprocess
 import sys
 import time
@@ -35,7 +34,7 @@ from teacher.run_dir import RunDir
 from teacher.tools.select import ANNEAL_TAG
 from tt_agents.registry import agent_factory
 from tt_envs.config import ConfigError, deep_update
-from tt_envs.fileio import atomic_write_bytes
+from tt_envs.fileio import append_csv_row, atomic_write_bytes
 from tt_envs.leaderboard.runner import run_suite
 
 __all__ = ["REPO_ROOT", "train", "evaluate_checkpoint", "WallClock", "EvalBook"]
@@ -121,13 +120,7 @@ class EvalBook:
         """Append the evaluation; copy ``ckpt`` to ``best.zip`` when it is the best so far (returns whether)."""
         row = {"tag": tag, "checkpoint": str(ckpt), "time": time.strftime("%Y-%m-%d %H:%M:%S"), **extra,
                "ds": res["ds"], "rc": res["rc"], "is": res["is"], "eval_s": res["eval_s"]}
-        f = self.run.evals_csv
-        new = not f.exists()
-        with f.open("a", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(row))
-            if new:
-                w.writeheader()
-            w.writerow(row)
+        append_csv_row(self.run.evals_csv, row)
         if self.best is None or res["ds"] > self.best["ds"]:
             atomic_write_bytes(self.run.best, Path(ckpt).read_bytes())
             self.best = {**row, "infractions": res.get("infractions", {})}

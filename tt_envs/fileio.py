@@ -8,13 +8,14 @@ after a kill.
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import tempfile
 from pathlib import Path
 from typing import Any
 
-__all__ = ["atomic_write_bytes", "atomic_write_json", "atomic_write_text"]
+__all__ = ["append_csv_row", "atomic_write_bytes", "atomic_write_json", "atomic_write_text"]
 
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
@@ -44,6 +45,18 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
 def atomic_write_json(path: str | os.PathLike, doc: Any, *, indent: int | None = 1) -> Path:
     """:func:`atomic_write_bytes` of ``json.dumps(doc, indent=indent)``."""
     return atomic_write_bytes(path, json.dumps(doc, indent=indent).encode())
+
+
+def append_csv_row(path: str | os.PathLike, row: dict[str, Any]) -> None:
+    """Append one row to a CSV log, writing the header (the row's keys) when the file is new. Logs grow a
+    row at a time, so a crash loses at most the row being written, never the file."""
+    p = Path(path)
+    new = not p.is_file()
+    with p.open("a", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(row))
+        if new:
+            w.writeheader()
+        w.writerow(row)
 
 
 def _umask() -> int:

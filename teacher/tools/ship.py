@@ -23,7 +23,7 @@ from teacher.checkpoint import PACKAGED_CHECKPOINT
 from teacher.run_dir import RunDir
 from tt_envs.fileio import atomic_write_bytes
 
-__all__ = ["PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "sha256_of", "suite_result", "ship"]
+__all__ = ["PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "sha256_of", "suite_result", "scored_results", "ship"]
 
 PACKAGED_PROVENANCE = PACKAGED_CHECKPOINT.with_name("roach.provenance.json")
 MAX_SHIPPED_BYTES = 20 * 1024 * 1024  # the project's limit on a shipped checkpoint
@@ -63,6 +63,23 @@ def suite_result(eval_dir: str | Path, agent: str = "roach") -> dict[str, Any]:
     }
 
 
+def scored_results(evals: list[str | Path], agent: str, src: Path, digest: str,
+                   default_checkpoint: str | Path | None) -> list[dict[str, Any]]:
+    """The :func:`suite_result` of each ``--eval`` folder, each checked to have scored agent ``agent``
+    on the file of sha256 ``digest`` (an eval without a checkpoint in its agent config scored
+    ``default_checkpoint``, the agent's packaged one)."""
+    results = [suite_result(e, agent) for e in evals]
+    for r in results:
+        if r["agent"] != agent:
+            raise ValueError(f"--eval {r['folder']}: scored agent {r['agent']!r}, not {agent!r}")
+        ac = r["agent_config"]
+        ck = ac.get("checkpoint") if isinstance(ac, dict) else ac
+        scored = Path(ck) if ck else (Path(default_checkpoint) if default_checkpoint else None)
+        if scored is None or not scored.is_file() or sha256_of(scored) != digest:
+            raise ValueError(f"--eval {r['folder']}: it scored {scored}, which is not {src} (missing or sha256 differ)")
+    return results
+
+
 def ship(run: str | Path | RunDir, evals: list[str | Path], *, checkpoint: str | Path | None = None,
          dest: str | Path = PACKAGED_CHECKPOINT, note: str = "", agent: str = "roach",
          default_checkpoint: str | Path | None = PACKAGED_CHECKPOINT) -> dict[str, Any]:
@@ -81,15 +98,7 @@ def ship(run: str | Path | RunDir, evals: list[str | Path], *, checkpoint: str |
     if size > MAX_SHIPPED_BYTES:
         raise ValueError(f"checkpoint: {src} is {size / 2**20:.1f} MiB, over the {MAX_SHIPPED_BYTES / 2**20:.0f} MiB limit")
     digest = sha256_of(src)
-    results = [suite_result(e, agent) for e in evals]
-    for r in results:
-        if r["agent"] != agent:
-            raise ValueError(f"--eval {r['folder']}: scored agent {r['agent']!r}, not {agent!r}")
-        ac = r["agent_config"]
-        ck = ac.get("checkpoint") if isinstance(ac, dict) else ac
-        scored = Path(ck) if ck else (Path(default_checkpoint) if default_checkpoint else None)
-        if scored is None or not scored.is_file() or sha256_of(scored) != digest:
-            raise ValueError(f"--eval {r['folder']}: it scored {scored}, which is not {src} (missing or sha256 differ)")
+    results = scored_results(evals, agent, src, digest, default_checkpoint)
     cfg = rd.read_config()
     curve = list(csv.DictReader(rd.evals_csv.open())) if rd.evals_csv.is_file() else []
     sessions = (rd.read_json(rd.sessions) or {}).get("sessions", [])

@@ -277,3 +277,27 @@ def test_cli_train_curves_and_bad_set_key(demo, tmp_path):
     assert (tmp_path / "c.png").stat().st_size > 1000
     assert main(["student", "train", "--data", str(demo), "--out", str(tmp_path / "x"), "--set", "train.nope=1"]) == 2
     assert not (tmp_path / "x").exists()
+
+
+# --- the agent ----------------------------------------------------------------------------------
+def test_tcp_is_a_drop_in_leaderboard_agent(tmp_path):
+    from students.checkpoint import save_model
+    from students.tcp.model import TCP
+    from tt_agents.base import validate_sensors
+    from tt_agents.registry import agent_factory, load_agent
+    from tt_envs.leaderboard.runner import run_suite
+
+    cfg = tiny_cfg()
+    torch.manual_seed(0)
+    p = save_model(tmp_path / "tcp.pt", "tcp", cfg, TCP(cfg.model))
+    agent = load_agent("tcp", {"checkpoint": str(p)})
+    assert not agent.privileged
+    specs = validate_sensors(agent.sensors(), privileged=False, supervision=False)
+    cam = next(s for s in specs if s["type"] == "sensor.camera.rgb")
+    assert (cam["x"], cam["z"], cam["fov"], cam["height"], cam["width"]) == (1.5, 2.5, 150.0, 64, 128)
+    res = run_suite(agent_factory("tcp", {"checkpoint": str(p)}), "smoke", shard=(0, 3))
+    recs = res["_checkpoint"]["records"]
+    assert len(recs) == 1 and recs[0]["status"] and "score_composed" in recs[0]["scores"]
+    assert res["meta"]["agent"] == "tcp"
+    with pytest.raises(FileNotFoundError, match="missing.pt does not exist"):
+        load_agent("tcp", {"checkpoint": str(tmp_path / "missing.pt")})
