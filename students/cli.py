@@ -21,14 +21,22 @@ def train_cmd(
     out: Path = typer.Option(..., "--out", "-o", help="the run folder"),
     preset: str = typer.Option("cpu", "--preset", "-p", help="cpu (this 2-core machine) or paper (SPEC sizes, a GPU)"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="override a config value, e.g. --set train.epochs=3"),
-    resume: bool = typer.Option(False, "--resume", help="continue the run in --out (its stored config; --preset / --set ignored)"),
+    resume: bool = typer.Option(False, "--resume", help="continue the run in --out with its stored config (--set only for train.closed_loop_every, wall_budget_s, num_workers, ...)"),
     steps: Optional[int] = typer.Option(None, "--steps", help="stop this session after N optimizer steps (resume later)"),
 ) -> None:
     """Train a student; resumable, DDP under torchrun, TensorBoard logs in OUT/tb."""
     from students.train import train  # torch
 
-    cfg = config_for(model, preset, parse_set_options(set_))
-    train(model, cfg, data, out, resume=resume, session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]))
+    over = parse_set_options(set_)
+    if resume:
+        extra = sorted(k for k in over if k != "train")
+        if extra:
+            raise ValueError(f"--resume: {extra[0]}.* cannot change on resume (the run's stored config is used)")
+        train(model, config_for(model, preset), data, out, resume=True, resume_overrides=over.get("train"),
+              session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]))
+        return
+    cfg = config_for(model, preset, over)
+    train(model, cfg, data, out, session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]))
 
 
 @student_app.command("curves")

@@ -54,6 +54,11 @@ class ResumeError(ValueError):
     pass
 
 
+#: train keys a ``--resume`` may change: how the run is executed and checked, never what it computes
+RESUMABLE_KEYS = ("closed_loop_every", "closed_loop_suite", "wall_budget_s", "num_workers", "torch_threads",
+                  "log_every_steps", "checkpoint_every_steps")
+
+
 def frames_for(name: str, cfg: ConfigModel, data: str | Path, split: str):
     if name == "tcp":
         from students.data import TCPFrames
@@ -179,16 +184,25 @@ def evaluate(net, loader, loss_fn, cfg, device: str, max_batches: int | None) ->
 def closed_loop(name: str, model_file: Path, suite: str, log: Callable[[str], None]) -> dict[str, float]:
     """DS / RC / IS of ``model_file`` on a validation suite of the training towns."""
     bench = TEACHER_BENCHMARKS if suite in load_benchmarks(TEACHER_BENCHMARKS).suites else None
-    res = run_suite(agent_factory(name, {"checkpoint": str(model_file)}), suite, workers=1, benchmarks_path=bench, log=log)
+    threads = torch.get_num_threads()
+    # the agent runs in this process: it sets its own (one) torch thread, and building its network
+    # draws initial weights from torch's RNG, which the training's dropout continues from afterwards
+    with torch.random.fork_rng(devices=[]):
+        try:
+            res = run_suite(agent_factory(name, {"checkpoint": str(model_file)}), suite, workers=1, benchmarks_path=bench, log=log)
+        finally:
+            torch.set_num_threads(threads)
     sc = res["global_record"]["scores"]
     return {"ds": float(sc["score_composed"]), "rc": float(sc["score_route"]), "is": float(sc["score_penalty"])}
 
 
 def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, resume: bool = False,
-          session_steps: int | None = None, command: str | None = None, log: Callable[[str], None] = print) -> dict[str, Any]:
+          resume_overrides: dict[str, Any] | None = None, session_steps: int | None = None, command: str | None = None,
+          log: Callable[[str], None] = print) -> dict[str, Any]:
     """Train (or with ``resume`` continue) student ``name`` on the collection ``data`` into ``out``;
-    ``session_steps`` stops this session after that many optimizer steps (state saved). Returns the
-    last metrics row."""
+    ``resume`` uses the run's stored config (``cfg`` is ignored) with ``resume_overrides`` of
+    :data:`RESUMABLE_KEYS` applied; ``session_steps`` stops this session after that many optimizer
+    steps (state saved). Returns the last metrics row."""
     info = init_distributed()
     say = log if info.main else (lambda _m: None)
     rf = RunFolder(out)
@@ -199,7 +213,13 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
         doc = json.loads(rf.config.read_text())
         if doc["model"] != name:
             raise ResumeError(f"--resume: {rf.root} trains {doc['model']!r}, not {name!r}")
-        cfg = MODELS[name].from_dict(doc["config"])
+        stored = MODELS[name].from_dict(doc["config"])
+        if resume_overrides:
+            bad = sorted(set(resume_overrides) - set(RESUMABLE_KEYS))
+            if bad:
+                raise ResumeError(f"--resume: train.{bad[0]} cannot change on resume (only train.{', train.'.join(RESUMABLE_KEYS)})")
+            stored = stored.replace(train=stored.train.replace(**resume_overrides))  # type: ignore[attr-defined]
+        cfg = stored
         if _sha256(data / "index.json") != doc.get("data_index_sha256"):
             raise ResumeError(f"--resume: the index of {data} differs from the run's ({doc.get('data')})")
     else:
@@ -229,7 +249,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
         net.load_state_dict(s["model"])
         opt.load_state_dict(s["optimizer"])
         torch.set_rng_state(s["rng"])
-        st = s["progress"]
+        st = {"sums": {}, **s["progress"]}
         _truncate_csv(rf.log, "step", st["step"])
         _truncate_csv(rf.metrics, "step", st["step"])
     ddp = torch.nn.parallel.DistributedDataParallel(net) if info.world > 1 else net
@@ -343,16 +363,19 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                    **{f"val_{k}": round(v, 6) for k, v in val.items()},
                    "samples_per_s": round(seen / max(ep_wall, 1e-9), 2), "epoch_wall_s": round(ep_wall, 1),
                    "elapsed_s": round(elapsed0 + time.perf_counter() - t0, 1),
-                   "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)}
+                   "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
+                   "closed_loop_ds": "", "closed_loop_rc": "", "closed_loop_is": ""}  # every row, one CSV header
+        save_state()  # before the closed loop: an error there costs no training
+        if info.main:
             if t.closed_loop_every and st["epoch"] % t.closed_loop_every == 0:
                 row.update({f"closed_loop_{k}": v for k, v in closed_loop(name, rf.last, t.closed_loop_suite, say).items()})
             append_csv_row(rf.metrics, row)
             for k, v in row.items():
-                if k.startswith(("val_", "closed_loop_")):
+                if k.startswith(("val_", "closed_loop_")) and v != "":
                     writer.add_scalar(k.replace("_", "/", 1), v, st["step"])  # type: ignore[union-attr]
             say(f"epoch {st['epoch']:3d} done: train {train_means.get('loss', float('nan')):.4f}  val {val.get('loss', float('nan')):.4f}"
                 f"  {row['samples_per_s']:.1f} samples/s")
-        save_state()
+        barrier(info)
         if budget_spent():
             stopped = True
     if stopped:
