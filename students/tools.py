@@ -21,8 +21,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from students.config import PACKAGED_DIR
 from students.train import RunFolder
-from teacher.tools.ship import scored_results, sha256_of
-from tt_envs.fileio import atomic_write_bytes
+from teacher.tools.ship import scored_results
+from tt_envs.fileio import atomic_write_bytes, sha256_file
 
 __all__ = ["curves", "ship", "MAX_SHIPPED_BYTES"]
 
@@ -78,7 +78,7 @@ def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | N
     if size > MAX_SHIPPED_BYTES:
         raise ValueError(f"checkpoint: {src} is {size / 2**20:.1f} MiB, over the {MAX_SHIPPED_BYTES / 2**20:.0f} MiB limit")
     dest = Path(dest) if dest else PACKAGED_DIR / f"{name}.pt"
-    digest = sha256_of(src)
+    digest = sha256_file(src)
     results = scored_results(evals, name, src, digest, dest)
     sessions = json.loads(rf.sessions.read_text())["sessions"] if rf.sessions.is_file() else []
     state_wall = sum(float(s.get("wall_s") or 0.0) for s in sessions)

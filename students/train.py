@@ -22,7 +22,6 @@ to 0 over the run), set before each update, so nothing else needs saving.
 from __future__ import annotations
 
 import csv
-import hashlib
 import io
 import json
 import math
@@ -43,7 +42,7 @@ from students.config import MODELS, ConfigModel
 from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
 from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
-from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json
+from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json, sha256_file
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.runner import run_suite
 
@@ -119,10 +118,6 @@ def lr_at(step: int, steps_per_epoch: int, t) -> float:
         total = max(1, t.epochs * steps_per_epoch)
         return t.lr * 0.5 * (1.0 + math.cos(math.pi * min(step, total) / total))
     return t.lr * t.step_gamma ** ((step // max(1, steps_per_epoch)) // t.step_epochs)
-
-
-def _sha256(p: Path) -> str | None:
-    return hashlib.sha256(p.read_bytes()).hexdigest() if p.is_file() else None
 
 
 def _commit() -> str | None:
@@ -207,6 +202,8 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     say = log if info.main else (lambda _m: None)
     rf = RunFolder(out)
     data = Path(data)
+    index = data / "index.json"
+    index_sha = sha256_file(index) if index.is_file() else None  # the run's identity of its data
     if resume:
         if not rf.state.is_file():
             raise ResumeError(f"--resume: {rf.state} does not exist (nothing to resume in {rf.root})")
@@ -220,7 +217,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                 raise ResumeError(f"--resume: train.{bad[0]} cannot change on resume (only train.{', train.'.join(RESUMABLE_KEYS)})")
             stored = stored.replace(train=stored.train.replace(**resume_overrides))  # type: ignore[attr-defined]
         cfg = stored
-        if _sha256(data / "index.json") != doc.get("data_index_sha256"):
+        if index_sha != doc.get("data_index_sha256"):
             raise ResumeError(f"--resume: the index of {data} differs from the run's ({doc.get('data')})")
     else:
         if rf.state.is_file() or rf.config.is_file():
@@ -235,7 +232,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     if info.main and not resume:
         rf.root.mkdir(parents=True, exist_ok=True)
         atomic_write_json(rf.config, {"model": name, "config": cfg.as_dict(), "data": str(data.resolve()),
-                                      "data_index_sha256": _sha256(data / "index.json"),
+                                      "data_index_sha256": index_sha,
                                       "train_frames": len(train_set), "val_frames": len(val_set)})
     barrier(info)
 

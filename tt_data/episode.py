@@ -20,7 +20,6 @@ error becomes a :class:`ShardError` naming the file, the frame and the field.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from pathlib import Path
@@ -31,20 +30,13 @@ import hdf5plugin
 import numpy as np
 
 from tt_data.schema import CAMERAS, FieldSpec
+from tt_envs.fileio import sha256_file
 
 __all__ = ["ShardError", "EpisodeFile", "EpisodeWriter", "write_episode", "sha256_file", "encode_lidar", "decode_lidar", "lidar_tables"]
 
 
 class ShardError(RuntimeError):
     """A missing, corrupt or truncated episode file; the message names the file, frame and field."""
-
-
-def sha256_file(path: str | os.PathLike, chunk: int = 1 << 20) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        while b := f.read(chunk):
-            h.update(b)
-    return h.hexdigest()
 
 
 # --------------------------------------------------------------------------------------------------

@@ -9,13 +9,14 @@ after a kill.
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import os
 import tempfile
 from pathlib import Path
 from typing import Any
 
-__all__ = ["append_csv_row", "atomic_write_bytes", "atomic_write_json", "atomic_write_text"]
+__all__ = ["append_csv_row", "atomic_write_bytes", "atomic_write_json", "atomic_write_text", "sha256_file"]
 
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
@@ -45,6 +46,15 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
 def atomic_write_json(path: str | os.PathLike, doc: Any, *, indent: int | None = 1) -> Path:
     """:func:`atomic_write_bytes` of ``json.dumps(doc, indent=indent)``."""
     return atomic_write_bytes(path, json.dumps(doc, indent=indent).encode())
+
+
+def sha256_file(path: str | os.PathLike, chunk: int = 1 << 20) -> str:
+    """Hex sha256 of a file's bytes, read in chunks (checkpoints and episode files are large)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        while b := f.read(chunk):
+            h.update(b)
+    return h.hexdigest()
 
 
 def append_csv_row(path: str | os.PathLike, row: dict[str, Any]) -> None:

@@ -13,7 +13,6 @@ Nothing here is teacher-specific: a student ships with its own ``agent`` name an
 from __future__ import annotations
 
 import csv
-import hashlib
 import json
 import time
 from pathlib import Path
@@ -21,20 +20,12 @@ from typing import Any
 
 from teacher.checkpoint import PACKAGED_CHECKPOINT
 from teacher.run_dir import RunDir
-from tt_envs.fileio import atomic_write_bytes
+from tt_envs.fileio import atomic_write_bytes, sha256_file
 
-__all__ = ["PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "sha256_of", "suite_result", "scored_results", "ship"]
+__all__ = ["PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "suite_result", "scored_results", "ship"]
 
 PACKAGED_PROVENANCE = PACKAGED_CHECKPOINT.with_name("roach.provenance.json")
 MAX_SHIPPED_BYTES = 20 * 1024 * 1024  # the project's limit on a shipped checkpoint
-
-
-def sha256_of(path: str | Path) -> str:
-    h = hashlib.sha256()
-    with Path(path).open("rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
 
 
 def suite_result(eval_dir: str | Path, agent: str = "roach") -> dict[str, Any]:
@@ -75,7 +66,7 @@ def scored_results(evals: list[str | Path], agent: str, src: Path, digest: str,
         ac = r["agent_config"]
         ck = ac.get("checkpoint") if isinstance(ac, dict) else ac
         scored = Path(ck) if ck else (Path(default_checkpoint) if default_checkpoint else None)
-        if scored is None or not scored.is_file() or sha256_of(scored) != digest:
+        if scored is None or not scored.is_file() or sha256_file(scored) != digest:
             raise ValueError(f"--eval {r['folder']}: it scored {scored}, which is not {src} (missing or sha256 differ)")
     return results
 
@@ -97,7 +88,7 @@ def ship(run: str | Path | RunDir, evals: list[str | Path], *, checkpoint: str |
     size = src.stat().st_size
     if size > MAX_SHIPPED_BYTES:
         raise ValueError(f"checkpoint: {src} is {size / 2**20:.1f} MiB, over the {MAX_SHIPPED_BYTES / 2**20:.0f} MiB limit")
-    digest = sha256_of(src)
+    digest = sha256_file(src)
     results = scored_results(evals, agent, src, digest, default_checkpoint)
     cfg = rd.read_config()
     curve = list(csv.DictReader(rd.evals_csv.open())) if rd.evals_csv.is_file() else []

@@ -22,7 +22,8 @@ def test_ship_writes_the_checkpoint_and_its_provenance(tiny_model, tmp_path):
     import json
     import shutil
 
-    from teacher.tools.ship import sha256_of, ship
+    from teacher.tools.ship import ship
+    from tt_envs.fileio import sha256_file
 
     _model, _venv, path, _ = tiny_model
     run = tmp_path / "run"
@@ -33,7 +34,7 @@ def test_ship_writes_the_checkpoint_and_its_provenance(tiny_model, tmp_path):
     ev = _fake_eval(tmp_path / "ev", run / "best.zip")
     dest = tmp_path / "pkg" / "roach.zip"
     prov = ship(run, [ev], dest=dest)
-    assert dest.is_file() and sha256_of(dest) == prov["sha256"] == sha256_of(path)
+    assert dest.is_file() and sha256_file(dest) == prov["sha256"] == sha256_file(path)
     saved = json.loads((tmp_path / "pkg" / "roach.provenance.json").read_text())
     assert saved["training"]["wall_time_s"] == 123.4 and saved["training"]["commits"] == ["abc"]
     assert saved["evaluation"][0]["suite"] == "town05_long" and saved["evaluation"][0]["ds"] == 80.0
@@ -52,13 +53,14 @@ def test_packaged_checkpoint_matches_its_provenance_and_drives():
     import json
 
     from teacher.checkpoint import PACKAGED_CHECKPOINT
-    from teacher.tools.ship import MAX_SHIPPED_BYTES, PACKAGED_PROVENANCE, sha256_of
+    from teacher.tools.ship import MAX_SHIPPED_BYTES, PACKAGED_PROVENANCE
+    from tt_envs.fileio import sha256_file
     from tt_agents.registry import load_agent
 
     assert PACKAGED_CHECKPOINT.is_file() and PACKAGED_PROVENANCE.is_file()
     assert PACKAGED_CHECKPOINT.stat().st_size <= MAX_SHIPPED_BYTES
     prov = json.loads(PACKAGED_PROVENANCE.read_text())
-    assert prov["sha256"] == sha256_of(PACKAGED_CHECKPOINT)
+    assert prov["sha256"] == sha256_file(PACKAGED_CHECKPOINT)
     assert prov["training"]["commands"] and prov["training"]["commits"] and prov["training"]["wall_time_s"] > 0
     assert prov["training"]["seed"] is not None
     suites = {r["suite"] for r in prov["evaluation"]}

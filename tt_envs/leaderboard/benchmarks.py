@@ -58,6 +58,7 @@ from tt_envs.leaderboard.routes_io import (
     load_scenarios,
 )
 from tt_envs.config import ConfigModel, deep_update
+from tt_envs.fileio import sha256_file
 from tt_envs.leaderboard.rules import Penalties, Rules
 from tt_envs.towns import town_names
 from tt_envs.world import _default_density
@@ -278,8 +279,8 @@ class Suite(_Model):
             "suite": self.name,
             "suite_digest": suite_digest(self),
             "rules_digest": self.rules_for().digest(),
-            "routes_sha256": _sha256_file(self.routes_path),
-            "scenarios_sha256": _sha256_file(self.scenarios_path),
+            "routes_sha256": sha256_file(self.routes_path),
+            "scenarios_sha256": sha256_file(self.scenarios_path),
             "benchmarks_file": self._file,
         }
 
@@ -408,10 +409,6 @@ def _message(err: dict) -> str:
     return f"{err['msg']}{got}"
 
 
-def _sha256_file(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
-
 def _check_suite(name: str, s: Suite, where: str) -> list[str]:
     """Checks that need files or several fields; returns error lines."""
     p = f"{where}: suites.{name}"
@@ -497,7 +494,7 @@ def suite_digest(suite: Suite) -> str:
     h.update(b"thinktwice-suite/1\nrules\n")
     h.update(json.dumps(suite.rules_for().as_dict(), sort_keys=True, separators=(",", ":")).encode())
     h.update(b"\nroutes\n")
-    h.update(bytes.fromhex(_sha256_file(suite.routes_path)))
+    h.update(bytes.fromhex(sha256_file(suite.routes_path)))
     h.update(b"\nscenarios\n")
-    h.update(bytes.fromhex(_sha256_file(suite.scenarios_path)))
+    h.update(bytes.fromhex(sha256_file(suite.scenarios_path)))
     return h.hexdigest()[:16]
