@@ -44,6 +44,8 @@ class TrainConfig(ConfigModel):
     log_every_steps: int = Field(25, ge=1)
     max_train_batches: int | None = Field(None, ge=1, description="cap per epoch (tests, smoke runs)")
     max_val_batches: int | None = Field(None, ge=1)
+    restart_repeat: int = Field(1, ge=1, description="frames where the teacher starts from standstill appear this many times per epoch")
+    restart_speed: float = Field(0.5, gt=0.0, description="'standstill' for restart_repeat: speed below this (m/s)")
     closed_loop_every: int = Field(0, ge=0, description="closed-loop check every K epochs (0: never)")
     closed_loop_suite: str = Field("teacher_val", description="a suite in the training towns (never town05)")
     amp: Literal["auto", "off", "bf16", "fp16"] = Field("auto", description="auto: fp16 on CUDA, off on CPU")
@@ -97,6 +99,7 @@ class TCPLossConfig(ConfigModel):
     speed: float = 0.05
     value: float = 0.001
     feature: float = 0.05
+    feature_norm: Literal["none", "rms"] = Field("none", description="rms: teacher features divided by their RMS over the training split")
     future_action: float = 1.0
     future_feature: float = 0.05
     waypoint: float = 1.0
@@ -141,8 +144,9 @@ PRESETS: dict[str, dict[str, dict]] = {
         "cpu": {
             "model": {"backbone_depth": 18, "backbone_width": 24, "norm": "group", "image_embed": 256,
                       "image": {"crop": (32, 64, 128, 256), "scale": 1.0}},
+            "loss": {"feature_norm": "rms"},
             "train": {"epochs": 10, "batch_size": 32, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
-                      "torch_threads": 2, "num_workers": 1, "closed_loop_every": 3},
+                      "torch_threads": 2, "num_workers": 1, "closed_loop_every": 5, "restart_repeat": 4},
         },
     },
 }

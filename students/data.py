@@ -19,7 +19,7 @@ from torch.utils.data import Dataset
 from students.config import ImageConfig
 from tt_data.dataset import DemoDataset
 
-__all__ = ["TCPFrames", "front_image", "TCP_MEAS", "TCP_FUTURES"]
+__all__ = ["TCPFrames", "front_image", "restart_mask", "TCP_MEAS", "TCP_FUTURES"]
 
 #: per-frame values TCP trains on (``meas`` fields of tt_data.schema)
 TCP_MEAS = ("speed", "target_point", "command", "label_alpha", "label_beta", "teacher_value", "waypoints", "future_index")
@@ -35,6 +35,16 @@ def front_image(rgb: np.ndarray, cfg: ImageConfig) -> np.ndarray:
         oh, ow = cfg.out_hw
         img = cv2.resize(img, (ow, oh), interpolation=cv2.INTER_AREA)
     return np.ascontiguousarray(img.transpose(2, 0, 1))
+
+
+def restart_mask(base: DemoDataset, speed_below: float) -> np.ndarray:
+    """Items where the ego stands (speed below ``speed_below`` m/s) and the teacher's acc label says go
+    (Beta mean above 0: alpha > beta). Rare (about 4 % of a collection, against 16 % standing and
+    braking), they are the only frames that teach a student to start again after a stop."""
+    if not base.episodes:
+        return np.zeros(0, bool)
+    a, b = base.column("label_alpha"), base.column("label_beta")
+    return (base.column("speed") < speed_below) & (a[:, 0] > b[:, 0])
 
 
 def _check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> None:
@@ -55,9 +65,11 @@ def _check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> N
 class TCPFrames(Dataset):
     """Item ``i``: ``image`` (3, h, w) uint8, ``speed``, ``target_point``, ``command``, the labels
     (``label_alpha`` / ``label_beta`` (2,), ``teacher_value``, ``teacher_feature`` (256,), ``waypoints``
-    (4, 2)), ``future_valid`` (4,) and ``future_label_alpha`` / ``future_label_beta`` / ``future_teacher_feature``."""
+    (4, 2)), ``future_valid`` (4,) and ``future_label_alpha`` / ``future_label_beta`` / ``future_teacher_feature``.
+    Both teacher features are divided by ``feature_scale``."""
 
-    def __init__(self, root: str | Path, split: str, image: ImageConfig, *, val_fraction: float = 0.1, split_seed: int = 0) -> None:
+    def __init__(self, root: str | Path, split: str, image: ImageConfig, *, val_fraction: float = 0.1, split_seed: int = 0,
+                 feature_scale: float = 1.0) -> None:
         root = Path(root)
         if not root.is_dir():
             raise FileNotFoundError(f"--data: {root} is not a folder (collect one with `thinktwice collect --out {root}`)")
@@ -71,6 +83,7 @@ class TCPFrames(Dataset):
                 raise ValueError(f"model.image.source_hw: {tuple(image.source_hw)} but {ep.path} stores {hw[1]}x{hw[0]} cameras "
                                  f"(--set model.image.source_hw=[{hw[0]},{hw[1]}] and a crop inside it)")
         self.image = image
+        self.feature_scale = float(feature_scale)
 
     def __len__(self) -> int:
         return len(self.base)
@@ -80,5 +93,8 @@ class TCPFrames(Dataset):
         out = {k: x[k] for k in ("speed", "target_point", "command", "label_alpha", "label_beta", "teacher_value",
                                  "teacher_feature", "waypoints", "future_valid", *(f"future_{f}" for f in TCP_FUTURES))}
         out["command"] = out["command"].long()
+        if self.feature_scale != 1.0:
+            for k in ("teacher_feature", "future_teacher_feature"):
+                out[k] = out[k].float() / self.feature_scale
         out["image"] = torch.from_numpy(front_image(x["rgb"][0].numpy(), self.image))
         return out

@@ -10,7 +10,8 @@ A run folder ``RUN`` holds::
     tb/                TensorBoard events (SB3's convention: ``tensorboard --logdir RUN/tb``)
     sessions.json      command, commit, start and wall time of every session
 
-Determinism: the order of epoch ``e`` is ``randperm(n)`` under a generator seeded ``(seed, e)``; a
+Determinism: the order of epoch ``e`` is a ``randperm`` of the epoch's pool (every frame, plus extra
+copies of the teacher's restarts from standstill with ``restart_repeat``) under a generator seeded ``(seed, e)``; a
 global batch is the next ``batch_size`` indices (the last incomplete one dropped); process ``r`` of
 ``N`` takes its contiguous share. Dropout draws from torch's global RNG, saved in ``state.pt``. So
 ``--resume`` from any step reproduces the uninterrupted run exactly (a test checks the weights).
@@ -58,13 +59,33 @@ RESUMABLE_KEYS = ("closed_loop_every", "closed_loop_suite", "wall_budget_s", "nu
                   "log_every_steps", "checkpoint_every_steps")
 
 
-def frames_for(name: str, cfg: ConfigModel, data: str | Path, split: str):
+def frames_for(name: str, cfg: ConfigModel, data: str | Path):
+    """(train split, val split, data facts for config.json) of student ``name``. With
+    ``loss.feature_norm: rms`` both splits' teacher features are divided by the training split's RMS
+    (the val split must not set its own scale)."""
     if name == "tcp":
         from students.data import TCPFrames
 
         t = cfg.train  # type: ignore[attr-defined]
-        return TCPFrames(data, split, cfg.model.image, val_fraction=t.val_fraction, split_seed=t.split_seed)  # type: ignore[attr-defined]
+        kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
+        train_set = TCPFrames(data, "train", cfg.model.image, **kw)  # type: ignore[attr-defined]
+        scale = train_set.base.field_rms("teacher_feature") if cfg.loss.feature_norm == "rms" else 1.0  # type: ignore[attr-defined]
+        train_set.feature_scale = scale
+        val_set = TCPFrames(data, "val", cfg.model.image, feature_scale=scale, **kw)  # type: ignore[attr-defined]
+        return train_set, val_set, {"feature_scale": scale}
     raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
+
+
+def epoch_pool(train_set, t) -> np.ndarray:
+    """The indices an epoch permutes: every frame once, the teacher's restarts from standstill
+    (:func:`students.data.restart_mask`) ``restart_repeat`` times."""
+    pool = np.arange(len(train_set))
+    if t.restart_repeat > 1:
+        from students.data import restart_mask
+
+        extra = np.flatnonzero(restart_mask(train_set.base, t.restart_speed))
+        pool = np.concatenate([pool, np.tile(extra, t.restart_repeat - 1)])
+    return pool
 
 
 def loss_for(name: str) -> Callable:
@@ -89,17 +110,18 @@ class RunFolder:
 
 
 class EpochSampler(Sampler[int]):
-    """This process's indices of epoch ``epoch`` from global batch ``start_batch`` on (see module doc)."""
+    """This process's indices of epoch ``epoch`` from global batch ``start_batch`` on: a permutation of
+    ``pool`` (item indices, repeats allowed; see module doc)."""
 
-    def __init__(self, n: int, batch_size: int, seed: int, epoch: int, start_batch: int, info: DistInfo,
+    def __init__(self, pool: np.ndarray, batch_size: int, seed: int, epoch: int, start_batch: int, info: DistInfo,
                  max_batches: int | None = None) -> None:
-        self.n, self.B, self.seed, self.epoch, self.start = n, batch_size, seed, epoch, start_batch
+        self.pool, self.B, self.seed, self.epoch, self.start = np.asarray(pool), batch_size, seed, epoch, start_batch
         self.part = rank_slice(batch_size, info)
-        self.batches = batches_per_epoch(n, batch_size, max_batches)
+        self.batches = batches_per_epoch(len(self.pool), batch_size, max_batches)
 
     def __iter__(self) -> Iterator[int]:
         g = torch.Generator().manual_seed(int(self.seed) * 100_003 + int(self.epoch))
-        perm = torch.randperm(self.n, generator=g).tolist()
+        perm = self.pool[torch.randperm(len(self.pool), generator=g).numpy()].tolist()
         for b in range(self.start, self.batches):
             yield from perm[b * self.B : (b + 1) * self.B][self.part]
 
@@ -225,15 +247,16 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     t = cfg.train  # type: ignore[attr-defined]
     threads = t.torch_threads or max(1, (torch.get_num_threads() if info.world == 1 else 1) - t.num_workers)
     torch.set_num_threads(threads)
-    train_set = frames_for(name, cfg, data, "train")
-    val_set = frames_for(name, cfg, data, "val")
+    train_set, val_set, facts = frames_for(name, cfg, data)
+    pool = epoch_pool(train_set, t)
     if len(train_set) < t.batch_size:
         raise ValueError(f"train.batch_size: {t.batch_size} exceeds the {len(train_set)} training frames of {data}")
     if info.main and not resume:
         rf.root.mkdir(parents=True, exist_ok=True)
         atomic_write_json(rf.config, {"model": name, "config": cfg.as_dict(), "data": str(data.resolve()),
                                       "data_index_sha256": index_sha,
-                                      "train_frames": len(train_set), "val_frames": len(val_set)})
+                                      "train_frames": len(train_set), "val_frames": len(val_set),
+                                      "epoch_items": len(pool), **facts})
     barrier(info)
 
     torch.manual_seed(t.seed)
@@ -252,7 +275,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     ddp = torch.nn.parallel.DistributedDataParallel(net) if info.world > 1 else net
     loss_fn = loss_for(name)
     autocast, scaler = _autocast(t.amp, info.device)
-    spe = batches_per_epoch(len(train_set), t.batch_size, t.max_train_batches)
+    spe = batches_per_epoch(len(pool), t.batch_size, t.max_train_batches)
     per_rank = t.batch_size // info.world
     writer = None
     if info.main:
@@ -285,7 +308,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     stopped = False
     net.train()
     while st["epoch"] < t.epochs and not stopped:
-        sampler = EpochSampler(len(train_set), t.batch_size, t.seed, st["epoch"], st["batch"], info, t.max_train_batches)
+        sampler = EpochSampler(pool, t.batch_size, t.seed, st["epoch"], st["batch"], info, t.max_train_batches)
         # the loaders get their own generator: creating one must not draw from torch's global RNG
         # (dropout's), or a resumed session would diverge from the uninterrupted run
         loader = DataLoader(train_set, batch_size=per_rank, sampler=sampler, num_workers=t.num_workers, drop_last=True,

@@ -103,6 +103,24 @@ class DemoDataset(Dataset):
     def __len__(self) -> int:
         return len(self._row)
 
+    def column(self, name: str) -> np.ndarray:
+        """``meas[name]`` of every item, in item order (samplers and statistics; reads no big field)."""
+        if not self.episodes:
+            return np.zeros(0)
+        offsets = np.cumsum([0] + [len(ep.meas) for ep in self.episodes[:-1]])
+        return np.concatenate([ep.meas[name] for ep in self.episodes])[offsets[self._ep] + self._row]
+
+    def field_rms(self, field: str) -> float:
+        """Root mean square of big field ``field`` over every kept frame (float64 sums, so it is exact
+        enough to be the same on every run over the same files)."""
+        sq, n = 0.0, 0
+        for k, ep in enumerate(self.episodes):
+            rows = self._row[self._ep == k]
+            a = np.asarray(ep.read(field, slice(None)), np.float64)[rows]
+            sq += float((a * a).sum())
+            n += a.size
+        return float(np.sqrt(sq / max(n, 1)))
+
     def locate(self, i: int) -> tuple[Path, int]:
         """(episode file, row) of item ``i``."""
         return self.episodes[int(self._ep[i])].path, int(self._row[i])
