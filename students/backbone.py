@@ -85,8 +85,16 @@ class ResNet(nn.Module):
                 nn.init.zeros_(m.bias)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.stages(x)[-1]
+
+    def stages(self, x: torch.Tensor) -> list[torch.Tensor]:
+        """The outputs of the 4 stages, strides 4, 8, 16, 32 (channels width · 1, 2, 4, 8): an FPN's inputs."""
         x = self.maxpool(self.relu(self.bn1(self.conv1(x))))
-        return self.layer4(self.layer3(self.layer2(self.layer1(x))))
+        out = []
+        for layer in (self.layer1, self.layer2, self.layer3, self.layer4):
+            x = layer(x)
+            out.append(x)
+        return out
 
 
 def resnet(depth: int, width: int = 64, norm: Norm = "batch") -> ResNet:

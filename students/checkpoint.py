@@ -27,6 +27,10 @@ def build_model(name: str, cfg: ConfigModel) -> torch.nn.Module:
         from students.tcp.model import TCP
 
         return TCP(cfg.model)  # type: ignore[attr-defined]
+    if name == "thinktwice":
+        from students.thinktwice.model import ThinkTwice
+
+        return ThinkTwice(cfg.model)  # type: ignore[attr-defined]
     raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
 
 

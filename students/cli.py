@@ -16,7 +16,7 @@ student_app = typer.Typer(help="Train, plot and ship the students (TCP).", no_ar
 
 @student_app.command("train")
 def train_cmd(
-    model: str = typer.Option("tcp", "--model", "-m", help="tcp"),
+    model: str = typer.Option("tcp", "--model", "-m", help="tcp | thinktwice"),
     data: Path = typer.Option(..., "--data", "-d", help="a collection folder (thinktwice collect --out DATA)"),
     out: Path = typer.Option(..., "--out", "-o", help="the run folder"),
     preset: str = typer.Option("cpu", "--preset", "-p", help="cpu (this 2-core machine) or paper (SPEC sizes, a GPU)"),

@@ -1,8 +1,8 @@
 """Typed configs of the student framework: training (shared by every student) and TCP's model, loss
 and closed-loop control. Defaults are the shipped recipe; :data:`PRESETS` are named overrides.
 
-Every value comes from SPEC §8 (TCP) or the released TCP code where the SPEC is silent (noted per
-field). ``StudentConfig.from_dict`` refuses an unknown key with the key's dotted name.
+Every value comes from SPEC §8 (TCP) / §9 (ThinkTwice) or the released code where the SPEC is silent
+(noted per field). ``StudentConfig.from_dict`` refuses an unknown key with the key's dotted name.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from pydantic import Field, model_validator
 from tt_envs.config import ConfigModel, deep_update
 
 __all__ = ["PACKAGED_DIR", "TrainConfig", "ImageConfig", "TCPModelConfig", "TCPLossConfig", "TCPControlConfig", "TCPConfig",
+           "ThinkTwiceModelConfig", "ThinkTwiceLossConfig", "ThinkTwiceControlConfig", "ThinkTwiceConfig",
            "PRESETS", "MODELS", "config_for"]
 
 #: where shipped student checkpoints live (package data): ``<model>.pt`` + ``<model>.provenance.json``
@@ -134,7 +135,105 @@ class TCPConfig(ConfigModel):
     train: TrainConfig = Field(default_factory=TrainConfig)
 
 
-MODELS: dict[str, type[ConfigModel]] = {"tcp": TCPConfig}
+class ThinkTwiceModelConfig(ConfigModel):
+    """SPEC §9's student; the paper's sizes where the stored data allows (``paper`` preset)."""
+
+    source_hw: tuple[int, int] = Field(STORED_CAMERA_HW, description="(height, width) of the collection's 4 cameras")
+    image_scale: float = Field(1.0, gt=0.0, le=1.0, description="every camera is downscaled by this (cv2 INTER_AREA)")
+    backbone_depth: Literal[18, 34] = Field(34, description="paper: ResNet-50 (we have basic-block ResNets only)")
+    backbone_width: int = Field(64, ge=8)
+    norm: Literal["batch", "group"] = "batch"
+    depth_stride: Literal[8, 16] = Field(16, description="feature stride of the depth / context / semantic head (released: 16)")
+    depth_bins: int = Field(80, ge=4, description="SPEC §9: 80 bins over 1-41 m")
+    depth_min: float = Field(1.0, gt=0.0)
+    depth_max: float = Field(41.0, gt=1.0)
+    context_channels: int = Field(64, ge=4, description="lifted camera features per pixel")
+    history_gradient: bool = Field(True, description="False: the t - 0.5 s frame's encoder pass gets no gradient (about a third less compute)")
+    lidar_cells: int = Field(42, ge=21, description="LiDAR BEV grid side (the Look samples it; pooled to 21 for the fusion)")
+    lidar_channels: int = Field(32, ge=4)
+    lidar_max_points: int = Field(16384, ge=64, description="points per sweep the loader keeps (every k-th)")
+    bev_channels: int = Field(32, description="fused BEV = the teacher's conv map 2 (32 x 21 x 21)")
+    measurement_hidden: int = Field(128, ge=8)
+    hidden: int = Field(256, description="the 256-d feature (the teacher's)")
+    head_hidden: int = Field(512, ge=16, description="width of the coarse head's MLPs (released: 512)")
+    waypoints: int = Field(4, ge=4, le=4)
+    decoder_layers: int = Field(5, ge=0, description="stacked Look / Predict / Refine layers (0: the TCP-style coarse head alone)")
+    look: bool = Field(True, description="False: no Look module (its feature is zeros, its parameters unused)")
+    predict: bool = Field(True, description="False: no Predict module")
+    teacher_forcing: bool = Field(True, description="training: a second decoder pass on the ground truth, its future maps supervised by the teacher's")
+    look_embed: int = Field(256, ge=8, description="camera features / queries of the deformable attention")
+    look_heads: int = Field(8, ge=1)
+    look_levels: int = Field(4, ge=1, le=4)
+    look_points: int = Field(8, ge=1)
+    look_heights: tuple[float, float, int] = Field((-4.0, 10.0, 15), description="(z min, z max, count) of each waypoint's pillar of reference points (released)")
+    refine_hidden: int = Field(512, ge=16, description="Refine MLP width (released: 512)")
+    released_lidar_look_zero: bool = Field(False, description="released code: LiDAR look features are zeroed")
+    released_single_camera_look: bool = Field(False, description="released code: one camera-look vector (an unmasked mean) repeated for all waypoints")
+    released_unused_prediction_residual: bool = Field(False, description="released code: the prediction residual is computed, not used")
+    dropout: float = Field(0.0, ge=0.0, lt=1.0)
+    min_concentration: float = Field(1e-3, ge=0.0)
+
+    @model_validator(mode="after")
+    def _check(self) -> "ThinkTwiceModelConfig":
+        H, W = self.image_hw
+        if H % 32 or W % 32:
+            raise ValueError(f"model.image_scale: cameras of {W}x{H} must be a multiple of 32 on both sides")
+        if self.look_embed % self.look_heads:
+            raise ValueError(f"model.look_heads: {self.look_heads} does not divide look_embed {self.look_embed}")
+        return self
+
+    @property
+    def image_hw(self) -> tuple[int, int]:
+        return int(round(self.source_hw[0] * self.image_scale)), int(round(self.source_hw[1] * self.image_scale))
+
+
+class ThinkTwiceLossConfig(ConfigModel):
+    """SPEC §9 (the released config's weights)."""
+
+    action: float = 15.0
+    future_action: float = 3.75
+    waypoint: float = 15.0
+    speed: float = 1.0
+    value: float = 0.001
+    feature: float = 0.05
+    refine_feature: float = 0.005
+    map2: float = 0.25
+    map3: float = 1.0 / 3.0
+    map4: float = 0.25
+    map5: float = 1.0 / 11.0
+    refine_map: float = 0.25
+    forced_future_map: float = 0.25
+    forced_offset: float = 1.0
+    semantic: float = 10.0
+    depth: float = 1.0
+    focal_gamma: float = 2.0
+    map_clamp: float = Field(5.0, gt=0.0, description="released: smooth-L1 of the maps clamped at 5 per element")
+    feature_norm: Literal["none", "rms"] = Field("none", description="rms: teacher feature and maps divided by their RMS over the training split")
+
+
+class ThinkTwiceControlConfig(ConfigModel):
+    """The released ThinkTwice agent's control (SPEC §9); the PID is TCP's (same gains)."""
+
+    pid: TCPControlConfig = Field(default_factory=TCPControlConfig)
+    brake_threshold: float = Field(0.2, ge=0.0, le=1.0, description="brake if either head brakes more")
+    turn_steer: float = Field(0.07, ge=0.0, description="|steer| above: turning")
+    speed_cap_turn: float = Field(1.5, ge=0.0, description="m/s; above it the throttle is capped at crawl_throttle (turning)")
+    speed_cap: float = Field(3.5, ge=0.0, description="m/s; the same when not turning")
+    crawl_throttle: float = Field(0.05, ge=0.0, le=1.0)
+    throttle_turn: float = Field(0.4, ge=0.0, le=1.0)
+    throttle: float = Field(0.6, ge=0.0, le=1.0)
+    stuck_speed: float = Field(0.5, ge=0.0, description="m/s; slower counts as standing")
+    stuck_s: float = Field(1.0, gt=0.0, description="released: 20 ticks at 20 Hz; creep once standing longer")
+
+
+class ThinkTwiceConfig(ConfigModel):
+    model: ThinkTwiceModelConfig = Field(default_factory=ThinkTwiceModelConfig)
+    loss: ThinkTwiceLossConfig = Field(default_factory=ThinkTwiceLossConfig)
+    control: ThinkTwiceControlConfig = Field(default_factory=ThinkTwiceControlConfig)
+    train: TrainConfig = Field(default_factory=lambda: TrainConfig(epochs=60, schedule="cosine"))
+
+
+MODELS: dict[str, type[ConfigModel]] = {"tcp": TCPConfig, "thinktwice": ThinkTwiceConfig}
 
 #: Named overrides of a model's defaults. ``paper``: SPEC §8's sizes (ResNet-34, the whole stored
 #: front image) for a GPU; ``cpu``: what trains on this project's 2-core machine in 2 h (README).
@@ -147,6 +246,17 @@ PRESETS: dict[str, dict[str, dict]] = {
             "loss": {"feature_norm": "rms"},
             "train": {"epochs": 10, "batch_size": 32, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
                       "torch_threads": 2, "num_workers": 1, "closed_loop_every": 5, "restart_repeat": 4},
+        },
+    },
+    "thinktwice": {
+        "paper": {},
+        "cpu": {
+            "model": {"image_scale": 0.5, "backbone_depth": 18, "backbone_width": 16, "norm": "group", "depth_stride": 8,
+                      "depth_bins": 40, "context_channels": 32, "lidar_max_points": 8192, "head_hidden": 256,
+                      "history_gradient": False, "look_embed": 32, "look_heads": 4, "look_levels": 3, "look_points": 4, "look_heights": (-1.0, 3.0, 5), "refine_hidden": 256},
+            "loss": {"feature_norm": "rms"},
+            "train": {"epochs": 6, "batch_size": 16, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
+                      "torch_threads": 2, "num_workers": 1, "closed_loop_every": 3, "restart_repeat": 4},
         },
     },
 }

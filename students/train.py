@@ -61,8 +61,8 @@ RESUMABLE_KEYS = ("closed_loop_every", "closed_loop_suite", "wall_budget_s", "nu
 
 def frames_for(name: str, cfg: ConfigModel, data: str | Path):
     """(train split, val split, data facts for config.json) of student ``name``. With
-    ``loss.feature_norm: rms`` both splits' teacher features are divided by the training split's RMS
-    (the val split must not set its own scale)."""
+    ``loss.feature_norm: rms`` both splits' teacher features (ThinkTwice: and maps) are divided by the
+    training split's RMS (the val split must not set its own scale)."""
     if name == "tcp":
         from students.data import TCPFrames
 
@@ -73,6 +73,16 @@ def frames_for(name: str, cfg: ConfigModel, data: str | Path):
         train_set.feature_scale = scale
         val_set = TCPFrames(data, "val", cfg.model.image, feature_scale=scale, **kw)  # type: ignore[attr-defined]
         return train_set, val_set, {"feature_scale": scale}
+    if name == "thinktwice":
+        from students.thinktwice.data import TEACHER_TARGETS, ThinkTwiceFrames
+
+        t = cfg.train  # type: ignore[attr-defined]
+        kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
+        train_set = ThinkTwiceFrames(data, "train", cfg.model, **kw)  # type: ignore[attr-defined]
+        scales = {k: train_set.base.field_rms(k) for k in TEACHER_TARGETS} if cfg.loss.feature_norm == "rms" else {}  # type: ignore[attr-defined]
+        train_set.scales = scales
+        val_set = ThinkTwiceFrames(data, "val", cfg.model, scales=scales, **kw)  # type: ignore[attr-defined]
+        return train_set, val_set, {"target_scales": scales}
     raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
 
 
@@ -93,6 +103,10 @@ def loss_for(name: str) -> Callable:
         from students.tcp.loss import tcp_loss
 
         return tcp_loss
+    if name == "thinktwice":
+        from students.thinktwice.loss import thinktwice_loss
+
+        return thinktwice_loss
     raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
 
 
@@ -164,6 +178,8 @@ def _to(batch: dict[str, torch.Tensor], device: str) -> dict[str, torch.Tensor]:
 
 
 def _forward(net, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    if getattr(getattr(net, "module", net), "takes_batch", False):
+        return net(batch)
     return net(batch["image"], batch["speed"], batch["target_point"], batch["command"])
 
 

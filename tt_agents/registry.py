@@ -29,6 +29,7 @@ _REGISTRY: dict[str, str] = {
     "roach": "teacher.agent:RoachAgent",
     "roach_eb": "tt_data.driver:RoachEBAgent",
     "tcp": "students.tcp.agent:TCPAgent",
+    "thinktwice": "students.thinktwice.agent:ThinkTwiceAgent",
 }
 
 

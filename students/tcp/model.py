@@ -25,7 +25,7 @@ from torch.nn import functional as F
 from students.backbone import ResNet
 from students.config import TCPModelConfig
 
-__all__ = ["TCP", "N_COMMANDS", "SPEED_SCALE", "IMAGENET_MEAN", "IMAGENET_STD"]
+__all__ = ["TCP", "measurement_vector", "N_COMMANDS", "SPEED_SCALE", "IMAGENET_MEAN", "IMAGENET_STD"]
 
 N_COMMANDS = 6
 SPEED_SCALE = 12.0  # SPEC §8: speed / 12
@@ -69,6 +69,12 @@ class _BetaHead(nn.Module):
         return (torch.exp(m * torch.tanh(self.alpha(x) / m)) + self.floor, torch.exp(m * torch.tanh(self.beta(x) / m)) + self.floor)
 
 
+def measurement_vector(speed: torch.Tensor, target_point: torch.Tensor, command: torch.Tensor) -> torch.Tensor:
+    """SPEC §8's [speed / 12, target point (2), command one-hot (6)] (ThinkTwice's too)."""
+    onehot = F.one_hot(command.long().clamp(0, N_COMMANDS - 1), N_COMMANDS).to(target_point.dtype)
+    return torch.cat([speed.view(-1, 1).to(target_point.dtype) / SPEED_SCALE, target_point, onehot], dim=1)
+
+
 class TCP(nn.Module):
     def __init__(self, cfg: TCPModelConfig) -> None:
         super().__init__()
@@ -101,9 +107,7 @@ class TCP(nn.Module):
         self.output_ctrl = _mlp(h, 256, h)
 
     def measurement_vector(self, speed: torch.Tensor, target_point: torch.Tensor, command: torch.Tensor) -> torch.Tensor:
-        """SPEC §8's [speed / 12, target point (2), command one-hot (6)]."""
-        onehot = F.one_hot(command.long().clamp(0, N_COMMANDS - 1), N_COMMANDS).to(target_point.dtype)
-        return torch.cat([speed.view(-1, 1).to(target_point.dtype) / SPEED_SCALE, target_point, onehot], dim=1)
+        return measurement_vector(speed, target_point, command)
 
     def forward(self, image: torch.Tensor, speed: torch.Tensor, target_point: torch.Tensor,
                 command: torch.Tensor) -> dict[str, torch.Tensor]:

@@ -1,0 +1,160 @@
+"""``thinktwice``: the ThinkTwice student as a drop-in leaderboard agent (sensors only, no privileged access).
+
+Sensors, CARLA-style: the 4 RGB cameras of SPEC §6 at the size the collection stored (the checkpoint's
+``model.source_hw``), the LiDAR of the collection (``sensor.lidar.ray_cast``, 32 channels × 1024 at
+10 Hz by default), GNSS, IMU and the speedometer. Each tick: GNSS → local position, compass → yaw; the
+route planners of TCP's agent give the target point and the command; the network sees the 4 cameras
+downscaled as in training (:func:`students.thinktwice.data.camera_images`), the thinned LiDAR sweep
+(:func:`~students.thinktwice.data.thin_lidar`), and the frame of 0.5 s ago: the agent keeps each
+tick's camera + LiDAR BEV (``frame_bev``) with its pose and feeds the one from 5 ticks back, so the
+t − 0.5 s frame costs nothing (before 0.5 s have passed it uses the current frame, as the collection's
+first frame does). Control: :class:`students.thinktwice.control.ThinkTwiceController`.
+
+Config (``load_agent("thinktwice", config)``): ``None`` (the packaged ``students/checkpoints/thinktwice.pt``),
+a checkpoint path, or ``{"checkpoint": path, "torch_threads": 1, "control": {...overrides}}``.
+``self.debug`` holds the last tick's waypoints of every layer, the Look's projected points and the
+controls (``thinktwice drive --video`` draws them).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from students.config import PACKAGED_DIR
+from tt_agents.base import Agent, Control
+from tt_envs import constants as C
+from tt_envs.config import ConfigModel
+from tt_envs.route.planning import RoutePlanner, ego_frame_target
+from tt_envs.sensors.camera import default_rig
+from tt_envs.sensors.lidar import LidarSpec
+from tt_envs.sensors.measurements import gnss_to_local, yaw_from_compass
+
+__all__ = ["ThinkTwiceAgent", "ThinkTwiceAgentConfig", "DEFAULT_CHECKPOINT", "HISTORY_S"]
+
+DEFAULT_CHECKPOINT = PACKAGED_DIR / "thinktwice.pt"
+#: the second frame's age (SPEC §6: t and t − 0.5 s)
+HISTORY_S = 0.5
+CAMERA_IDS = ("rgb_front", "rgb_left", "rgb_right", "rgb_back")
+
+
+class ThinkTwiceAgentConfig(ConfigModel):
+    checkpoint: Path | None = None  # None: DEFAULT_CHECKPOINT
+    torch_threads: int | None = 1
+    control: dict | None = None  # overrides of the checkpoint's ThinkTwiceControlConfig
+
+
+def sensor_specs(height: int, width: int, lidar: LidarSpec | None = None) -> list[dict]:
+    """The 4 cameras of SPEC §6 and the collection's LiDAR as CARLA sensor declarations."""
+    out = []
+    for cid, cam in zip(CAMERA_IDS, default_rig(width, height)):
+        out.append({"type": "sensor.camera.rgb", "id": cid, **{k: float(getattr(cam, k)) for k in ("x", "y", "z", "roll", "pitch", "yaw", "fov")},
+                    "width": int(width), "height": int(height)})
+    ls = lidar or LidarSpec()
+    hz = C.DEFAULT_TICK_HZ
+    out.append({"type": "sensor.lidar.ray_cast", "id": "lidar", "x": ls.x, "y": ls.y, "z": ls.z, "roll": 0.0, "pitch": 0.0, "yaw": 0.0,
+                "channels": ls.channels, "range": ls.range, "upper_fov": ls.upper_fov, "lower_fov": ls.lower_fov,
+                "rotation_frequency": hz, "points_per_second": int(ls.channels * ls.horizontal_resolution * hz)})
+    return out
+
+
+class ThinkTwiceAgent(Agent):
+    name = "thinktwice"
+    privileged = False
+
+    def setup(self, config: dict | str | None) -> None:
+        import torch
+
+        from students.checkpoint import load_model
+        from students.thinktwice.data import scaled_ego2img
+
+        if config is None:
+            config = {}
+        elif isinstance(config, (str, Path)):
+            config = {"checkpoint": str(config)}
+        c = ThinkTwiceAgentConfig.from_dict(config)
+        self.checkpoint = Path(c.checkpoint or DEFAULT_CHECKPOINT)
+        if c.torch_threads:
+            torch.set_num_threads(int(c.torch_threads))
+        _, self.cfg, self.net, self.meta = load_model(self.checkpoint, expect="thinktwice")
+        self.control_cfg = self.cfg.control.replace(**(c.control or {})) if c.control else self.cfg.control
+        m = self.cfg.model
+        H, W = m.source_hw
+        self.ego2img = torch.from_numpy(np.stack([scaled_ego2img(cam.ego2img, m.image_scale) for cam in default_rig(W, H)]))[None]
+        self.lag = max(1, int(round(HISTORY_S * C.DEFAULT_TICK_HZ)))
+        self.debug: dict[str, Any] = {}
+        self._reset_route_state()
+
+    def _reset_route_state(self) -> None:
+        from students.thinktwice.control import ThinkTwiceController
+
+        self.controller = ThinkTwiceController(self.control_cfg, C.DEFAULT_TICK_HZ)
+        self.target_planner = RoutePlanner.for_target_point()
+        self.command_planner = RoutePlanner.for_command()
+        self.history: deque = deque(maxlen=self.lag)  # (frame_bev, pose) of the last `lag` ticks
+
+    def sensors(self) -> list[dict]:
+        H, W = self.cfg.model.source_hw
+        return sensor_specs(H, W) + [{"type": "sensor.other.gnss", "id": "gps"}, {"type": "sensor.other.imu", "id": "imu"},
+                                     {"type": "sensor.speedometer", "id": "speed"}]
+
+    def set_global_plan(self, gps_plan: list, world_plan: list) -> None:
+        super().set_global_plan(gps_plan, world_plan)
+        self._reset_route_state()
+        lat = np.array([g["lat"] for g, _ in gps_plan])
+        lon = np.array([g["lon"] for g, _ in gps_plan])
+        xy = gnss_to_local(lat, lon)
+        opts = np.array([int(o) for _, o in gps_plan])
+        self.target_planner.set_route(xy, opts)
+        self.command_planner.set_route(xy, opts)
+
+    def observe(self, input_data: dict) -> dict[str, Any]:
+        """The network's inputs from the sensor readings (what :class:`ThinkTwiceFrames` gives), batch of 1."""
+        import torch
+
+        from students.thinktwice.data import camera_images, thin_lidar
+
+        m = self.cfg.model
+        rgb = np.stack([np.ascontiguousarray(input_data[c][1][..., 2::-1]) for c in CAMERA_IDS])
+        pts = np.asarray(input_data["lidar"][1], np.float32)
+        lidar, n = thin_lidar(pts, len(pts), m.lidar_max_points)
+        g = input_data["gps"][1]
+        pos = gnss_to_local(g[0], g[1])
+        yaw = float(yaw_from_compass(input_data["imu"][1][6]))
+        target_xy, _ = self.target_planner.run_step(pos)
+        _, command = self.command_planner.run_step(pos)
+        return {
+            "images": torch.from_numpy(camera_images(rgb, m.image_hw))[None],
+            "lidar": torch.from_numpy(lidar)[None], "lidar_count": torch.tensor([n]),
+            "ego2img": self.ego2img,
+            "pose": torch.tensor([[float(pos[0]), float(pos[1]), yaw]], dtype=torch.float64),
+            "speed": torch.tensor([float(input_data["speed"][1]["speed"])]),
+            "target_point": torch.from_numpy(ego_frame_target(target_xy, pos, yaw).astype(np.float32))[None],
+            "command": torch.tensor([int(C.command_index(command))]),
+        }
+
+    def run_step(self, input_data, timestamp) -> Control:
+        import torch
+
+        from teacher.distributions import beta_mode
+
+        obs = self.observe(input_data)
+        with torch.inference_mode():
+            if self.history:  # the oldest kept frame: 0.5 s ago once the buffer is full
+                hist_bev, hist_pose = self.history[0]
+                out = self.net({**obs, "hist_frame_bev": hist_bev, "hist_pose": hist_pose})
+            else:  # the first tick: the current frame is its own history
+                out = self.net({**obs, "hist_images": obs["images"], "hist_lidar": obs["lidar"],
+                                "hist_lidar_count": obs["lidar_count"], "hist_pose": obs["pose"]})
+            self.history.append((out["frame_bev"], obs["pose"]))
+            acc, steer = (beta_mode(out["alpha"], out["beta"])[0] * 2.0 - 1.0).tolist()
+            wp = out["waypoints"][0].numpy()
+        speed = float(obs["speed"][0])
+        target = obs["target_point"][0].numpy()
+        throttle, steer, brake, dbg = self.controller.step(acc, steer, wp, speed, target)
+        self.debug = {"waypoints_layers": out["waypoints_layers"][0].numpy(), "target_point": target, "command": int(obs["command"][0]),
+                      "look_uv": out["look_uv"][0].numpy() if "look_uv" in out else None, **dbg}
+        return Control(throttle, steer, brake)

@@ -1,0 +1,79 @@
+"""The ThinkTwice student (SPEC §9): :mod:`~students.thinktwice.encoder` → coarse head → stacked
+decoder layers (:mod:`~students.thinktwice.decoder`).
+
+``forward(batch)`` takes the dict of :class:`students.thinktwice.data.ThinkTwiceFrames` (the agent
+builds the same keys from its sensors) and returns:
+
+* ``waypoints_layers`` (N, L + 1, 4, 2) and ``alpha_layers`` / ``beta_layers`` (N, L + 1, 4, 2): the
+  coarse head's prediction (index 0) and every layer's refinement; ``waypoints``, ``alpha``,
+  ``beta`` are the last layer's (now: step 0);
+* ``speed``, ``value_traj`` / ``value_ctrl``, ``feature_traj`` / ``feature_ctrl`` (the coarse head),
+  ``maps`` (the pyramid, distilled from the teacher's maps 2–5), ``refine_maps`` / ``refine_features``
+  (each layer's updated BEV and 256-d feature), ``depth_logits`` / ``semantic_logits`` (the LSS head);
+* training with ``teacher_forcing``: ``forced_*`` from a second decoder pass on the ground-truth
+  waypoints and controls (``forced_future_maps`` is supervised by the teacher's next 4 maps);
+* ``look_uv`` (N, L, 4, Q, 2): where each layer's Look projected the waypoints (videos).
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from students.config import ThinkTwiceModelConfig
+from students.tcp.model import _mlp, measurement_vector
+from students.thinktwice.decoder import CoarseHead, Decoder, beta_from_raw, raw_from_beta
+from students.thinktwice.encoder import Encoder
+
+__all__ = ["ThinkTwice"]
+
+
+class ThinkTwice(nn.Module):
+    takes_batch = True  # forward(batch dict) (students.train)
+
+    def __init__(self, cfg: ThinkTwiceModelConfig) -> None:
+        super().__init__()
+        self.cfg = cfg
+        self.encoder = Encoder(cfg)
+        self.measurements = _mlp(1 + 2 + 6, cfg.measurement_hidden, cfg.measurement_hidden)
+        self.coarse = CoarseHead(cfg)
+        self.decoder = Decoder(cfg)
+
+    def forward(self, b: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        c = self.cfg
+        e = self.encoder(b)
+        meas = self.measurements(measurement_vector(b["speed"], b["target_point"].float(), b["command"]))
+        out: dict[str, torch.Tensor] = {k: e[k] for k in ("depth_logits", "semantic_logits", "frame_bev")}
+        out["maps"] = e["maps"]  # type: ignore[assignment]
+        out["depth_bins"] = self.encoder.camera_bev.depths
+        co = self.coarse(e["feature"], meas)
+        out.update({k: co[k] for k in ("speed", "feature_traj", "value_traj", "feature_ctrl", "value_ctrl")})
+        s = {"bev": e["bev"], "flat": e["feature"], "meas": meas, "levels": e["levels"], "ego2img": b["ego2img"].float(),
+             "lidar_bev": e["lidar_bev"]}
+        wps, ctrls = [co["waypoints"]], [co["ctrl"]]
+        if c.decoder_layers:
+            r = self.decoder.run(s, co["waypoints"], co["ctrl"], self.encoder.pyramid, forced=False)
+            wps += list(r.pop("waypoints").unbind(1))
+            ctrls += list(r.pop("ctrl").unbind(1))
+            out.update(r)
+            if self.training and c.teacher_forcing:
+                gw, gc = self.ground_truth(b)
+                f = self.decoder.run(s, gw, gc, self.encoder.pyramid, forced=True)
+                out.update({f"forced_{k}": v for k, v in f.items()})
+        out["waypoints_layers"] = torch.stack(wps, 1)
+        ctrl = torch.stack(ctrls, 1)
+        out["alpha_layers"], out["beta_layers"] = beta_from_raw(ctrl, c.min_concentration)
+        out["waypoints"] = out["waypoints_layers"][:, -1]
+        out["alpha"], out["beta"] = out["alpha_layers"][:, -1, 0], out["beta_layers"][:, -1, 0]
+        return out
+
+    def ground_truth(self, b: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        """Teacher forcing's input: the recorded waypoints and the teacher's Betas now and at the next
+        3 frames as raw controls (past an episode's end: the last valid step's)."""
+        a = torch.cat([b["label_alpha"][:, None], b["future_label_alpha"][:, :3]], 1).float()
+        bt = torch.cat([b["label_beta"][:, None], b["future_label_beta"][:, :3]], 1).float()
+        valid = torch.cat([torch.ones_like(b["future_valid"][:, :1]), b["future_valid"][:, :3]], 1).bool()
+        for t in range(1, 4):  # hold the last valid label
+            a[:, t] = torch.where(valid[:, t, None], a[:, t], a[:, t - 1])
+            bt[:, t] = torch.where(valid[:, t, None], bt[:, t], bt[:, t - 1])
+        return b["waypoints"].float(), raw_from_beta(a, bt, self.cfg.min_concentration)
