@@ -160,6 +160,8 @@ class ThinkTwiceModelConfig(ConfigModel):
     decoder_layers: int = Field(5, ge=0, description="stacked Look / Predict / Refine layers (0: the TCP-style coarse head alone)")
     look: bool = Field(True, description="False: no Look module (its feature is zeros, its parameters unused)")
     predict: bool = Field(True, description="False: no Predict module")
+    capacity_control: Literal["none", "mlp", "backbone"] = Field(
+        "none", description="the paper's controls: no decoder, its parameters spent on a wider coarse head (mlp) or backbone")
     teacher_forcing: bool = Field(True, description="training: a second decoder pass on the ground truth, its future maps supervised by the teacher's")
     look_embed: int = Field(256, ge=8, description="camera features / queries of the deformable attention")
     look_heads: int = Field(8, ge=1)
@@ -167,6 +169,7 @@ class ThinkTwiceModelConfig(ConfigModel):
     look_points: int = Field(8, ge=1)
     look_heights: tuple[float, float, int] = Field((-4.0, 10.0, 15), description="(z min, z max, count) of each waypoint's pillar of reference points (released)")
     refine_hidden: int = Field(512, ge=16, description="Refine MLP width (released: 512)")
+    bev_update_hidden: int = Field(128, ge=8, description="channels of the Refine's residual BEV update (released: 128)")
     released_lidar_look_zero: bool = Field(False, description="released code: LiDAR look features are zeroed")
     released_single_camera_look: bool = Field(False, description="released code: one camera-look vector (an unmasked mean) repeated for all waypoints")
     released_unused_prediction_residual: bool = Field(False, description="released code: the prediction residual is computed, not used")
@@ -253,7 +256,7 @@ PRESETS: dict[str, dict[str, dict]] = {
         "cpu": {
             "model": {"image_scale": 0.5, "backbone_depth": 18, "backbone_width": 16, "norm": "group", "depth_stride": 8,
                       "depth_bins": 40, "context_channels": 32, "lidar_max_points": 8192, "head_hidden": 256,
-                      "history_gradient": False, "look_embed": 32, "look_heads": 4, "look_levels": 3, "look_points": 4, "look_heights": (-1.0, 3.0, 5), "refine_hidden": 256},
+                      "history_gradient": False, "look_embed": 32, "look_heads": 4, "look_levels": 3, "look_points": 4, "look_heights": (-1.0, 3.0, 5), "refine_hidden": 256, "bev_update_hidden": 32},
             "loss": {"feature_norm": "rms"},
             "train": {"epochs": 6, "batch_size": 16, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
                       "torch_threads": 2, "num_workers": 1, "closed_loop_every": 3, "restart_repeat": 4},

@@ -74,11 +74,13 @@ def frames_for(name: str, cfg: ConfigModel, data: str | Path):
         val_set = TCPFrames(data, "val", cfg.model.image, feature_scale=scale, **kw)  # type: ignore[attr-defined]
         return train_set, val_set, {"feature_scale": scale}
     if name == "thinktwice":
-        from students.thinktwice.data import TEACHER_TARGETS, ThinkTwiceFrames
+        from students.thinktwice.data import TEACHER_TARGETS, ThinkTwiceFrames, check_map_shapes
+        from students.thinktwice.encoder import TEACHER_MAP_SHAPES
 
         t = cfg.train  # type: ignore[attr-defined]
         kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
         train_set = ThinkTwiceFrames(data, "train", cfg.model, **kw)  # type: ignore[attr-defined]
+        check_map_shapes(train_set.base, TEACHER_MAP_SHAPES)
         scales = {k: train_set.base.field_rms(k) for k in TEACHER_TARGETS} if cfg.loss.feature_norm == "rms" else {}  # type: ignore[attr-defined]
         train_set.scales = scales
         val_set = ThinkTwiceFrames(data, "val", cfg.model, scales=scales, **kw)  # type: ignore[attr-defined]

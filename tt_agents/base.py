@@ -234,6 +234,12 @@ class Agent:
     def destroy(self) -> None:
         """Release resources at the end of the evaluation."""
 
+    def draw(self, camera: str, image: np.ndarray) -> np.ndarray:
+        """The RGB ``image`` of camera ``camera`` (``front``, ``left``, ``right``, ``back``; any size)
+        with what the agent wants to show of its last step drawn on it (``thinktwice drive --video``).
+        The default draws nothing."""
+        return image
+
     # --- wrapper --------------------------------------------------------------------------------
     def __call__(self, input_data: dict[str, tuple[int, Any]], timestamp: float) -> Control:
         """``run_step`` with its output checked: a :class:`Control` (or a 3-sequence) back."""

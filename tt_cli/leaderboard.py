@@ -89,7 +89,8 @@ def drive(
         nonlocal writer
         if "suite" not in state:
             state["suite"] = SensorSuite(world, SuiteConfig(weather=WeatherSpec.from_names(*s.weather_for(rdef, repetition))))
-        frame = dashboard(world, state["suite"])
+        agent = state.get("agent")
+        frame = dashboard(world, state["suite"], draw=agent.draw if agent is not None else None)
         if writer is None:
             writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (frame.shape[1], frame.shape[0]))
             if not writer.isOpened():
@@ -97,8 +98,17 @@ def drive(
         writer.write(frame[..., ::-1])
 
     t0 = time.perf_counter()
-    factory = agent_factory(agent, agent_config_option(config))
-    preflight_agent(factory)
+    made = agent_factory(agent, agent_config_option(config))
+    preflight_agent(made)
+
+    class Kept:  # the same factory, keeping the instance so the video can draw what it saw (Agent.draw)
+        name, config = made.name, made.config
+
+        def __call__(self):
+            state["agent"] = made()
+            return state["agent"]
+
+    factory = Kept()
     rec = evaluate_route(factory, s, jobs[0], on_tick=record if video is not None else None)
     if writer is not None:
         writer.release()

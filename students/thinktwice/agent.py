@@ -156,5 +156,36 @@ class ThinkTwiceAgent(Agent):
         target = obs["target_point"][0].numpy()
         throttle, steer, brake, dbg = self.controller.step(acc, steer, wp, speed, target)
         self.debug = {"waypoints_layers": out["waypoints_layers"][0].numpy(), "target_point": target, "command": int(obs["command"][0]),
-                      "look_uv": out["look_uv"][0].numpy() if "look_uv" in out else None, **dbg}
+                      "look_uv": out["look_uv"][0].numpy() if "look_uv" in out else None,
+                      "look_valid": out["look_valid"][0].numpy() if "look_valid" in out else None, **dbg}
         return Control(throttle, steer, brake)
+
+    def draw(self, camera: str, image: np.ndarray) -> np.ndarray:
+        """Each layer's waypoints (on the ground; the coarse head red, the last layer green) and the
+        last layer's Look reference points (yellow) over camera ``camera``."""
+        import cv2
+
+        from tt_data.schema import CAMERAS
+
+        if "waypoints_layers" not in self.debug or camera not in CAMERAS:
+            return image
+        H, W = image.shape[:2]
+        m = next(c for c in default_rig(W, H) if c.id == camera).ego2img
+        layers = self.debug["waypoints_layers"]
+        n = len(layers)
+        for i, wp in enumerate(layers):
+            p = m @ np.c_[wp, np.zeros(len(wp)), np.ones(len(wp))].T
+            ok = p[2] > 0.1
+            uv = (p[:2] / np.where(ok, p[2], 1.0)).T
+            t = i / max(1, n - 1)
+            color = (int(255 * (1 - t)), int(255 * t), 0)
+            for (u, v), good in zip(uv, ok):
+                if good and 0 <= u < W and 0 <= v < H:
+                    cv2.circle(image, (int(u), int(v)), 3 if i == n - 1 else 2, color, -1, cv2.LINE_AA)
+        uvs, valid = self.debug.get("look_uv"), self.debug.get("look_valid")
+        if uvs is not None and valid is not None:
+            c = CAMERAS.index(camera)
+            for (u, v), good in zip(uvs[-1, c], valid[-1, c]):
+                if good:
+                    cv2.drawMarker(image, (int(u * W), int(v * H)), (255, 255, 0), cv2.MARKER_CROSS, 6, 1)
+        return image

@@ -26,7 +26,7 @@ from students.data import _check_fields
 from tt_data.dataset import DemoDataset
 from tt_data.schema import CAMERAS, MAP_LEVELS
 
-__all__ = ["ThinkTwiceFrames", "camera_images", "thin_lidar", "scaled_ego2img", "TEACHER_TARGETS", "pooled_labels"]
+__all__ = ["ThinkTwiceFrames", "check_map_shapes", "camera_images", "thin_lidar", "scaled_ego2img", "TEACHER_TARGETS", "pooled_labels"]
 
 #: teacher outputs that a scale divides (feature and conv maps)
 TEACHER_TARGETS = ("teacher_feature", *(f"teacher_map{k}" for k in MAP_LEVELS))
@@ -73,6 +73,23 @@ def pooled_labels(depth: np.ndarray, semantic: np.ndarray, k: int) -> tuple[np.n
     d = depth.astype(np.float32).reshape(n, h // k, k, w // k, k).min(axis=(2, 4))
     s = semantic[:, k // 2 :: k, k // 2 :: k][:, : h // k, : w // k].astype(np.int64)
     return d, s
+
+
+def check_map_shapes(base: DemoDataset, expected: dict[int, tuple[int, int, int]]) -> None:
+    """The pyramid is built for ``expected`` (SPEC §7's maps 2–5): refuse a collection, or a shipped
+    teacher, whose conv maps differ, naming the level and both shapes."""
+    from tt_data.teacher_io import load
+
+    threads = torch.get_num_threads()
+    teacher = load(torch_threads=None).map_shapes()  # type: ignore[arg-type]
+    torch.set_num_threads(threads)
+    ep = base.episodes[0] if base.episodes else None
+    for k, shape in expected.items():
+        if tuple(teacher[k]) != tuple(shape):
+            raise ValueError(f"teacher: the shipped teacher's map {k} is {tuple(teacher[k])}, the ThinkTwice pyramid expects {tuple(shape)}")
+        if ep is not None and tuple(ep.dataset(f"teacher_map{k}").shape[1:]) != tuple(shape):
+            raise ValueError(f"dataset: {ep.path} stores teacher_map{k} as {tuple(ep.dataset(f'teacher_map{k}').shape[1:])}, "
+                             f"the ThinkTwice pyramid expects {tuple(shape)}")
 
 
 class ThinkTwiceFrames(Dataset):

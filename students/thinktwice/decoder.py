@@ -204,9 +204,10 @@ class DecoderLayer(nn.Module):
                                  nn.Linear(R, R), nn.ReLU(inplace=True))
         self.traj_offset = _mlp(R + 2, 256, 64, 2, last_relu=False)
         self.ctrl_offset = _mlp(R + 4, 256, 64, 4, last_relu=False)
-        self.bev_conv = nn.Conv2d(C, 128, 3, padding=1)
-        self.bev_vec = nn.Linear(STEPS * R, 128)
-        self.bev_out = nn.Conv2d(128, C, 3, padding=1)
+        U = c.bev_update_hidden
+        self.bev_conv = nn.Conv2d(C, U, 3, padding=1)
+        self.bev_vec = nn.Linear(STEPS * R, U)
+        self.bev_out = nn.Conv2d(U, C, 3, padding=1)
         self.flat_update = _mlp(f + STEPS * R, 512, f, last_relu=False)
 
     def forward(self, s: dict, wp: torch.Tensor, ctrl: torch.Tensor, prev_future: torch.Tensor | None,
@@ -247,7 +248,7 @@ class Decoder(nn.Module):
         """Refine ``wp`` / ``ctrl`` through every layer. Not ``forced``: each layer starts from the
         previous one's detached output. ``forced`` (teacher forcing): every layer sees the ground
         truth and its offsets are kept (supervised towards 0)."""
-        wps, ctrls, d_wps, d_ctrls, futs, maps, flats, look_pts = [], [], [], [], [], [], [], []
+        wps, ctrls, d_wps, d_ctrls, futs, maps, flats, look_pts, look_ok = [], [], [], [], [], [], [], [], []
         bev, flat, fut = s["bev"], s["flat"], None
         for layer in self.layers:
             st = {**s, "bev": bev, "flat": flat}
@@ -265,6 +266,7 @@ class Decoder(nn.Module):
             flats.append(flat)
             if layer.look is not None and layer.look.last_points:
                 look_pts.append(layer.look.last_points["uv"])
+                look_ok.append(layer.look.last_points["valid"])
         out = {"refine_maps": torch.stack(maps, 1), "refine_features": torch.stack(flats, 1)}
         if futs:
             out["future_maps"] = torch.stack(futs, 1)  # (N, L, 4, C, 21, 21)
@@ -273,5 +275,5 @@ class Decoder(nn.Module):
         else:
             out["waypoints"], out["ctrl"] = torch.stack(wps, 1), torch.stack(ctrls, 1)
             if look_pts:
-                out["look_uv"] = torch.stack(look_pts, 1)  # (N, L, C, Q, 2)
+                out["look_uv"], out["look_valid"] = torch.stack(look_pts, 1), torch.stack(look_ok, 1)  # (N, L, C, Q, 2), (N, L, C, Q)
         return out

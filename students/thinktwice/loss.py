@@ -16,6 +16,8 @@ terms), on a batch of :mod:`students.thinktwice.data` and the model's outputs.
     semantic        sigmoid focal loss of the semantic logits (one-vs-rest)                   × 10
     depth           BCE of the (softmaxed) depth distribution to the stored depth's one-hot bin × 1
 
+The parts also report ``wp_l1_layer{i}``, the open-loop waypoint error (m, L1 over x and y) of the
+coarse head (0) and each decoder layer, outside the total: what each layer does to the trajectory.
 "Clamped" is the released ``clamp(smooth_l1, max=5)`` per element. Past an episode's end labels are
 left out (``future_valid``).
 """
@@ -102,4 +104,10 @@ def thinktwice_loss(pred: dict[str, torch.Tensor], batch: dict[str, torch.Tensor
     bce = F.binary_cross_entropy(prob, onehot, reduction="none").mean(2)  # (N, C, h, w)
     t["depth"] = masked_mean(bce, dv) * w.depth
     total = torch.stack(list(t.values())).sum()
-    return total, {name: float(x.detach()) for name, x in t.items()}
+    parts = {name: float(x.detach()) for name, x in t.items()}
+    # diagnostics, not in the total: the open-loop waypoint L1 (m) of the coarse head (0) and each layer
+    with torch.no_grad():
+        l1 = (W - batch["waypoints"][:, None].float()).abs().sum(-1)  # (N, L+1, 4)
+        for i in range(W.shape[1]):
+            parts[f"wp_l1_layer{i}"] = float(masked_mean(l1[:, i], valid))
+    return total, parts

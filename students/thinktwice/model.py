@@ -25,7 +25,36 @@ from students.tcp.model import _mlp, measurement_vector
 from students.thinktwice.decoder import CoarseHead, Decoder, beta_from_raw, raw_from_beta
 from students.thinktwice.encoder import Encoder
 
-__all__ = ["ThinkTwice"]
+__all__ = ["ThinkTwice", "equal_parameter_config", "count_parameters"]
+
+
+def count_parameters(cfg: ThinkTwiceModelConfig) -> int:
+    """Parameters of the model ``cfg`` builds (on the meta device: nothing is allocated)."""
+    with torch.device("meta"):
+        return sum(p.numel() for p in ThinkTwice(cfg.replace(capacity_control="none")).parameters())
+
+
+def equal_parameter_config(cfg: ThinkTwiceModelConfig) -> ThinkTwiceModelConfig:
+    """The paper's equal-parameter controls (SPEC §9: 59.4 for a bigger MLP / GRU, 58.4 for a bigger
+    backbone, against 65.0): no decoder layers, and the smallest ``head_hidden`` (``mlp``) or
+    ``backbone_width`` (``backbone``, multiples of 8) whose model has at least the parameters of
+    ``cfg`` with its decoder."""
+    if cfg.capacity_control == "none":
+        return cfg
+    target = count_parameters(cfg)
+    key, step = ("head_hidden", 1) if cfg.capacity_control == "mlp" else ("backbone_width", 8)
+    lo = getattr(cfg, key) // step
+    hi = lo * 2
+    base = cfg.replace(decoder_layers=0, capacity_control="none")
+    while count_parameters(base.replace(**{key: hi * step})) < target:
+        hi *= 2
+    while lo < hi:  # the smallest width reaching the target
+        mid = (lo + hi) // 2
+        if count_parameters(base.replace(**{key: mid * step})) >= target:
+            hi = mid
+        else:
+            lo = mid + 1
+    return base.replace(**{key: lo * step})
 
 
 class ThinkTwice(nn.Module):
@@ -33,6 +62,7 @@ class ThinkTwice(nn.Module):
 
     def __init__(self, cfg: ThinkTwiceModelConfig) -> None:
         super().__init__()
+        cfg = equal_parameter_config(cfg)
         self.cfg = cfg
         self.encoder = Encoder(cfg)
         self.measurements = _mlp(1 + 2 + 6, cfg.measurement_hidden, cfg.measurement_hidden)

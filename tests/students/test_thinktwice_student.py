@@ -161,6 +161,32 @@ def test_released_code_departures(demo):
     assert not torch.equal(p(bev, wp, ctrl, torch.zeros(2, 4, 32, 21, 21)), p(bev, wp, ctrl, torch.ones(2, 4, 32, 21, 21)))
 
 
+def test_equal_parameter_controls_spend_the_decoder_on_the_head_or_the_backbone():
+    from students.thinktwice.model import count_parameters, equal_parameter_config
+
+    full = tiny_cfg().model
+    n = count_parameters(full)
+    for kind, key in (("mlp", "head_hidden"), ("backbone", "backbone_width")):
+        c = equal_parameter_config(full.replace(capacity_control=kind))
+        assert c.decoder_layers == 0 and getattr(c, key) > getattr(full, key)
+        assert n <= count_parameters(c) and count_parameters(c.replace(**{key: getattr(c, key) - (1 if kind == "mlp" else 8)})) < n
+    net = _net(tiny_cfg(capacity_control="mlp"))
+    assert net.cfg.decoder_layers == 0 and len(net.decoder.layers) == 0
+
+
+def test_bad_input_gives_clear_errors(demo, tmp_path):
+    from students.thinktwice.data import ThinkTwiceFrames, check_map_shapes
+
+    with pytest.raises(ValueError, match="stores 128x64 cameras"):
+        ThinkTwiceFrames(demo, "all", tiny_cfg(source_hw=[96, 192]).model)
+    with pytest.raises(ValueError, match="map 3 is .*expects \\(64, 9, 9\\)"):
+        check_map_shapes(ThinkTwiceFrames(demo, "all", tiny_cfg().model).base, {3: (64, 9, 9)})
+    with pytest.raises(FileNotFoundError, match="is not a folder"):
+        ThinkTwiceFrames(tmp_path / "none", "all", tiny_cfg().model)
+    with pytest.raises(ValueError, match="look_heads"):
+        tiny_cfg(look_embed=15, look_heads=2)
+
+
 def test_teacher_forcing_feeds_the_ground_truth(demo):
     from students.thinktwice.decoder import beta_from_raw, raw_from_beta
 
@@ -288,3 +314,9 @@ def test_thinktwice_is_a_drop_in_leaderboard_agent(tmp_path):
     res = run_suite(agent_factory("thinktwice", {"checkpoint": str(p)}), "smoke", shard=(0, 3))
     recs = res["_checkpoint"]["records"]
     assert len(recs) == 1 and recs[0]["status"] and "score_composed" in recs[0]["scores"]
+    # the video overlay: the waypoints of the debug land in the front camera
+    agent.debug = {"waypoints_layers": np.array([[[6.0, 0.0], [8.0, 0.0], [10.0, 0.0], [12.0, 0.0]]] * 2),
+                   "look_uv": np.full((2, 4, 8, 2), 0.5), "look_valid": np.ones((2, 4, 8), bool)}
+    img = agent.draw("front", np.zeros((160, 320, 3), np.uint8))
+    assert img.any() and img[:, 150:170].any() and not img[:, :100].any()  # straight ahead: the middle columns
+    assert not agent.draw("back", np.zeros((160, 320, 3), np.uint8))[:, :140].any()

@@ -14,6 +14,7 @@ The BEV tile also shows the route; the text tile the measurements, command and t
 from __future__ import annotations
 
 import math
+from typing import Callable
 
 import cv2
 import numpy as np
@@ -51,14 +52,15 @@ def lidar_top_view(points: np.ndarray, count: int, size: int = TILE_H) -> np.nda
     return img
 
 
-def dashboard(world, sensors) -> np.ndarray:
-    """The (480, 960, 3) RGB dashboard of a world and its :class:`~tt_envs.sensors.suite.SensorSuite`."""
+def dashboard(world, sensors, draw: Callable[[str, np.ndarray], np.ndarray] | None = None) -> np.ndarray:
+    """The (480, 960, 3) RGB dashboard of a world and its :class:`~tt_envs.sensors.suite.SensorSuite`;
+    ``draw(camera, rgb) -> rgb`` marks up each camera image before it is tiled (an agent's :meth:`draw`)."""
     images = sensors.images() if sensors.cameras is not None else {}
 
     def cam(cid: str) -> np.ndarray:
         d = images.get(cid, {})
         if "rgb" in d:
-            return _tile(d["rgb"], cid)
+            return _tile(draw(cid, d["rgb"].copy()) if draw is not None else d["rgb"], cid)
         if "semantic" in d:
             return _tile(colorize_semantic(d["semantic"]), cid + " (semantic)")
         return _tile(None, cid + " (off)")

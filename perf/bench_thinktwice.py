@@ -1,0 +1,95 @@
+"""ThinkTwice student cost on this machine: agent inference ms per step on one core (4 cameras, LiDAR
+thinning, route planners, the network with the cached t − 0.5 s frame, the control), and, with
+``--data``, training samples/s of forward + backward + AdamW on real batches of the preset.
+
+    python perf/bench_thinktwice.py [--preset cpu] [--checkpoint PATH] [--steps 100] [--core 0]
+                                    [--data DATA --train-steps 10] [--set model.decoder_layers=1 ...]
+
+Without ``--checkpoint`` a freshly initialised network of the preset is timed (same cost).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+
+import numpy as np
+import torch
+
+from students.checkpoint import build_model, save_model
+from students.config import config_for
+from tt_envs.config import parse_set_options
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--preset", default="cpu")
+    p.add_argument("--checkpoint", default=None)
+    p.add_argument("--steps", type=int, default=100)
+    p.add_argument("--data", default=None, help="a collection: also time training steps on its frames")
+    p.add_argument("--train-steps", type=int, default=10)
+    p.add_argument("--core", type=int, default=None, help="pin to this CPU core (inference)")
+    p.add_argument("--set", action="append", default=[], help="config override key=value")
+    a = p.parse_args()
+    cfg = config_for("thinktwice", a.preset, parse_set_options(a.set))
+    if a.core is not None:
+        os.sched_setaffinity(0, {a.core})
+    torch.set_num_threads(1)
+    ck = a.checkpoint
+    if ck is None:
+        torch.manual_seed(0)
+        ck = save_model(os.path.join(tempfile.mkdtemp(), "m.pt"), "thinktwice", cfg, build_model("thinktwice", cfg))
+    from tt_agents.registry import load_agent
+    from tt_envs.constants import RoadOption
+    from tt_envs.sensors.measurements import location_to_gnss
+
+    agent = load_agent("thinktwice", {"checkpoint": str(ck), "torch_threads": 1})
+    H, W = agent.cfg.model.source_hw
+    xs = np.arange(0.0, 400.0, 2.0)
+    lat, lon, _ = location_to_gnss(xs, np.zeros_like(xs))
+    agent.set_global_plan([({"lat": float(la), "lon": float(lo), "z": 0.0}, RoadOption.LANEFOLLOW) for la, lo in zip(lat, lon)], [])
+    rng = np.random.default_rng(0)
+    imgs = {c: rng.integers(0, 255, (H, W, 4), dtype=np.uint8) for c in ("rgb_front", "rgb_left", "rgb_right", "rgb_back")}
+    pts = np.c_[rng.uniform(-40, 40, (20000, 2)), rng.uniform(-2.5, 1.0, (20000, 1)), rng.uniform(0, 1, (20000, 1))].astype(np.float32)
+    times = []
+    for i in range(a.steps):
+        g = location_to_gnss(0.1 * i, 0.0)
+        data = {**{k: (i, v) for k, v in imgs.items()}, "lidar": (i, pts), "gps": (i, np.array([float(g[0]), float(g[1]), 0.0])),
+                "imu": (i, np.array([0, 0, 0, 0, 0, 0, np.pi / 2])), "speed": (i, {"speed": 1.0})}
+        t = time.perf_counter()
+        agent.run_step(data, 0.1 * i)
+        times.append(time.perf_counter() - t)
+    ms = np.array(times[10:]) * 1000
+    print(f"inference ({a.preset}, decoder_layers {cfg.model.decoder_layers}, 1 thread"
+          f"{', core %d' % a.core if a.core is not None else ''}): mean {ms.mean():.2f} ms, p50 {np.percentile(ms, 50):.2f}, "
+          f"p95 {np.percentile(ms, 95):.2f} over {len(ms)} steps")
+    if a.data:
+        if a.core is not None:
+            os.sched_setaffinity(0, set(range(os.cpu_count() or 1)))
+        from students.thinktwice.data import ThinkTwiceFrames
+        from students.train import loss_for
+
+        torch.set_num_threads(cfg.train.torch_threads or max(1, os.cpu_count() or 1))
+        ds = ThinkTwiceFrames(a.data, "train", cfg.model)
+        B = cfg.train.batch_size
+        batches = [torch.utils.data.default_collate([ds[(k * B + j) % len(ds)] for j in range(B)]) for k in range(2)]
+        net = build_model("thinktwice", cfg).train()
+        opt = torch.optim.AdamW(net.parameters(), lr=1e-4)
+        loss = loss_for("thinktwice")
+        tt = []
+        for i in range(a.train_steps + 1):
+            b = batches[i % 2]
+            t = time.perf_counter()
+            total, _ = loss(net(b), b, cfg.loss)
+            opt.zero_grad()
+            total.backward()
+            opt.step()
+            tt.append(time.perf_counter() - t)
+        s = float(np.mean(tt[1:]))
+        print(f"training ({torch.get_num_threads()} threads, batch {B}): {s:.2f} s per step, {B / s:.1f} samples/s (data loading excluded)")
+
+
+if __name__ == "__main__":
+    main()
