@@ -7,28 +7,21 @@ local position and compass → yaw; two route planners over the GNSS global plan
 (:func:`students.data.front_image`, the training crop), speed, target point and command; the control
 head's Beta mode and the waypoint PID are fused (:mod:`students.tcp.control`).
 
-Config (``load_agent("tcp", config)``): ``None`` (the packaged ``students/checkpoints/tcp.pt``), a
-checkpoint path, or ``{"checkpoint": path, "torch_threads": 1, "control": {...overrides}}``.
+Config: as every student agent (:mod:`students.agent`); ``None`` loads ``students/checkpoints/tcp.pt``.
 ``self.debug`` holds the last tick's waypoints, head and PID controls (for videos and diagnosis).
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-from typing import Any
-
 import numpy as np
 
+from students.agent import StudentAgent
 from students.config import PACKAGED_DIR
 from students.tcp.control import WaypointPID, fuse, head_control
-from tt_agents.base import Agent, Control
-from tt_envs import constants as C
-from tt_envs.config import ConfigModel
-from tt_envs.route.planning import RoutePlanner, ego_frame_target
+from tt_agents.base import Control
 from tt_envs.sensors.camera import default_rig
-from tt_envs.sensors.measurements import gnss_to_local, yaw_from_compass
 
-__all__ = ["TCPAgent", "TCPAgentConfig", "DEFAULT_CHECKPOINT", "front_camera"]
+__all__ = ["TCPAgent", "DEFAULT_CHECKPOINT", "front_camera"]
 
 DEFAULT_CHECKPOINT = PACKAGED_DIR / "tcp.pt"
 #: the front camera of SPEC §6 at the stored resolution
@@ -41,52 +34,14 @@ def front_camera(height: int, width: int) -> dict:
             "width": int(width), "height": int(height)}
 
 
-class TCPAgentConfig(ConfigModel):
-    checkpoint: Path | None = None  # None: DEFAULT_CHECKPOINT
-    torch_threads: int | None = 1
-    control: dict | None = None  # overrides of the checkpoint's TCPControlConfig
-
-
-class TCPAgent(Agent):
+class TCPAgent(StudentAgent):
     name = "tcp"
-    privileged = False
 
-    def setup(self, config: dict | str | None) -> None:
-        import torch
-
-        from students.checkpoint import load_model
-
-        if config is None:
-            config = {}
-        elif isinstance(config, (str, Path)):
-            config = {"checkpoint": str(config)}
-        c = TCPAgentConfig.from_dict(config)
-        self.checkpoint = Path(c.checkpoint or DEFAULT_CHECKPOINT)
-        if c.torch_threads:
-            torch.set_num_threads(int(c.torch_threads))
-        _, self.cfg, self.net, self.meta = load_model(self.checkpoint, expect="tcp")
-        self.control_cfg = self.cfg.control.replace(**(c.control or {})) if c.control else self.cfg.control
-        self.debug: dict[str, Any] = {}
-        self._reset_route_state()
-
-    def _reset_route_state(self) -> None:
+    def _reset_control(self) -> None:
         self.pid = WaypointPID(self.control_cfg)
-        self.target_planner = RoutePlanner.for_target_point()
-        self.command_planner = RoutePlanner.for_command()
 
     def sensors(self) -> list[dict]:
-        return [front_camera(*self.cfg.model.image.source_hw), {"type": "sensor.other.gnss", "id": "gps"}, {"type": "sensor.other.imu", "id": "imu"},
-                {"type": "sensor.speedometer", "id": "speed"}]
-
-    def set_global_plan(self, gps_plan: list, world_plan: list) -> None:
-        super().set_global_plan(gps_plan, world_plan)
-        self._reset_route_state()
-        lat = np.array([g["lat"] for g, _ in gps_plan])
-        lon = np.array([g["lon"] for g, _ in gps_plan])
-        xy = gnss_to_local(lat, lon)
-        opts = np.array([int(o) for _, o in gps_plan])
-        self.target_planner.set_route(xy, opts)
-        self.command_planner.set_route(xy, opts)
+        return [front_camera(*self.cfg.model.image.source_hw), *self.measurement_sensors()]
 
     def observe(self, input_data: dict) -> dict[str, np.ndarray]:
         """The network's inputs from the sensor readings (what :class:`students.data.TCPFrames` stores)."""
@@ -94,16 +49,12 @@ class TCPAgent(Agent):
 
         bgra = input_data["rgb_front"][1]
         rgb = np.ascontiguousarray(bgra[..., 2::-1])
-        g = input_data["gps"][1]
-        pos = gnss_to_local(g[0], g[1])
-        yaw = float(yaw_from_compass(input_data["imu"][1][6]))
-        target_xy, _ = self.target_planner.run_step(pos)
-        _, command = self.command_planner.run_step(pos)
+        loc = self.localise(input_data)
         return {
             "image": front_image(rgb, self.cfg.model.image),
-            "speed": np.float32(input_data["speed"][1]["speed"]),
-            "target_point": ego_frame_target(target_xy, pos, yaw).astype(np.float32),
-            "command": np.int64(C.command_index(command)),
+            "speed": np.float32(loc["speed"]),
+            "target_point": loc["target_point"],
+            "command": np.int64(loc["command"]),
         }
 
     def run_step(self, input_data, timestamp) -> Control:

@@ -10,8 +10,7 @@ tick's camera + LiDAR BEV (``frame_bev``) with its pose and feeds the one from 5
 t − 0.5 s frame costs nothing (before 0.5 s have passed it uses the current frame, as the collection's
 first frame does). Control: :class:`students.thinktwice.control.ThinkTwiceController`.
 
-Config (``load_agent("thinktwice", config)``): ``None`` (the packaged ``students/checkpoints/thinktwice.pt``),
-a checkpoint path, or ``{"checkpoint": path, "torch_threads": 1, "control": {...overrides}}``.
+Config: as every student agent (:mod:`students.agent`); ``None`` loads ``students/checkpoints/thinktwice.pt``.
 ``self.debug`` holds the last tick's waypoints of every layer, the Look's projected points and the
 controls (``thinktwice drive --video`` draws them).
 """
@@ -19,32 +18,23 @@ controls (``thinktwice drive --video`` draws them).
 from __future__ import annotations
 
 from collections import deque
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from students.agent import StudentAgent
 from students.config import PACKAGED_DIR
-from tt_agents.base import Agent, Control
+from tt_agents.base import Control
 from tt_envs import constants as C
-from tt_envs.config import ConfigModel
-from tt_envs.route.planning import RoutePlanner, ego_frame_target
 from tt_envs.sensors.camera import default_rig
 from tt_envs.sensors.lidar import LidarSpec
-from tt_envs.sensors.measurements import gnss_to_local, yaw_from_compass
 
-__all__ = ["ThinkTwiceAgent", "ThinkTwiceAgentConfig", "DEFAULT_CHECKPOINT", "HISTORY_S"]
+__all__ = ["ThinkTwiceAgent", "DEFAULT_CHECKPOINT", "HISTORY_S", "sensor_specs"]
 
 DEFAULT_CHECKPOINT = PACKAGED_DIR / "thinktwice.pt"
 #: the second frame's age (SPEC §6: t and t − 0.5 s)
 HISTORY_S = 0.5
 CAMERA_IDS = ("rgb_front", "rgb_left", "rgb_right", "rgb_back")
-
-
-class ThinkTwiceAgentConfig(ConfigModel):
-    checkpoint: Path | None = None  # None: DEFAULT_CHECKPOINT
-    torch_threads: int | None = 1
-    control: dict | None = None  # overrides of the checkpoint's ThinkTwiceControlConfig
 
 
 def sensor_specs(height: int, width: int, lidar: LidarSpec | None = None) -> list[dict]:
@@ -61,55 +51,29 @@ def sensor_specs(height: int, width: int, lidar: LidarSpec | None = None) -> lis
     return out
 
 
-class ThinkTwiceAgent(Agent):
+class ThinkTwiceAgent(StudentAgent):
     name = "thinktwice"
-    privileged = False
 
     def setup(self, config: dict | str | None) -> None:
         import torch
 
-        from students.checkpoint import load_model
         from students.thinktwice.data import scaled_ego2img
 
-        if config is None:
-            config = {}
-        elif isinstance(config, (str, Path)):
-            config = {"checkpoint": str(config)}
-        c = ThinkTwiceAgentConfig.from_dict(config)
-        self.checkpoint = Path(c.checkpoint or DEFAULT_CHECKPOINT)
-        if c.torch_threads:
-            torch.set_num_threads(int(c.torch_threads))
-        _, self.cfg, self.net, self.meta = load_model(self.checkpoint, expect="thinktwice")
-        self.control_cfg = self.cfg.control.replace(**(c.control or {})) if c.control else self.cfg.control
+        super().setup(config)
         m = self.cfg.model
         H, W = m.source_hw
         self.ego2img = torch.from_numpy(np.stack([scaled_ego2img(cam.ego2img, m.image_scale) for cam in default_rig(W, H)]))[None]
-        self.lag = max(1, int(round(HISTORY_S * C.DEFAULT_TICK_HZ)))
-        self.debug: dict[str, Any] = {}
-        self._reset_route_state()
 
-    def _reset_route_state(self) -> None:
+    def _reset_control(self) -> None:
         from students.thinktwice.control import ThinkTwiceController
 
         self.controller = ThinkTwiceController(self.control_cfg, C.DEFAULT_TICK_HZ)
-        self.target_planner = RoutePlanner.for_target_point()
-        self.command_planner = RoutePlanner.for_command()
-        self.history: deque = deque(maxlen=self.lag)  # (frame_bev, pose) of the last `lag` ticks
+        lag = max(1, int(round(HISTORY_S * C.DEFAULT_TICK_HZ)))
+        self.history: deque = deque(maxlen=lag)  # (frame_bev, pose) of the last `lag` ticks
 
     def sensors(self) -> list[dict]:
         H, W = self.cfg.model.source_hw
-        return sensor_specs(H, W) + [{"type": "sensor.other.gnss", "id": "gps"}, {"type": "sensor.other.imu", "id": "imu"},
-                                     {"type": "sensor.speedometer", "id": "speed"}]
-
-    def set_global_plan(self, gps_plan: list, world_plan: list) -> None:
-        super().set_global_plan(gps_plan, world_plan)
-        self._reset_route_state()
-        lat = np.array([g["lat"] for g, _ in gps_plan])
-        lon = np.array([g["lon"] for g, _ in gps_plan])
-        xy = gnss_to_local(lat, lon)
-        opts = np.array([int(o) for _, o in gps_plan])
-        self.target_planner.set_route(xy, opts)
-        self.command_planner.set_route(xy, opts)
+        return sensor_specs(H, W) + self.measurement_sensors()
 
     def observe(self, input_data: dict) -> dict[str, Any]:
         """The network's inputs from the sensor readings (what :class:`ThinkTwiceFrames` gives), batch of 1."""
@@ -121,19 +85,15 @@ class ThinkTwiceAgent(Agent):
         rgb = np.stack([np.ascontiguousarray(input_data[c][1][..., 2::-1]) for c in CAMERA_IDS])
         pts = np.asarray(input_data["lidar"][1], np.float32)
         lidar, n = thin_lidar(pts, len(pts), m.lidar_max_points)
-        g = input_data["gps"][1]
-        pos = gnss_to_local(g[0], g[1])
-        yaw = float(yaw_from_compass(input_data["imu"][1][6]))
-        target_xy, _ = self.target_planner.run_step(pos)
-        _, command = self.command_planner.run_step(pos)
+        loc = self.localise(input_data)
         return {
             "images": torch.from_numpy(camera_images(rgb, m.image_hw))[None],
             "lidar": torch.from_numpy(lidar)[None], "lidar_count": torch.tensor([n]),
             "ego2img": self.ego2img,
-            "pose": torch.tensor([[float(pos[0]), float(pos[1]), yaw]], dtype=torch.float64),
-            "speed": torch.tensor([float(input_data["speed"][1]["speed"])]),
-            "target_point": torch.from_numpy(ego_frame_target(target_xy, pos, yaw).astype(np.float32))[None],
-            "command": torch.tensor([int(C.command_index(command))]),
+            "pose": torch.tensor([[float(loc["pos"][0]), float(loc["pos"][1]), loc["yaw"]]], dtype=torch.float64),
+            "speed": torch.tensor([loc["speed"]]),
+            "target_point": torch.from_numpy(loc["target_point"])[None],
+            "command": torch.tensor([loc["command"]]),
         }
 
     def run_step(self, input_data, timestamp) -> Control:

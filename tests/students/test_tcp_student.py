@@ -198,6 +198,37 @@ def test_save_load_gives_identical_outputs_and_actions(demo, tmp_path):
 
 
 # --- training -----------------------------------------------------------------------------------
+def test_restart_frames_are_repeated_and_features_scaled_by_the_training_rms(demo):
+    from students.data import TCPFrames, restart_mask
+    from students.train import EpochSampler, epoch_pool, frames_for
+    from students.distributed import DistInfo
+
+    cfg = tiny_cfg(restart_repeat=3)
+    tr, va, facts = frames_for("tcp", cfg.replace(loss=cfg.loss.replace(feature_norm="rms")), demo)
+    base = tr.base
+    # the mask: standing and the acc label's mean above 0, item by item
+    want = []
+    for i in range(len(base)):
+        ep, row = base.locate(i)
+        m = next(e for e in base.episodes if e.path == ep).meas[row]
+        want.append(m["speed"] < 0.5 and m["label_alpha"][0] > m["label_beta"][0])
+    mask = restart_mask(base, 0.5)
+    assert mask.tolist() == want and mask.any()
+    pool = epoch_pool(tr, cfg.train)
+    counts = np.bincount(pool, minlength=len(tr))
+    assert (counts == np.where(mask, 3, 1)).all()
+    info = DistInfo(rank=0, world=1, local_rank=0, device="cpu")
+    s = list(EpochSampler(pool, 4, 0, 0, 0, info))
+    assert len(s) == len(pool) // 4 * 4 and s == list(EpochSampler(pool, 4, 0, 0, 0, info))
+    # the scale: RMS of the training split's teacher features, applied to both splits
+    f = np.concatenate([np.asarray(e.read("teacher_feature", slice(None)), np.float64)[e.meas["keep"]] for e in base.episodes])
+    assert facts["feature_scale"] == pytest.approx(float(np.sqrt((f**2).mean())), rel=1e-9)
+    raw = TCPFrames(demo, "train", cfg.model.image, val_fraction=cfg.train.val_fraction)
+    assert torch.allclose(tr[0]["teacher_feature"], raw[0]["teacher_feature"] / facts["feature_scale"])
+    assert va.feature_scale == tr.feature_scale
+
+
+
 def test_resume_equals_an_uninterrupted_run(demo, tmp_path):
     from students.train import train
 
