@@ -13,8 +13,6 @@ import torch
 from students.config import config_for
 from students.losses import beta_kl, masked_mean
 from students.tcp.control import PIDController, WaypointPID, fuse
-from tt_data.collect import collect
-from tt_data.schema import CollectConfig
 from tt_envs.config import ConfigError
 
 #: a tiny TCP on the tiny collection's 128 x 64 cameras (the 256-d feature is the teacher's)
@@ -26,15 +24,6 @@ TINY = {"model": {"backbone_depth": 18, "backbone_width": 8, "norm": "group", "i
 
 def tiny_cfg(**train):
     return config_for("tcp", "cpu", {**TINY, "train": {**TINY["train"], **train}})
-
-
-@pytest.fixture(scope="module")
-def demo(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("demo")
-    collect(CollectConfig.from_dict(dict(towns=["town01"], camera_width=128, camera_height=64, lidar_channels=8,
-                                         lidar_horizontal_resolution=64, traffic_scale=(0.1, 0.4), episode_frames=24,
-                                         route_length=(150.0, 300.0), seed=3, frames=80)), out)
-    return out
 
 
 def _batch(demo: Path, n: int, cfg=None) -> dict[str, torch.Tensor]:

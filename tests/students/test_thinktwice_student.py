@@ -10,8 +10,6 @@ import pytest
 import torch
 
 from students.config import ThinkTwiceControlConfig, config_for
-from tt_data.collect import collect
-from tt_data.schema import CollectConfig
 
 torch.set_num_threads(1)
 
@@ -26,15 +24,6 @@ TINY = {"model": {"source_hw": [64, 128], "image_scale": 1.0, "backbone_depth": 
 
 def tiny_cfg(**model):
     return config_for("thinktwice", "cpu", {**TINY, "model": {**TINY["model"], **model}})
-
-
-@pytest.fixture(scope="module")
-def demo(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("demo_tt")
-    collect(CollectConfig.from_dict(dict(towns=["town01"], camera_width=128, camera_height=64, lidar_channels=8,
-                                         lidar_horizontal_resolution=64, traffic_scale=(0.1, 0.4), episode_frames=24,
-                                         route_length=(150.0, 300.0), seed=3, frames=80)), out)
-    return out
 
 
 def _batch(demo: Path, n: int, cfg=None, start: int = 0) -> dict[str, torch.Tensor]:
