@@ -20,11 +20,14 @@ from __future__ import annotations
 from collections import deque
 from typing import Any
 
+import cv2
 import numpy as np
 
 from students.agent import StudentAgent
 from students.config import PACKAGED_DIR
+from students.thinktwice.control import ThinkTwiceController
 from tt_agents.base import Control
+from tt_data.schema import CAMERAS
 from tt_envs import constants as C
 from tt_envs.sensors.camera import default_rig
 from tt_envs.sensors.lidar import LidarSpec
@@ -65,8 +68,6 @@ class ThinkTwiceAgent(StudentAgent):
         self.ego2img = torch.from_numpy(np.stack([scaled_ego2img(cam.ego2img, m.image_scale) for cam in default_rig(W, H)]))[None]
 
     def _reset_control(self) -> None:
-        from students.thinktwice.control import ThinkTwiceController
-
         self.controller = ThinkTwiceController(self.control_cfg, C.DEFAULT_TICK_HZ)
         lag = max(1, int(round(HISTORY_S * C.DEFAULT_TICK_HZ)))
         self.history: deque = deque(maxlen=lag)  # (frame_bev, pose) of the last `lag` ticks
@@ -123,10 +124,6 @@ class ThinkTwiceAgent(StudentAgent):
     def draw(self, camera: str, image: np.ndarray) -> np.ndarray:
         """Each layer's waypoints (on the ground; the coarse head red, the last layer green) and the
         last layer's Look reference points (yellow) over camera ``camera``."""
-        import cv2
-
-        from tt_data.schema import CAMERAS
-
         if "waypoints_layers" not in self.debug or camera not in CAMERAS:
             return image
         H, W = image.shape[:2]

@@ -25,6 +25,7 @@ from students.config import ThinkTwiceModelConfig
 from students.data import _check_fields
 from tt_data.dataset import DemoDataset
 from tt_data.schema import CAMERAS, MAP_LEVELS
+from tt_data.teacher_io import load as load_teacher_io
 
 __all__ = ["ThinkTwiceFrames", "check_map_shapes", "camera_images", "thin_lidar", "scaled_ego2img", "TEACHER_TARGETS", "pooled_labels"]
 
@@ -78,10 +79,8 @@ def pooled_labels(depth: np.ndarray, semantic: np.ndarray, k: int) -> tuple[np.n
 def check_map_shapes(base: DemoDataset, expected: dict[int, tuple[int, int, int]]) -> None:
     """The pyramid is built for ``expected`` (SPEC §7's maps 2–5): refuse a collection, or a shipped
     teacher, whose conv maps differ, naming the level and both shapes."""
-    from tt_data.teacher_io import load
-
     threads = torch.get_num_threads()
-    teacher = load(torch_threads=None).map_shapes()  # type: ignore[arg-type]
+    teacher = load_teacher_io(torch_threads=None).map_shapes()  # type: ignore[arg-type]
     torch.set_num_threads(threads)
     ep = base.episodes[0] if base.episodes else None
     for k, shape in expected.items():
