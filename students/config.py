@@ -258,8 +258,8 @@ PRESETS: dict[str, dict[str, dict]] = {
                       "depth_bins": 40, "context_channels": 32, "lidar_max_points": 8192, "head_hidden": 256,
                       "history_gradient": False, "look_embed": 32, "look_heads": 4, "look_levels": 3, "look_points": 4, "look_heights": (-1.0, 3.0, 5), "refine_hidden": 256, "bev_update_hidden": 32},
             "loss": {"feature_norm": "rms"},
-            "train": {"epochs": 2, "batch_size": 16, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
-                      "torch_threads": 2, "num_workers": 1, "closed_loop_every": 2, "restart_repeat": 4},
+            "train": {"epochs": 1, "batch_size": 16, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
+                      "torch_threads": 2, "num_workers": 1, "closed_loop_every": 1, "restart_repeat": 4},
         },
     },
 }
