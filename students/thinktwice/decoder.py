@@ -121,7 +121,6 @@ class Predict(nn.Module):
             out.append(h)
         fut = torch.stack(out, 1)
         if prev is not None and self.ffn is not None:
-            N, T = fut.shape[:2]
             fut = self.ffn(fut.flatten(0, 1)).view_as(fut) + prev
         return fut
 

@@ -126,7 +126,7 @@ def test_released_code_departures(demo):
     assert not any(g for n, g in has.items() if ".look.lidar" in n) and has["decoder.layers.0.look.attn.output_proj.weight"]
     # one camera-look vector for every waypoint
     net = _net(tiny_cfg(released_single_camera_look=True)).eval()
-    s, lk = {}, net.decoder.layers[0].look
+    lk = net.decoder.layers[0].look
     with torch.no_grad():
         e = net.encoder(b)
         from students.tcp.model import measurement_vector
@@ -139,7 +139,6 @@ def test_released_code_departures(demo):
         paper.load_state_dict(lk.state_dict())
         cam2 = paper.camera(co["waypoints"], co["ctrl"], net.decoder.step_emb, meas, e["feature"], e["levels"], b["ego2img"].float())
         assert not torch.equal(cam2[:, 0], cam2[:, 3])
-    del s
     # the unused prediction residual: no FFN anywhere, and a layer's future maps ignore the previous layer's
     net = _net(tiny_cfg(released_unused_prediction_residual=True))
     assert not any(".predict.ffn" in n for n, _ in net.named_parameters())
