@@ -82,11 +82,24 @@ class CameraBEV(nn.Module):
         super().__init__()
         self.register_buffer("depths", G.depth_bins(c.depth_min, c.depth_max, c.depth_bins), persistent=False)
         self.image_hw = c.image_hw
+        self._index: tuple[torch.Tensor, tuple[int, int], G.SplatIndex] | None = None
+
+    def index(self, ego2img: torch.Tensor, feature_hw: tuple[int, int]) -> G.SplatIndex:
+        """The rig's :class:`~students.thinktwice.geometry.SplatIndex`, recomputed only when the
+        calibration (by value), the feature size or the device changes: the agent and a training run
+        see one rig, whose frustum would otherwise be rebuilt every step."""
+        k = self._index
+        if k is None or k[1] != feature_hw or k[0].device != ego2img.device or not torch.equal(k[0], ego2img):
+            # built outside inference mode, so a cache filled by the agent can serve a training step
+            with torch.inference_mode(False), torch.no_grad():
+                e = ego2img.clone()
+                idx = G.splat_index(G.frustum(e, self.image_hw, feature_hw, self.depths.clone()), BEV_GRID)
+            self._index = k = (e, feature_hw, idx)
+        return k[2]
 
     def forward(self, depth_logits: torch.Tensor, feats: torch.Tensor, ego2img: torch.Tensor) -> torch.Tensor:
-        h, w = depth_logits.shape[-2:]
-        pts = G.frustum(ego2img[0], self.image_hw, (h, w), self.depths)  # one rig per batch
-        return G.splat(G.lift(feats, depth_logits), pts, BEV_GRID)
+        hw = (int(depth_logits.shape[-2]), int(depth_logits.shape[-1]))
+        return G.lift_splat(feats, depth_logits, self.index(ego2img[0], hw), BEV_GRID)  # one rig per batch
 
 
 class Pyramid(nn.Module):

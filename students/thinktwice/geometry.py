@@ -34,7 +34,7 @@ against a real collection by ``tests/students/test_bev_geometry.py``:
   40.5``, while assigning the target by the same edges: a 0.25 m bias toward the camera that the
   centre avoids.)
 
-Why each piece exists: lift-splat (:func:`lift`, :func:`frustum`, :func:`splat`) is the camera BEV of
+Why each piece exists: lift-splat (:func:`frustum`, :func:`splat_index`, :func:`lift_splat`) is the camera BEV of
 SPEC §9; :func:`depth_target` is the label of its depth BCE; :func:`project` places waypoints in the
 cameras for the *Look* module; :func:`align_previous` aligns the t − 0.5 s BEV with the current one;
 :class:`PillarEncoder` is the LiDAR BEV (pillars instead of SECOND's sparse voxels, see there).
@@ -61,9 +61,10 @@ __all__ = [
     "depth_target",
     "ego_to_world",
     "frustum",
-    "lift",
+    "lift_splat",
     "project",
-    "splat",
+    "splat_index",
+    "SplatIndex",
     "world_to_ego",
 ]
 
@@ -221,49 +222,60 @@ def frustum(ego2img: Tensor, image_hw: tuple[int, int], feature_hw: tuple[int, i
     return pts.to(dtype or (depths.dtype if depths.is_floating_point() else torch.float32))
 
 
-def lift(context: Tensor, depth_logits: Tensor) -> Tensor:
-    """LSS lift: ``softmax(depth_logits over D) ⊗ context`` -> ``(N, C_cam, D, h, w, F)``.
+@dataclass(frozen=True)
+class SplatIndex:
+    """The frustum points of one camera rig that land in a grid: for each kept point ``k`` its flat
+    (camera, depth bin, pixel) index ``point[k]`` into ``(C, D, h, w)``, its flat (camera, pixel)
+    index ``pixel[k]`` into ``(C, h, w)`` and its cell id ``cell[k] = row · cols + col``.
+
+    The index depends only on the calibration and the feature map's size, so a model computes it once
+    per rig (:class:`students.thinktwice.encoder.CameraBEV` caches it). Roach's extent keeps about 8 %
+    of a 1–41 m frustum; :func:`lift_splat` touches only those points.
+    """
+
+    point: Tensor
+    pixel: Tensor
+    cell: Tensor
+    cells: int
+
+
+def splat_index(points: Tensor, grid: BEVGrid, z_range: tuple[float, float] = (-2.0, 4.0)) -> SplatIndex:
+    """The :class:`SplatIndex` of the frustum ``points`` ``(C, D, h, w, 3)`` (:func:`frustum`): the
+    points whose ego ``(x, y)`` falls in a cell of ``grid`` and whose ``z`` lies in ``[z_range[0],
+    z_range[1])``, in their flat order (so summing them is deterministic)."""
+    if points.dim() != 5 or points.shape[-1] != 3:
+        raise ValueError(f"splat_index: expected frustum points (C, D, h, w, 3), got {tuple(points.shape)}")
+    C, D, h, w = points.shape[:4]
+    row, col, inside = grid.cell_of(points[..., :2])
+    z = points[..., 2]
+    keep = (inside & (z >= z_range[0]) & (z < z_range[1])).reshape(-1).nonzero().squeeze(1)
+    pixel = torch.arange(C * h * w, device=points.device).view(C, 1, h, w).expand(C, D, h, w).reshape(-1)
+    return SplatIndex(point=keep, pixel=pixel[keep], cell=(row * grid.cols + col).reshape(-1)[keep], cells=grid.cells)
+
+
+def lift_splat(context: Tensor, depth_logits: Tensor, index: SplatIndex, grid: BEVGrid) -> Tensor:
+    """LSS lift and sum pooling -> ``(N, F, rows, cols)``: each kept frustum point adds
+    ``softmax(depth_logits over D)[point] · context[pixel]`` to its cell.
+
+    Only the points of ``index`` are lifted (a gather of their depth probabilities and pixel features),
+    then summed by one ``index_add`` over cell ids: differentiable in both inputs, deterministic on the
+    CPU (CUDA's uses atomics).
 
     :param context: ``(N, C_cam, F, h, w)`` per-pixel features.
     :param depth_logits: ``(N, C_cam, D, h, w)`` per-pixel depth logits.
+    :param index: :func:`splat_index` of the rig's frustum (shared by the batch).
     """
     if context.dim() != 5 or depth_logits.dim() != 5 or context.shape[:2] != depth_logits.shape[:2] \
             or context.shape[3:] != depth_logits.shape[3:]:
-        raise ValueError(f"lift: expected context (N, C, F, h, w) and depth_logits (N, C, D, h, w), "
+        raise ValueError(f"lift_splat: expected context (N, C, F, h, w) and depth_logits (N, C, D, h, w), "
                          f"got {tuple(context.shape)} and {tuple(depth_logits.shape)}")
-    prob = depth_logits.softmax(dim=2)
-    return prob.unsqueeze(-1) * context.permute(0, 1, 3, 4, 2).unsqueeze(2)
-
-
-def splat(features: Tensor, points: Tensor, grid: BEVGrid, z_range: tuple[float, float] = (-2.0, 4.0)) -> Tensor:
-    """LSS sum pooling -> ``(N, F, rows, cols)``.
-
-    Every frustum point whose ego ``(x, y)`` falls in a cell of ``grid`` and whose ``z`` lies in
-    ``[z_range[0], z_range[1])`` adds its feature to that cell; the rest are dropped (sent to a spare
-    bin, so there is no masked copy of the features). One ``index_add`` over flat cell ids:
-    differentiable in ``features``, deterministic on the CPU (CUDA's uses atomics).
-
-    :param features: ``(N, C_cam, D, h, w, F)`` (the output of :func:`lift`).
-    :param points: ``(C_cam, D, h, w, 3)`` shared by the batch (the :func:`frustum`), or
-        ``(N, C_cam, D, h, w, 3)`` per sample.
-    """
-    n, f = features.shape[0], features.shape[-1]
-    lead = features.shape[1:-1]
-    if tuple(points.shape[-4:-1]) != tuple(lead[1:]) or points.shape[-1] != 3 \
-            or tuple(points.shape[:-1]) not in (tuple(lead), (n, *lead)):
-        raise ValueError(f"splat: points {tuple(points.shape)} do not match features {tuple(features.shape)}")
-    row, col, inside = grid.cell_of(points[..., :2])
-    z = points[..., 2]
-    keep = inside & (z >= z_range[0]) & (z < z_range[1])
-    bins = grid.cells + 1  # the last bin collects the dropped points
-    ids = torch.where(keep, row * grid.cols + col, torch.full_like(row, grid.cells))
-    src = features.reshape(n, -1, f)
-    if points.dim() == features.dim() - 1:  # shared points
-        out = features.new_zeros(n, bins, f).index_add(1, ids.reshape(-1), src)
-    else:
-        ids = ids.reshape(n, -1) + torch.arange(n, device=ids.device)[:, None] * bins
-        out = features.new_zeros(n * bins, f).index_add(0, ids.reshape(-1), src.reshape(-1, f)).view(n, bins, f)
-    return out[:, : grid.cells].transpose(1, 2).reshape(n, f, grid.rows, grid.cols)
+    if index.cells != grid.cells:
+        raise ValueError(f"lift_splat: the index is for {index.cells} cells, the grid has {grid.cells}")
+    n, f = context.shape[0], context.shape[2]
+    prob = depth_logits.softmax(dim=2).reshape(n, -1)[:, index.point]  # (n, K)
+    feat = context.permute(0, 1, 3, 4, 2).reshape(n, -1, f)[:, index.pixel]  # (n, K, F)
+    out = feat.new_zeros(n, grid.cells, f).index_add(1, index.cell, prob.unsqueeze(-1) * feat)
+    return out.transpose(1, 2).reshape(n, f, grid.rows, grid.cols)
 
 
 # --------------------------------------------------------------------------------------------------

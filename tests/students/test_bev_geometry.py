@@ -26,9 +26,9 @@ from students.thinktwice.geometry import (
     depth_target,
     ego_to_world,
     frustum,
-    lift,
+    lift_splat,
     project,
-    splat,
+    splat_index,
     world_to_ego,
 )
 from tt_data.schema import CAMERAS, CollectConfig
@@ -141,7 +141,7 @@ def _splat_loop(feat: torch.Tensor, pts: torch.Tensor, g: BEVGrid, z_range) -> t
     n, f = feat.shape[0], feat.shape[-1]
     out = torch.zeros(n, f, g.rows, g.cols, dtype=feat.dtype)
     fl = feat.reshape(n, -1, f)
-    pl = pts.reshape(n, -1, 3) if pts.dim() == feat.dim() else pts.reshape(1, -1, 3).expand(n, -1, -1)
+    pl = pts.reshape(1, -1, 3).expand(n, -1, -1)  # one rig shared by the batch
     for b in range(n):
         for k in range(fl.shape[1]):
             x, y, z = (float(v) for v in pl[b, k])
@@ -152,31 +152,34 @@ def _splat_loop(feat: torch.Tensor, pts: torch.Tensor, g: BEVGrid, z_range) -> t
     return out
 
 
-def test_splat_equals_a_python_loop_over_points():
+def test_lift_splat_equals_a_python_loop_over_the_lifted_points():
+    """Against the brute force: lift every (camera, depth bin, pixel) to ``softmax(depth) · context``
+    and add it to its cell in a Python loop over all points (kept or not)."""
     gen = torch.Generator().manual_seed(1)
     g = BEVGrid(rows=4, cols=5)
-    feat = torch.randn(2, 2, 3, 2, 3, 4, generator=gen, dtype=torch.float64)
+    ctx = torch.randn(2, 2, 4, 2, 3, generator=gen, dtype=torch.float64)  # (N, C, F, h, w)
+    logits = torch.randn(2, 2, 3, 2, 3, generator=gen, dtype=torch.float64)  # (N, C, D, h, w)
     lo, hi = torch.tensor([-12.0, -23.0, -3.0], dtype=torch.float64), torch.tensor([34.0, 23.0, 5.0], dtype=torch.float64)
-    shared = lo + (hi - lo) * torch.rand(2, 3, 2, 3, 3, generator=gen, dtype=torch.float64)
-    per = lo + (hi - lo) * torch.rand(2, 2, 3, 2, 3, 3, generator=gen, dtype=torch.float64)
-    for pts in (shared, per):
-        ref = _splat_loop(feat, pts, g, (-2.0, 4.0))
-        out = splat(feat, pts, g, (-2.0, 4.0))
-        assert out.shape == (2, 4, 4, 5)
-        assert ref.abs().sum() > 0 and torch.allclose(out, ref, atol=1e-12)
-    # every kept point counted once: splatting ones counts the points per cell
-    cnt = splat(torch.ones(2, 2, 3, 2, 3, 1, dtype=torch.float64), shared, g)
-    assert torch.allclose(cnt, _splat_loop(torch.ones(2, 2, 3, 2, 3, 1, dtype=torch.float64), shared, g, (-2.0, 4.0)))
-
-
-def test_lift_is_softmax_depth_times_context():
-    gen = torch.Generator().manual_seed(2)
-    ctx, logits = torch.randn(2, 3, 5, 2, 4, generator=gen), torch.randn(2, 3, 6, 2, 4, generator=gen)
-    out = lift(ctx, logits)
-    assert out.shape == (2, 3, 6, 2, 4, 5)
-    p = logits.softmax(2)
-    assert torch.allclose(out[1, 2, 4, 1, 3], p[1, 2, 4, 1, 3] * ctx[1, 2, :, 1, 3])
-    assert torch.allclose(out.sum(2), ctx.permute(0, 1, 3, 4, 2), atol=1e-6)
+    pts = lo + (hi - lo) * torch.rand(2, 3, 2, 3, 3, generator=gen, dtype=torch.float64)  # (C, D, h, w, 3)
+    lifted = logits.softmax(2).unsqueeze(-1) * ctx.permute(0, 1, 3, 4, 2).unsqueeze(2)  # (N, C, D, h, w, F)
+    ref = _splat_loop(lifted, pts, g, (-2.0, 4.0))
+    idx = splat_index(pts, g, (-2.0, 4.0))
+    out = lift_splat(ctx, logits, idx, g)
+    assert out.shape == (2, 4, 4, 5)
+    assert 0 < idx.point.numel() < pts[..., 0].numel()  # some points kept, some dropped
+    assert ref.abs().sum() > 0 and torch.allclose(out, ref, atol=1e-12)
+    # one depth bin (probability 1) and unit features: every kept pixel counted once per cell
+    one = torch.zeros(2, 2, 1, 2, 3, dtype=torch.float64)
+    cnt = lift_splat(torch.ones(2, 2, 1, 2, 3, dtype=torch.float64), one, splat_index(pts[:, :1], g), g)
+    assert torch.allclose(cnt, _splat_loop(torch.ones(2, 2, 1, 2, 3, 1, dtype=torch.float64), pts[:, :1], g, (-2.0, 4.0)))
+    # gradients reach both inputs, and only through kept points
+    c, l = ctx.clone().requires_grad_(), logits.clone().requires_grad_()
+    lift_splat(c, l, idx, g).sum().backward()
+    assert c.grad.abs().sum() > 0 and l.grad.abs().sum() > 0
+    with pytest.raises(ValueError, match="lift_splat"):
+        lift_splat(ctx, logits[..., :2], idx, g)
+    with pytest.raises(ValueError, match="splat_index"):
+        splat_index(pts[0], g)
 
 
 # --------------------------------------------------------------------------------------------------

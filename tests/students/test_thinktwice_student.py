@@ -66,6 +66,35 @@ def test_frames_give_both_frames_scaled_calibration_and_pooled_labels(demo):
 
 
 # --- the model's switches ------------------------------------------------------------------------
+def test_camera_bev_caches_the_splat_index_per_calibration(demo):
+    """The lift-splat index is built once per rig: reused for an equal calibration, rebuilt for another,
+    equal to the uncached index, and a cache filled under inference mode still trains."""
+    from students.thinktwice import geometry as G
+    from students.thinktwice.encoder import BEV_GRID
+
+    cfg = tiny_cfg()
+    net = _net(cfg)
+    b = _batch(demo, 2, cfg)
+    cam = net.encoder.camera_bev
+    with torch.inference_mode():
+        net(b)
+    first = cam._index[2]
+    hw = cam._index[1]
+    e = b["ego2img"][0].clone()
+    assert cam.index(e, hw) is first  # same values, another tensor: reused
+    ref = G.splat_index(G.frustum(e, cfg.model.image_hw, hw, cam.depths), BEV_GRID)
+    assert torch.equal(first.point, ref.point) and torch.equal(first.cell, ref.cell) and torch.equal(first.pixel, ref.pixel)
+    shift = torch.eye(4, dtype=e.dtype)
+    shift[0, 3] = -3.0  # every camera 3 m further forward: its frustum points move 3 m ahead
+    moved = e @ shift
+    other = cam.index(moved, hw)
+    exp = G.splat_index(G.frustum(moved, cfg.model.image_hw, hw, cam.depths), BEV_GRID)
+    assert other is not first and torch.equal(other.point, exp.point) and torch.equal(other.cell, exp.cell)
+    assert not (other.point.shape == first.point.shape and torch.equal(other.cell, first.cell))
+    net.train()
+    net(b)["waypoints"].sum().backward()  # the index made under inference mode serves autograd
+
+
 def _grads(net, cfg, b):
     """(loss terms, {parameter: got a non-zero gradient}) after one warm-up step: Deformable DETR's
     initialisation zeroes the attention's offset and weight layers, so at step 0 nothing flows back
