@@ -1,4 +1,4 @@
-"""``thinktwice student train|curves|ship``."""
+"""``thinktwice student train|curves|ship|layers``."""
 
 from __future__ import annotations
 
@@ -60,3 +60,16 @@ def ship_cmd(
 
     prov = ship(run, eval_, checkpoint=checkpoint, note=note)
     typer.echo(f"shipped {prov['checkpoint']} ({prov['bytes'] / 2**20:.1f} MiB, sha256 {prov['sha256'][:12]})")
+
+
+@student_app.command("layers")
+def layers_cmd(
+    checkpoint: Path = typer.Argument(..., help="a thinktwice checkpoint (RUN/best.pt)"),
+    data: Path = typer.Option(..., "--data", "-d", help="the collection it was trained on"),
+    split: str = typer.Option("val", "--split", help="val | train | all (the checkpoint's own split)"),
+    frames: int = typer.Option(480, "--frames", help="frames spread evenly over the split (0: all)"),
+) -> None:
+    """ThinkTwice's open-loop errors layer by layer: waypoints per horizon, controls, restarts."""
+    from students.thinktwice.layers import format_layer_errors, layer_errors  # torch
+
+    typer.echo(format_layer_errors(layer_errors(checkpoint, data, split=split, frames=frames or None)))

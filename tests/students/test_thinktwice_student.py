@@ -337,3 +337,30 @@ def test_thinktwice_is_a_drop_in_leaderboard_agent(tmp_path):
     img = agent.draw("front", np.zeros((160, 320, 3), np.uint8))
     assert img.any() and img[:, 150:170].any() and not img[:, :100].any()  # straight ahead: the middle columns
     assert not agent.draw("back", np.zeros((160, 320, 3), np.uint8))[:, :140].any()
+
+
+def test_layer_report_matches_the_training_diagnostics(demo, tmp_path):
+    """``thinktwice student layers``: one row per layer whose waypoint error is the loss's
+    ``wp_l1_layer{i}`` on the same frames (another code path), controls and restarts in range."""
+    from students.checkpoint import save_model
+    from students.thinktwice.layers import format_layer_errors, layer_errors
+    from students.thinktwice.loss import thinktwice_loss
+
+    cfg = tiny_cfg()
+    net = _net(cfg)
+    p = save_model(tmp_path / "tt.pt", "thinktwice", cfg, net)
+    rows = layer_errors(p, demo, split="all", frames=None, batch_size=7)
+    assert [r["layer"] for r in rows] == list(range(cfg.model.decoder_layers + 1))
+    b = _batch(demo, rows[0]["frames"], cfg)
+    net.eval()
+    with torch.no_grad():
+        _, parts = thinktwice_loss(net(b), b, cfg.loss)
+    for r in rows:
+        assert r["wp_l1"] == pytest.approx(parts[f"wp_l1_layer{r['layer']}"], rel=1e-5)
+        assert r["wp_l1_t1"] < r["wp_l1_t4"]  # an untrained head is off by more further out
+        assert 0.0 <= r["acc_l1"] <= 2.0 and 0.0 <= r["steer_l1"] <= 2.0
+        assert np.isnan(r["restart_go"]) if r["restart_frames"] == 0 else 0.0 <= r["restart_go"] <= 1.0
+    table = format_layer_errors(rows)
+    assert table.count("\n| ") == len(rows) + 1 and "wp_l1_t4" in table
+    with pytest.raises(ValueError, match="split"):
+        layer_errors(p, demo, split="nope")
