@@ -33,7 +33,7 @@ def layer_errors(checkpoint: str | Path, data: str | Path, *, split: str = "val"
     """One row per layer (0 = the coarse head) of the errors listed in the module doc, over ``frames``
     frames spread evenly over ``split`` (``None``: all of it). The split is the checkpoint's own
     (its ``val_fraction`` and ``split_seed``)."""
-    name, cfg, net, _ = load_model(checkpoint, expect="thinktwice")
+    _, cfg, net, _ = load_model(checkpoint, expect="thinktwice")
     net.eval()
     t = cfg.train
     ds = ThinkTwiceFrames(data, split, cfg.model, val_fraction=t.val_fraction, split_seed=t.split_seed)
