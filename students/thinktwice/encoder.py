@@ -93,7 +93,7 @@ class CameraBEV(nn.Module):
             # built outside inference mode, so a cache filled by the agent can serve a training step
             with torch.inference_mode(False), torch.no_grad():
                 e = ego2img.clone()
-                idx = G.splat_index(G.frustum(e, self.image_hw, feature_hw, self.depths.clone()), BEV_GRID)
+                idx = G.splat_index(G.frustum(e, self.image_hw, feature_hw, self.depths), BEV_GRID)
             self._index = k = (e, feature_hw, idx)
         return k[2]
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from students.config import PACKAGED_DIR
+from students.tools import MAX_SHIPPED_BYTES
 from tt_envs.fileio import sha256_file
 
 SHIPPED = ("tcp", "thinktwice")
@@ -46,7 +47,7 @@ def test_shipped_student_matches_its_provenance_and_drives_a_step(name):
 
     ck, prov_file = PACKAGED_DIR / f"{name}.pt", PACKAGED_DIR / f"{name}.provenance.json"
     assert ck.is_file() and prov_file.is_file()
-    assert ck.stat().st_size <= 50 * 2**20
+    assert ck.stat().st_size <= MAX_SHIPPED_BYTES
     prov = json.loads(prov_file.read_text())
     assert prov["model"] == name and prov["sha256"] == sha256_file(ck) and prov["bytes"] == ck.stat().st_size
     assert prov["training"]["commands"] and prov["training"]["commits"] and prov["training"]["wall_time_s"] > 0
