@@ -28,6 +28,7 @@ _REGISTRY: dict[str, str] = {
     "autopilot": "tt_agents.autopilot:Autopilot",
     "roach": "teacher.agent:RoachAgent",
     "roach_eb": "tt_data.driver:RoachEBAgent",
+    "student_dagger": "tt_data.dagger:StudentDAggerAgent",
     "tcp": "students.tcp.agent:TCPAgent",
     "thinktwice": "students.thinktwice.agent:ThinkTwiceAgent",
 }

@@ -16,6 +16,9 @@ collision / red light, and the frames of the final standstill of a stuck episode
 ``stuck_keep_s``. The first 4 dropped frames stay in the file with ``keep = False`` (they are the
 futures of the last kept frames, read by index), the rest are not stored; each rule's count is in the
 episode's metadata (``dropped``), with ``recorded`` (frames recorded) and ``rows`` (frames stored).
+A driver with an ``expert_in_control`` flag (DAgger's, :mod:`tt_data.dagger`) adds one rule,
+``learner_control``: frames whose next 2 s the learner drove in part (:func:`expert_mask`) stay in the
+file, as history and futures, but are not kept.
 """
 
 from __future__ import annotations
@@ -51,7 +54,7 @@ from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
 from tt_envs.world import World, WorldConfig
 
-__all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "futures_from_poses", "downsample_labels"]
+__all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "expert_mask", "futures_from_poses", "downsample_labels"]
 
 #: Distance from the route that ends the episode (the envs' ROUTE_DEVIATION_M).
 ROUTE_DEVIATION_M = 30.0
@@ -111,6 +114,15 @@ def drop_rules(rows: int, end: str, stuck_start_row: int | None, cfg: CollectCon
         counts["stuck"] = rows - lo
         keep[lo:] = False
     return keep, counts
+
+
+def expert_mask(row_ticks: np.ndarray, learner_ticks: np.ndarray, horizon_ticks: int) -> np.ndarray:
+    """Rows whose tick ``t`` and the ``horizon_ticks - 1`` ticks after it were all executed by the
+    expert (no tick of ``learner_ticks`` in ``[t, t + horizon_ticks)``): only there is the pose
+    reached 0.5 … 2 s later the expert's, i.e. a true waypoint label (:mod:`tt_data.dagger`)."""
+    lt = np.sort(np.asarray(learner_ticks, np.int64))
+    t = np.asarray(row_ticks, np.int64)
+    return np.searchsorted(lt, t, "left") == np.searchsorted(lt, t + int(horizon_ticks), "left")
 
 
 def futures_from_poses(pose: np.ndarray, steps: int = FUTURE_STEPS) -> tuple[np.ndarray, np.ndarray]:
@@ -222,6 +234,8 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
     every, dt = int(cfg.frame_every), world.dt
     stuck_ticks = int(math.ceil(cfg.stuck_s / dt))
     standing, stand_start_tick = 0, None
+    learner_ticks: list[int] = []  # ticks a DAgger driver's learner executed (see expert_mask)
+    tracks_control = hasattr(agent, "expert_in_control")
     end = None
     writer = EpisodeWriter(path, fields, cfg.compression_level, capacity=cfg.episode_frames)
     try:
@@ -234,6 +248,8 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
                 big, count = _big_row(suite, lab, cfg, lid_tab)
                 rows.append({**_meas_row(world, ctrl, lab, C), "lidar_count": count})
                 writer.append(big)
+            if tracks_control and not agent.expert_in_control:
+                learner_ticks.append(int(world.frame))
             ev = world.step(ctrl.throttle, ctrl.steer, ctrl.brake)
             if ev.speed < STANDING_MS:
                 if standing == 0:
@@ -261,6 +277,10 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
         if end == "stuck" and stand_start_tick is not None:
             stuck_row = int(np.searchsorted(ticks, stand_start_tick))
         keep, dropped = drop_rules(recorded, end, stuck_row, cfg)
+        if tracks_control:
+            expert = expert_mask(ticks, np.asarray(learner_ticks, np.int64), FUTURE_STEPS * every)
+            dropped["learner_control"] = int((keep & ~expert).sum())
+            keep &= expert
         # dropped frames are stored only as far as the kept ones need them as futures
         kept_rows = np.flatnonzero(keep)
         n = min(recorded, (int(kept_rows[-1]) + 1 if len(kept_rows) else 0) + FUTURE_STEPS)

@@ -1,0 +1,109 @@
+"""DAgger's driver (``student_dagger``): the segment schedule, which frames are kept, the teacher's labels
+on the student's frames, the safety driver's brake, determinism; ``expert_mask`` on hand-made ticks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from test_data_collect import tiny  # tests/data is on sys.path (pytest's rootdir-less prepend import)
+from tt_agents.base import Agent, Control
+from tt_agents.registry import register_agent
+from tt_data.episode import EpisodeFile
+from tt_data.record import expert_mask, plan_episode, record_episode
+
+#: the scripted student's control: no teacher gives exactly this
+SWERVE = (0.5, 0.3, 0.0)
+
+
+class Swerve(Agent):
+    """A sensor-only 'student' that always steers right (scripted, so the test needs no network)."""
+
+    name = "swerve"
+
+    def sensors(self) -> list[dict]:
+        return [{"type": "sensor.other.gnss", "id": "gps"}, {"type": "sensor.speedometer", "id": "speed"}]
+
+    def run_step(self, input_data, timestamp) -> Control:
+        assert set(input_data) == {"gps", "speed"}
+        return Control(*SWERVE)
+
+
+register_agent("test_swerve", f"{__name__}:Swerve", overwrite=True)
+
+#: teacher 2 s (the last 0.5 s the student looks), student 1 s: ticks 20-29 and 50-59 are the student's
+SCHEDULE = {"student": "test_swerve", "teacher_s": 2.0, "student_s": [1.0, 1.0], "warmup_s": 0.5}
+
+
+def test_expert_mask_counts_ticks_in_the_half_open_window():
+    rows = np.array([0, 5, 10, 15, 20, 25, 30])
+    learner = np.array([20, 21, 22])
+    # a row is kept iff no learner tick lies in [t, t + 10)
+    np.testing.assert_array_equal(expert_mask(rows, learner, 10), [True, True, True, False, False, True, True])
+    np.testing.assert_array_equal(expert_mask(rows, np.zeros(0, np.int64), 20), np.ones(7, bool))
+
+
+def _swerve_rows(m) -> np.ndarray:
+    return np.all(np.isclose(m["control"], SWERVE), axis=1)
+
+
+def test_student_segments_are_driven_by_the_student_and_not_kept(tmp_path):
+    cfg = tiny(frames=5, driver="student_dagger", driver_config=SCHEDULE)
+    e = record_episode(cfg, plan_episode(cfg, 0), tmp_path / "ep_000000.h5")
+    ep = EpisodeFile(tmp_path / "ep_000000.h5")
+    m = ep.meas
+    # 12 frames recorded; stored up to the last kept one's 4 futures (tick 30 + 4 frames)
+    assert e["end"] == "max_frames" and ep.meta["recorded"] == 12 and len(m) == 11
+    # rows at ticks 20, 25 and 50 executed the student's control, every other row the teacher's
+    np.testing.assert_array_equal(_swerve_rows(m), np.isin(m["tick"], [20, 25, 50]))
+    # kept: rows whose next 2 s (20 ticks) the teacher drove entirely: ticks 0 and 30
+    np.testing.assert_array_equal(m["keep"], np.isin(m["tick"], [0, 30]))
+    assert e["frames"] == 2 and e["dropped"]["learner_control"] == 10
+    # the labels are the teacher's on every frame, the student's included
+    np.testing.assert_array_equal(m["label_alpha"], m["teacher_alpha"])
+    assert np.isfinite(m["teacher_alpha"]).all() and (m["teacher_alpha"] > 0).all()
+
+
+def test_the_same_seed_gives_the_same_file(tmp_path):
+    cfg = tiny(frames=5, driver="student_dagger", driver_config=SCHEDULE)
+    a = record_episode(cfg, plan_episode(cfg, 1), tmp_path / "a.h5")
+    b = record_episode(cfg, plan_episode(cfg, 1), tmp_path / "b.h5")
+    assert a["sha256"] == b["sha256"]
+
+
+def test_a_hazard_hands_control_back_to_the_teacher(tmp_path, monkeypatch):
+    from tt_agents.autopilot import Autopilot
+
+    orig = Autopilot.control
+
+    def forced(self):  # the privileged hazard fires at tick 25, inside the first student segment
+        c = orig(self)
+        if self.world.frame == 25:
+            self.debug["hazard"] = True
+        return c
+
+    monkeypatch.setattr(Autopilot, "control", forced)
+    cfg = tiny(frames=5, driver="student_dagger", driver_config=SCHEDULE)
+    record_episode(cfg, plan_episode(cfg, 0), tmp_path / "ep_000000.h5")
+    m = EpisodeFile(tmp_path / "ep_000000.h5").meas
+    # the student drove ticks 20-24; from the brake at 25 the teacher has 2 s, so the next segment is 45-54
+    np.testing.assert_array_equal(_swerve_rows(m), np.isin(m["tick"], [20, 45, 50]))
+    row25 = m["tick"] == 25
+    np.testing.assert_array_equal(m["control"][row25][0, [0, 2]], [0.0, 1.0])
+
+
+def test_a_privileged_student_is_refused():
+    from tt_data.dagger import StudentDAggerAgent
+
+    with pytest.raises(ValueError, match="student: 'autopilot' is privileged"):
+        StudentDAggerAgent({"student": "autopilot"})
+
+
+def test_bad_schedule_names_the_field():
+    from tt_data.dagger import StudentDAggerConfig
+    from tt_envs.config import ConfigError
+
+    with pytest.raises(ConfigError, match="student_s"):
+        StudentDAggerConfig.from_dict({"student_s": [2.0, 1.0]})
+    with pytest.raises(ConfigError, match="warmup_s"):
+        StudentDAggerConfig.from_dict({"teacher_s": 1.0, "warmup_s": 2.0})
