@@ -50,6 +50,8 @@ class TrainConfig(ConfigModel):
     closed_loop_every: int = Field(0, ge=0, description="closed-loop check every K epochs (0: never)")
     closed_loop_suite: str = Field("teacher_val", description="a suite in the training towns (never town05)")
     amp: Literal["auto", "off", "bf16", "fp16"] = Field("auto", description="auto: fp16 on CUDA, off on CPU")
+    init_from: str | None = Field(None, description="start from this student checkpoint's weights (DAgger's next iteration: the "
+                                  "last policy trained on the aggregate); its model config must equal this run's")
 
 
 class ImageConfig(ConfigModel):

@@ -100,6 +100,21 @@ def epoch_pool(train_set, t) -> np.ndarray:
     return pool
 
 
+def init_state(name: str, cfg: ConfigModel, path: Path) -> dict[str, torch.Tensor]:
+    """The weights of student checkpoint ``path`` (``train.init_from``), checked before the run folder
+    is written: it must hold the same model with the same ``model`` config (the differing keys are named)."""
+    if not path.is_file():
+        raise FileNotFoundError(f"train.init_from: {path} does not exist")
+    d = torch.load(path, map_location="cpu", weights_only=True)
+    if not isinstance(d, dict) or d.get("model") != name:
+        raise ValueError(f"train.init_from: {path} is not a {name!r} student checkpoint")
+    mine, theirs = cfg.as_dict()["model"], d["config"]["model"]
+    diff = sorted(k for k in set(mine) | set(theirs) if mine.get(k) != theirs.get(k))
+    if diff:
+        raise ValueError(f"train.init_from: {path} was trained with another model config; differing keys: model.{', model.'.join(diff)}")
+    return d["state_dict"]
+
+
 def loss_for(name: str) -> Callable:
     if name == "tcp":
         from students.tcp.loss import tcp_loss
@@ -265,6 +280,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     t = cfg.train  # type: ignore[attr-defined]
     threads = t.torch_threads or max(1, (torch.get_num_threads() if info.world == 1 else 1) - t.num_workers)
     torch.set_num_threads(threads)
+    init = init_state(name, cfg, Path(t.init_from)) if t.init_from and not resume else None
     train_set, val_set, facts = frames_for(name, cfg, data)
     pool = epoch_pool(train_set, t)
     if len(train_set) < t.batch_size:
@@ -274,11 +290,14 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
         atomic_write_json(rf.config, {"model": name, "config": cfg.as_dict(), "data": str(data.resolve()),
                                       "data_index_sha256": index_sha,
                                       "train_frames": len(train_set), "val_frames": len(val_set),
-                                      "epoch_items": len(pool), **facts})
+                                      "epoch_items": len(pool), **facts,
+                                      **({"init_from_sha256": sha256_file(Path(t.init_from))} if t.init_from else {})})
     barrier(info)
 
     torch.manual_seed(t.seed)
     net = build_model(name, cfg).to(info.device)
+    if init is not None:
+        net.load_state_dict(init)
     opt = torch.optim.AdamW(net.parameters(), lr=t.lr, weight_decay=t.weight_decay)
     # progress; ``sums`` are the current epoch's running loss sums, so a resumed epoch reports the same means
     st: dict[str, Any] = {"epoch": 0, "batch": 0, "step": 0, "elapsed_s": 0.0, "best_val": None, "sums": {}}

@@ -1,4 +1,4 @@
-"""``thinktwice collect`` and ``thinktwice data stats | verify | show | export-minari``.
+"""``thinktwice collect`` and ``thinktwice data stats | verify | show | combine | export-minari``.
 
 Errors are raised, not printed: :func:`tt_cli.main.main` turns each into one ``error: ...`` line and
 exit 2, as for every other command."""
@@ -14,6 +14,7 @@ import typer
 import yaml
 
 from tt_data.collect import collect
+from tt_data.combine import combine
 from tt_data.minari_export import export_minari
 from tt_data.schema import CollectConfig
 from tt_data.show import draw_frame
@@ -120,6 +121,15 @@ def show_cmd(data: Path = typer.Argument(..., help="collection folder"),
 
     draw_frame(data, episode, frame, out)
     typer.echo(f"wrote {out}")
+
+
+@data_app.command("combine")
+def combine_cmd(sources: list[Path] = typer.Argument(..., help="two or more collection folders"),
+                out: Path = typer.Option(..., "--out", help="the combined folder (new or empty)")) -> None:
+    """One collection over the episodes of several (linked, not copied): DAgger's aggregate."""
+
+    doc = combine(sources, out)
+    typer.echo(f"{out}: {doc['frames']} frames in {len(doc['episodes'])} episodes from {len(sources)} collections")
 
 
 @data_app.command("export-minari")

@@ -107,3 +107,58 @@ def test_bad_schedule_names_the_field():
         StudentDAggerConfig.from_dict({"student_s": [2.0, 1.0]})
     with pytest.raises(ConfigError, match="warmup_s"):
         StudentDAggerConfig.from_dict({"teacher_s": 1.0, "warmup_s": 2.0})
+
+
+# --------------------------------------------------------------------------------------------------
+# the aggregate: thinktwice data combine
+# --------------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def two_collections(tmp_path_factory) -> tuple:
+    from tt_data.collect import collect
+
+    root = tmp_path_factory.mktemp("combine")
+    collect(tiny(frames=10), root / "experts")
+    collect(tiny(frames=5, driver="student_dagger", driver_config=SCHEDULE, episode_frames=24), root / "dagger")
+    return root / "experts", root / "dagger"
+
+
+def test_combine_lists_every_episode_of_both_and_reads_them_back(two_collections, tmp_path, capsys):
+    from tt_cli.main import main
+    from tt_data.dataset import DemoDataset
+    from tt_data.index import read_index
+    from tt_data.stats import verify_collection
+
+    a, b = two_collections
+    out = tmp_path / "agg"
+    assert main(["data", "combine", str(a), str(b), "--out", str(out)]) == 0, capsys.readouterr()
+    doc, da, db = read_index(out), read_index(a), read_index(b)
+    assert doc["frames"] == da["frames"] + db["frames"] and len(doc["episodes"]) == len(da["episodes"]) + len(db["episodes"])
+    files = [e["file"] for e in doc["episodes"]]
+    assert files == [e["file"] for e in da["episodes"]] + [f"dagger--{e['file']}" for e in db["episodes"]]
+    assert doc["drivers"] == ["roach_eb", "student_dagger"] and [s["frames"] for s in doc["sources"]] == [da["frames"], db["frames"]]
+    assert verify_collection(out) == []
+    both = DemoDataset(out, "all", fields=("bev",), future_fields=())
+    assert len(both) == doc["frames"] == len(DemoDataset(a, "all", fields=("bev",), future_fields=())) + len(
+        DemoDataset(b, "all", fields=("bev",), future_fields=()))
+    last = DemoDataset(b, "all", fields=("bev",), future_fields=())
+    np.testing.assert_array_equal(both[len(both) - 1]["bev"], last[len(last) - 1]["bev"])
+    assert main(["data", "combine", str(a), str(b), "--out", str(out)]) == 2  # not empty
+    assert "is not empty" in capsys.readouterr().err
+
+
+def test_combine_refuses_sources_whose_fields_differ(two_collections, tmp_path):
+    import json
+    import shutil
+
+    from tt_data.combine import CombineError, combine
+
+    a, _b = two_collections
+    other = tmp_path / "other"
+    shutil.copytree(a, other)
+    doc = json.loads((other / "index.json").read_text())
+    doc["fields"] = [{**f, "shape": [1, 2, 3]} if f["name"] == "rgb" else f for f in doc["fields"]]
+    (other / "index.json").write_text(json.dumps(doc))
+    with pytest.raises(CombineError, match="field 'rgb'"):
+        combine([a, other], tmp_path / "x")
+    with pytest.raises(CombineError, match="at least 2"):
+        combine([a], tmp_path / "y")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import socket
 from pathlib import Path
 
@@ -240,6 +241,29 @@ def test_resume_equals_an_uninterrupted_run(demo, tmp_path):
         train("tcp", cfg, demo, tmp_path / "a", log=lambda m: None)
     with pytest.raises(ValueError, match="train.lr cannot change on resume"):
         train("tcp", cfg, demo, tmp_path / "a", resume=True, resume_overrides={"lr": 1.0}, log=lambda m: None)
+
+
+def test_init_from_starts_at_the_checkpoints_weights_and_refuses_another_model_config(demo, tmp_path):
+    from students.train import train
+
+    train("tcp", tiny_cfg(epochs=1), demo, tmp_path / "a", log=lambda m: None)
+    start = tmp_path / "a" / "last.pt"
+    # a learning rate too small to move a float32 weight: the run ends where it started
+    train("tcp", tiny_cfg(epochs=1, lr=1e-30, weight_decay=0.0, init_from=str(start)), demo, tmp_path / "b", log=lambda m: None)
+    train("tcp", tiny_cfg(epochs=1, lr=1e-30, weight_decay=0.0), demo, tmp_path / "c", log=lambda m: None)
+    a, b, c = (torch.load(tmp_path / r / "last.pt", weights_only=True)["state_dict"] for r in "abc")
+    params = [k for k in a if "running_" not in k and "num_batches" not in k]
+    assert all(torch.equal(a[k], b[k]) for k in params)
+    assert not all(torch.equal(a[k], c[k]) for k in params)
+    doc = json.loads((tmp_path / "b" / "config.json").read_text())
+    assert doc["config"]["train"]["init_from"] == str(start) and len(doc["init_from_sha256"]) == 64
+    other = tiny_cfg(epochs=1, init_from=str(start))
+    other = other.replace(model=other.model.replace(dropout=0.5))
+    with pytest.raises(ValueError, match="differing keys: model.dropout"):
+        train("tcp", other, demo, tmp_path / "d", log=lambda m: None)
+    assert not (tmp_path / "d").exists()  # refused before the run folder is written
+    with pytest.raises(FileNotFoundError, match="train.init_from"):
+        train("tcp", tiny_cfg(init_from=str(tmp_path / "none.pt")), demo, tmp_path / "e", log=lambda m: None)
 
 
 def _free_port() -> int:
