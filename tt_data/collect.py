@@ -32,7 +32,7 @@ from tt_data.episode import EpisodeFile, ShardError, sha256_file
 from tt_data.index import episode_filename, read_index, write_index
 from tt_data.record import plan_episode, record_episode
 from tt_data.schema import CollectConfig, frame_fields
-from tt_envs.parallel import init_ray
+from tt_envs.parallel import exit_with_parent, init_ray
 
 __all__ = ["collect", "CollectError", "check_driver", "run_episode"]
 
@@ -125,7 +125,8 @@ class _Serial:
 class _Pool:
     def __init__(self, cfg: dict, out: str, workers: int) -> None:
         self.cfg, self.out, self.workers = cfg, out, workers
-        self.ex = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
+        self.ex = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"), initializer=exit_with_parent,
+                                      initargs=(os.getpid(),))
         self.fut: dict[Future, int] = {}
 
     def slots(self) -> int:

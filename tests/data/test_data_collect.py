@@ -332,3 +332,45 @@ def test_dataset_in_dataloader_workers(serial):
     dl = torch.utils.data.DataLoader(ds, batch_size=8, num_workers=2, shuffle=True)
     n = sum(len(b["rgb"]) for b in dl)
     assert n == len(ds)
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        out += [int(c) for c in (task / "children").read_text().split()]
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="reads the process tree from /proc (Linux)")
+def test_killing_the_collector_ends_its_workers(tmp_path):
+    import os
+    import signal
+    import time
+
+    cfg = tmp_path / "tiny.json"
+    cfg.write_text(json.dumps({**TINY, "episode_frames": 200}))
+    proc = subprocess.Popen([sys.executable, "-m", "tt_cli.main", "collect", "--out", str(tmp_path / "c"), "--frames", "100000",
+                             "--workers", "2", "--config", str(cfg)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        workers: list[int] = []
+        while len(workers) < 2 and time.monotonic() < deadline:  # the pool's 2 spawned workers (and its resource tracker)
+            time.sleep(0.5)
+            workers = [c for c in _children(proc.pid) if "spawn_main" in Path(f"/proc/{c}/cmdline").read_text()]
+        assert len(workers) >= 2, "the pool's workers never started"
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        deadline = time.monotonic() + 20
+        while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+            time.sleep(0.25)
+        assert not any(_alive(w) for w in workers), "orphaned collection workers kept running"
+    finally:
+        if proc.poll() is None:
+            proc.kill()

@@ -46,7 +46,7 @@ import numpy as np
 from tt_agents.base import Agent, AgentFactory, validate_sensors
 from tt_agents.sensor_interface import SensorInterface, global_plans
 from tt_envs.fileio import atomic_write_bytes
-from tt_envs.parallel import init_ray
+from tt_envs.parallel import exit_with_parent, init_ray
 from tt_envs.leaderboard.benchmarks import Suite, load_benchmarks
 from tt_envs.leaderboard.routes_io import check_planned_route, plan_route_def
 from tt_envs.leaderboard.scoring import FAIL_CRASHED, FAIL_SETUP, RouteScorer, aggregate, summary_markdown
@@ -275,25 +275,13 @@ def _traffic_speed(world) -> float | None:
 
 def _worker_main(conn: Connection, parent_pid: int, agent: AgentFactory, bench_path: str | None, suite_name: str) -> None:
     """A worker process: evaluate the jobs it is sent, one at a time, until it gets ``None``."""
-    _exit_with_parent(parent_pid)
+    exit_with_parent(parent_pid)
     suite = load_benchmarks(bench_path).suite(suite_name)
     while True:
         job = conn.recv()
         if job is None:
             return
         conn.send((job.index, evaluate_route(agent, suite, job)))
-
-
-def _exit_with_parent(parent_pid: int, poll_s: float = 0.5) -> None:
-    """End this process as soon as its parent is gone (a kill -9 or SIGTERM leaves no one to stop it)."""
-
-    def watch() -> None:
-        while True:
-            if os.getppid() != parent_pid:
-                os._exit(3)
-            time.sleep(poll_s)
-
-    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
 
 
 class _Workers:
