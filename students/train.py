@@ -38,7 +38,7 @@ import numpy as np
 import torch
 from torch.utils.data import DataLoader, Sampler
 
-from students.checkpoint import build_model, save_model
+from students.checkpoint import build_model, load_model, save_model
 from students.config import MODELS, ConfigModel
 from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
 from teacher.val_suites import TEACHER_BENCHMARKS
@@ -105,14 +105,12 @@ def init_state(name: str, cfg: ConfigModel, path: Path) -> dict[str, torch.Tenso
     is written: it must hold the same model with the same ``model`` config (the differing keys are named)."""
     if not path.is_file():
         raise FileNotFoundError(f"train.init_from: {path} does not exist")
-    d = torch.load(path, map_location="cpu", weights_only=True)
-    if not isinstance(d, dict) or d.get("model") != name:
-        raise ValueError(f"train.init_from: {path} is not a {name!r} student checkpoint")
-    mine, theirs = cfg.as_dict()["model"], d["config"]["model"]
+    _, theirs, net, _ = load_model(path, expect=name)  # its format and model name checked there
+    mine, theirs = cfg.as_dict()["model"], theirs.as_dict()["model"]
     diff = sorted(k for k in set(mine) | set(theirs) if mine.get(k) != theirs.get(k))
     if diff:
         raise ValueError(f"train.init_from: {path} was trained with another model config; differing keys: model.{', model.'.join(diff)}")
-    return d["state_dict"]
+    return net.state_dict()
 
 
 def loss_for(name: str) -> Callable:

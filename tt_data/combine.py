@@ -29,8 +29,9 @@ class CombineError(ValueError):
     """Sources that cannot be combined, or an output folder that is not empty."""
 
 
-def _field_key(f: dict) -> tuple:
-    return (f["name"], f["dtype"], tuple(f["shape"]))
+def _fields(doc: dict) -> dict[str, tuple]:
+    """name -> (dtype, shape) of an index's field list."""
+    return {f["name"]: (f["dtype"], tuple(f["shape"])) for f in doc["fields"]}
 
 
 def combine(sources: list[str | Path], out: str | Path) -> dict:
@@ -49,9 +50,9 @@ def combine(sources: list[str | Path], out: str | Path) -> dict:
     names = [p.name for p, _ in docs]
     if len(set(names)) != len(names):
         raise CombineError(f"sources: folder names must differ (they prefix the file names), got {names}")
-    ref = {_field_key(f)[0]: _field_key(f) for f in docs[0][1]["fields"]}
+    ref = _fields(docs[0][1])
     for p, doc in docs[1:]:
-        mine = {_field_key(f)[0]: _field_key(f) for f in doc["fields"]}
+        mine = _fields(doc)
         for name in sorted(set(ref) | set(mine)):
             if ref.get(name) != mine.get(name):
                 raise CombineError(f"sources: field {name!r} is {mine.get(name)} in {p} but {ref.get(name)} in {docs[0][0]}")

@@ -78,6 +78,7 @@ class StudentDAggerAgent(Agent):
         self.planner_sensors = SensorInterface([s for s in self.student_sensors.specs if s["type"] in _PLANNER_SENSORS])
         self.last_labels = None
         self.expert_in_control = True
+        self._set_tick_rate(0.1)  # until set_world gives the world's
         self.seed_noise(self.cfg.seed)
 
     def sensors(self) -> list[dict]:
@@ -89,16 +90,21 @@ class StudentDAggerAgent(Agent):
         self.rng = np.random.default_rng([int(seed) & 0xFFFFFFFF, 0xDA66E5])
         self._tick = 0
         self._student_until = 0  # the current student segment ends before this tick
-        self._student_from = self._ticks(self.cfg.teacher_s)  # the next one starts at this tick
+        self._student_from = self._teacher_ticks  # the next one starts at this tick
 
     def _ticks(self, seconds: float) -> int:
-        dt = float(self.world.dt) if self.world is not None else 0.1
-        return max(1, int(math.ceil(seconds / dt - 1e-9)))
+        return max(1, int(math.ceil(seconds / self._dt - 1e-9)))
+
+    def _set_tick_rate(self, dt: float) -> None:
+        self._dt = float(dt)
+        self._teacher_ticks = self._ticks(self.cfg.teacher_s)
+        self._warmup_ticks = self._ticks(self.cfg.warmup_s) if self.cfg.warmup_s > 0 else 0
 
     def set_world(self, world) -> None:
         super().set_world(world)
         self.teacher.set_world(world)
-        self._student_from = self._ticks(self.cfg.teacher_s)
+        self._set_tick_rate(world.dt)
+        self._student_from = self._teacher_ticks
 
     def set_global_plan(self, gps_plan: list, world_plan: list) -> None:
         super().set_global_plan(gps_plan, world_plan)
@@ -109,7 +115,7 @@ class StudentDAggerAgent(Agent):
         """``teacher``, ``warmup`` (the teacher drives, the student looks) or ``student`` at this tick."""
         if self._tick < self._student_until or self._tick >= self._student_from:
             return "student"
-        if self.cfg.warmup_s > 0 and self._tick >= self._student_from - self._ticks(self.cfg.warmup_s):
+        if self._tick >= self._student_from - self._warmup_ticks:
             return "warmup"
         return "teacher"
 
@@ -122,7 +128,7 @@ class StudentDAggerAgent(Agent):
         if phase == "student" and self._tick >= self._student_from:  # a student segment starts
             lo, hi = self.cfg.student_s
             self._student_until = self._tick + self._ticks(float(self.rng.uniform(lo, hi)))
-            self._student_from = self._student_until + self._ticks(self.cfg.teacher_s)
+            self._student_from = self._student_until + self._teacher_ticks
         hazard = bool(self.last_labels.emergency_brake)
         ctrl = teacher_ctrl
         if phase == "teacher":
@@ -134,7 +140,7 @@ class StudentDAggerAgent(Agent):
                 ctrl = student_ctrl
             elif phase == "student":  # the safety driver brakes: the segment ends here
                 self._student_until = self._tick
-                self._student_from = self._tick + self._ticks(self.cfg.teacher_s)
+                self._student_from = self._tick + self._teacher_ticks
         self.expert_in_control = ctrl is teacher_ctrl
         self._tick += 1
         return ctrl
