@@ -52,6 +52,11 @@ class TrainConfig(ConfigModel):
     amp: Literal["auto", "off", "bf16", "fp16"] = Field("auto", description="auto: fp16 on CUDA, off on CPU")
     init_from: str | None = Field(None, description="start from this student checkpoint's weights (DAgger's next iteration: the "
                                   "last policy trained on the aggregate); its model config must equal this run's")
+    teacher_init: Literal["off", "trained", "frozen", "warmup"] = Field(
+        "off", description="start the layers with a teacher counterpart (TCP: value and Beta heads) from the teacher (released TCP's "
+                           "_load_weight); frozen: never updated; warmup: frozen for teacher_init_warmup_steps, then trained")
+    teacher_init_warmup_steps: int = Field(1000, ge=0, description="optimizer steps the teacher's layers stay frozen (warmup)")
+    teacher_checkpoint: str | None = Field(None, description="teacher for teacher_init (None: the one that labelled the collection)")
 
 
 class ImageConfig(ConfigModel):
@@ -93,6 +98,8 @@ class TCPModelConfig(ConfigModel):
     future_steps: int = Field(3, ge=0, le=4, description="future control steps after the current one")
     dropout: float = Field(0.5, ge=0.0, lt=1.0)
     min_concentration: float = Field(1e-3, ge=0.0, description="added to the Beta head's alpha, beta")
+    beta_head: Literal["exp", "softplus"] = Field("exp", description="softplus: TCP's and the teacher's head (train.teacher_init needs it)")
+    speed_input: bool = Field(True, description="False: the measurement encoder sees speed 0 (copycat cure); the speed head stays")
 
 
 class TCPLossConfig(ConfigModel):
@@ -128,6 +135,12 @@ class TCPControlConfig(ConfigModel):
     max_throttle: float = Field(0.75, gt=0.0, le=1.0)
     control_weight: float = Field(0.5, ge=0.0, le=1.0, description="share of the control head in the fused control (SPEC: 0.5)")
     brake_cut: float = Field(0.5, ge=0.0, le=1.0, description="throttle 0 when the fused brake exceeds this (TCP)")
+    blend: Literal["paper", "released"] = Field("paper", description="paper: control_weight to the head; released: tcp_agent.py's "
+                                                "0.3 head / 0.7 PID, swapped while turning")
+    released_alpha: float = Field(0.3, ge=0.0, le=1.0, description="released: the secondary branch's share (tcp_agent.py alpha)")
+    turn_steer: float = Field(0.1, ge=0.0, description="released: |steer| above this counts as turning")
+    turn_window_s: float = Field(1.0, gt=0.0, description="released: the last 20 ticks at 20 Hz")
+    turn_share: float = Field(0.5, ge=0.0, lt=1.0, description="released: turning when more than this share of the window turns (10 of 20)")
 
 
 class TCPConfig(ConfigModel):

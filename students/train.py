@@ -41,6 +41,7 @@ from torch.utils.data import DataLoader, Sampler
 from students.checkpoint import build_model, load_model, save_model
 from students.config import MODELS, ConfigModel
 from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
+from students.teacher_init import frozen_now, load_teacher_layers, teacher_checkpoint_for, teacher_parameters
 from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
 from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json, sha256_file
@@ -280,6 +281,9 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     torch.set_num_threads(threads)
     init = init_state(name, cfg, Path(t.init_from)) if t.init_from and not resume else None
     train_set, val_set, facts = frames_for(name, cfg, data)
+    teacher_ckpt = teacher_checkpoint_for(data, t.teacher_checkpoint) if t.teacher_init != "off" else None
+    if teacher_ckpt is not None and not teacher_ckpt.is_file():
+        raise FileNotFoundError(f"train.teacher_checkpoint: {teacher_ckpt} does not exist")
     pool = epoch_pool(train_set, t)
     if len(train_set) < t.batch_size:
         raise ValueError(f"train.batch_size: {t.batch_size} exceeds the {len(train_set)} training frames of {data}")
@@ -289,13 +293,19 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                                       "data_index_sha256": index_sha,
                                       "train_frames": len(train_set), "val_frames": len(val_set),
                                       "epoch_items": len(pool), **facts,
-                                      **({"init_from_sha256": sha256_file(Path(t.init_from))} if t.init_from else {})})
+                                      **({"init_from_sha256": sha256_file(Path(t.init_from))} if t.init_from else {}),
+                                      **({"teacher_checkpoint": str(teacher_ckpt), "teacher_sha256": sha256_file(teacher_ckpt)}
+                                         if teacher_ckpt is not None else {})})
     barrier(info)
 
     torch.manual_seed(t.seed)
     net = build_model(name, cfg).to(info.device)
     if init is not None:
         net.load_state_dict(init)
+    elif teacher_ckpt is not None and not resume:
+        loaded = load_teacher_layers(net, teacher_ckpt, float(facts.get("feature_scale", 1.0)))
+        say(f"teacher_init ({t.teacher_init}): {len(loaded)} tensors from {teacher_ckpt}")
+    held = teacher_parameters(net) if t.teacher_init in ("frozen", "warmup") else []
     opt = torch.optim.AdamW(net.parameters(), lr=t.lr, weight_decay=t.weight_decay)
     # progress; ``sums`` are the current epoch's running loss sums, so a resumed epoch reports the same means
     st: dict[str, Any] = {"epoch": 0, "batch": 0, "step": 0, "elapsed_s": 0.0, "best_val": None, "sums": {}}
@@ -364,6 +374,9 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                 scaler.unscale_(opt)
             else:
                 total.backward()
+            if held and frozen_now(t.teacher_init, st["step"], t.teacher_init_warmup_steps):
+                for p in held:
+                    p.grad = None  # AdamW skips them: no moment, no weight decay
             if t.grad_clip:
                 torch.nn.utils.clip_grad_norm_(net.parameters(), t.grad_clip)
             if scaler is not None:

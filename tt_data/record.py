@@ -88,7 +88,9 @@ def plan_episode(cfg: CollectConfig, k: int) -> EpisodePlan:
     suite = _train_suite(town) if use_suite else None
     if suite is not None:
         ids = [r.id for r in suite.route_defs]
-        route = f"{suite.name}/{ids[min(int(pick * len(ids)), len(ids) - 1)]}"
+        i = min(int(pick * len(ids)), len(ids) - 1)
+        if i < len(ids) - cfg.suite_holdout:  # the validation routes stay unseen (the same draws, so other episodes do not move)
+            route = f"{suite.name}/{ids[i]}"
     return EpisodePlan(int(k), town, route, seed, noise_seed, weather, daylight, scale)
 
 

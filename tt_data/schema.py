@@ -101,6 +101,8 @@ class CollectConfig(ConfigModel):
     episode_frames: int = Field(240, ge=8, description="saved frames per episode at most (240 = 120 s)")
     # episode draw
     suite_route_share: float = Field(0.5, ge=0.0, le=1.0, description="share of episodes on the training suites' routes")
+    suite_holdout: int = Field(2, ge=0, description="the last routes of each training suite are teacher_val's (the teacher's "
+                               "EnvConfig.suite_holdout): never collected; a draw that lands on one drives a random route")
     route_length: tuple[float, float] = (300.0, 1000.0)
     weathers: list[str] = Field(default_factory=lambda: ["Clear", "Cloudy", "Wet", "WetCloudy", "MidRain", "HardRain", "SoftRain"])
     daylights: list[str] = Field(default_factory=lambda: ["Noon", "Morning", "Sunset", "Dawn", "Twilight", "Night"])

@@ -17,8 +17,9 @@ import numpy as np
 
 from students.agent import StudentAgent
 from students.config import PACKAGED_DIR
-from students.tcp.control import WaypointPID, fuse, head_control
+from students.tcp.control import Fusion, WaypointPID, head_control
 from tt_agents.base import Control
+from tt_envs import constants as C
 from tt_envs.sensors.camera import default_rig
 
 __all__ = ["TCPAgent", "DEFAULT_CHECKPOINT", "front_camera"]
@@ -39,6 +40,7 @@ class TCPAgent(StudentAgent):
 
     def _reset_control(self) -> None:
         self.pid = WaypointPID(self.control_cfg)
+        self.fusion = Fusion(self.control_cfg, C.DEFAULT_TICK_HZ)
 
     def sensors(self) -> list[dict]:
         return [front_camera(*self.cfg.model.image.source_hw), *self.measurement_sensors()]
@@ -70,7 +72,8 @@ class TCPAgent(StudentAgent):
             wp = out["waypoints"][0].numpy()
         ctrl = head_control(acc, steer)
         traj = self.pid.step(wp, float(obs["speed"]), obs["target_point"])
-        throttle, steer, brake = fuse(ctrl, traj[:3], self.control_cfg)
+        head_weight = self.fusion.head_weight()
+        throttle, steer, brake = self.fusion.step(ctrl, traj[:3])
         self.debug = {"waypoints": wp, "target_point": obs["target_point"], "command": int(obs["command"]),
-                      "head": ctrl, "pid": traj[:3], **traj[3]}
+                      "head": ctrl, "pid": traj[:3], "head_weight": head_weight, **traj[3]}
         return Control(throttle, steer, brake)

@@ -6,9 +6,16 @@ y right, 0.5 s apart) into a control as ``TCP.control_pid``: desired speed from 
 spacing, steer toward the waypoint whose segment midpoint is nearest ``aim_dist`` (or the target
 point, when it needs less steering or disagrees with the last segment while near), brake when the
 desired speed is below ``brake_speed`` or the speed exceeds it by ``brake_ratio``. :func:`fuse` mixes
-it with the control head's Beta-mode action, ``control_weight`` to the head (SPEC: 0.5 / 0.5).
+it with the control head's Beta-mode action; :class:`Fusion` chooses the head's share each tick:
 
-Departure: we tick at 10 Hz (CARLA's TCP agent at 20 Hz), so a window of 40 steps spans 4 s, not 2 s.
+* ``blend: paper``: ``control_weight`` to the head (the paper's text: 0.5 / 0.5);
+* ``blend: released``: the released ``tcp_agent.py``: the PID gets ``1 − released_alpha`` (0.7) and the head
+  ``released_alpha`` (0.3), except while turning (more than ``turn_share`` of the last ``turn_window_s``
+  of fused |steer| above ``turn_steer``: 10 of 20 ticks at 20 Hz), when the shares swap. The window is
+  counted in seconds, so at our 10 Hz it is 10 ticks and the rule stays the released one.
+
+Departure: we tick at 10 Hz (CARLA's TCP agent at 20 Hz), so the PID's window of 40 steps spans 4 s, not
+2 s (TCP's config counts steps).
 """
 
 from __future__ import annotations
@@ -20,7 +27,7 @@ import numpy as np
 
 from students.config import TCPControlConfig
 
-__all__ = ["PIDController", "WaypointPID", "fuse", "head_control"]
+__all__ = ["PIDController", "WaypointPID", "Fusion", "fuse", "head_control"]
 
 
 class PIDController:
@@ -73,10 +80,11 @@ def head_control(acc: float, steer: float) -> tuple[float, float, float]:
     return (acc, steer, 0.0) if acc >= 0.0 else (0.0, steer, -acc)
 
 
-def fuse(ctrl: tuple[float, float, float], traj: tuple[float, float, float], cfg: TCPControlConfig) -> tuple[float, float, float]:
-    """``control_weight`` · head + (1 − it) · PID per channel (TCP's agent), throttle ≤ ``max_throttle``,
-    no throttle above a ``brake_cut`` brake."""
-    w = cfg.control_weight
+def fuse(ctrl: tuple[float, float, float], traj: tuple[float, float, float], cfg: TCPControlConfig,
+         weight: float | None = None) -> tuple[float, float, float]:
+    """``weight`` (default ``control_weight``) · head + (1 − it) · PID per channel (TCP's agent), throttle
+    ≤ ``max_throttle``, no throttle above a ``brake_cut`` brake."""
+    w = cfg.control_weight if weight is None else float(weight)
     tt, st, bt = traj
     if bt < 0.05:
         bt = 0.0
@@ -88,3 +96,26 @@ def fuse(ctrl: tuple[float, float, float], traj: tuple[float, float, float], cfg
     if brake > cfg.brake_cut:
         throttle = 0.0
     return throttle, steer, brake
+
+
+class Fusion:
+    """The head's share of the fused control, tick by tick (``blend``: see the module docstring)."""
+
+    def __init__(self, cfg: TCPControlConfig, tick_hz: float) -> None:
+        self.cfg = cfg
+        self.steers: deque[float] = deque(maxlen=max(1, int(round(cfg.turn_window_s * float(tick_hz)))))
+        self.turning = False
+
+    def head_weight(self) -> float:
+        c = self.cfg
+        if c.blend == "paper":
+            return c.control_weight
+        return 1.0 - c.released_alpha if self.turning else c.released_alpha
+
+    def step(self, ctrl: tuple[float, float, float], traj: tuple[float, float, float]) -> tuple[float, float, float]:
+        """The fused (throttle, steer, brake); the turning status for the next tick follows from its steer."""
+        out = fuse(ctrl, traj, self.cfg, self.head_weight())
+        self.steers.append(abs(out[1]))
+        n = sum(1 for s in self.steers if s > self.cfg.turn_steer)
+        self.turning = n > self.cfg.turn_share * self.steers.maxlen
+        return out

@@ -49,24 +49,34 @@ LOG_CONCENTRATION_MAX = 10.0
 
 
 class _BetaHead(nn.Module):
-    """256 → (α, β) > 0 per action dimension, as ``exp`` of a clamped linear output.
+    """256 → (α, β) > 0 per action dimension: ``alpha`` / ``beta`` are TCP's ``dist_mu`` / ``dist_sigma``.
 
-    Departure from TCP's softplus heads: our teacher's Betas are sharp (α + β of the steer label: median
-    1202, 95th percentile 4739 on a 1249-frame collection; acc: 45 / 376), and a softplus output must grow
-    linearly to reach them, which the KL's gradients do not manage in a training run; on a log scale the
-    same concentrations are 7–8.5. The log is bounded by a tanh rather than a clamp, which would stop
-    the gradient of a head that overshoots.
+    ``kind="softplus"`` is TCP's and the teacher's head (``softplus(Wx + b)``), the one
+    ``train.teacher_init`` can load the teacher's weights into. ``kind="exp"`` (the default) is
+    ``exp`` of a tanh-bounded linear output, a departure for training from scratch: our teacher's Betas
+    are sharp (α + β of the steer label: median 1202, 95th percentile 4739 on a 1249-frame collection;
+    acc: 45 / 376), and a softplus output must grow linearly to reach them, which the KL's gradients do
+    not manage from a random init; on a log scale the same concentrations are 7–8.5. The log is bounded
+    by a tanh rather than a clamp, which would stop the gradient of a head that overshoots.
     """
 
-    def __init__(self, hidden: int, floor: float) -> None:
+    def __init__(self, hidden: int, floor: float, kind: str = "exp") -> None:
         super().__init__()
+        if kind not in ("exp", "softplus"):
+            raise ValueError(f"model.beta_head: unknown {kind!r}; known: exp, softplus")
         self.alpha = nn.Linear(hidden, 2)
         self.beta = nn.Linear(hidden, 2)
         self.floor = float(floor)
+        self.kind = kind
+
+    def _positive(self, x: torch.Tensor) -> torch.Tensor:
+        if self.kind == "softplus":
+            return F.softplus(x) + self.floor
+        m = LOG_CONCENTRATION_MAX
+        return torch.exp(m * torch.tanh(x / m)) + self.floor
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        m = LOG_CONCENTRATION_MAX
-        return (torch.exp(m * torch.tanh(self.alpha(x) / m)) + self.floor, torch.exp(m * torch.tanh(self.beta(x) / m)) + self.floor)
+        return self._positive(self.alpha(x)), self._positive(self.beta(x))
 
 
 def measurement_vector(speed: torch.Tensor, target_point: torch.Tensor, command: torch.Tensor) -> torch.Tensor:
@@ -100,14 +110,30 @@ class TCP(nn.Module):
         self.join_ctrl = _mlp(C + m, 512, 512, h)
         self.value_branch_ctrl = _mlp(h, 256, 256, 1, last_relu=False)
         self.policy_head = _mlp(h, 256, 256, dropout_at=1, p=cfg.dropout)
-        self.dist = _BetaHead(256, cfg.min_concentration)
+        self.dist = _BetaHead(256, cfg.min_concentration, cfg.beta_head)
         self.decoder_ctrl = nn.GRUCell(input_size=h + 4, hidden_size=h)
         self.wp_att = _mlp(h + h, 256, S, last_relu=False)
         self.merge = _mlp(C + h, 512, h)
         self.output_ctrl = _mlp(h, 256, h)
 
     def measurement_vector(self, speed: torch.Tensor, target_point: torch.Tensor, command: torch.Tensor) -> torch.Tensor:
+        """SPEC §8's measurements; with ``speed_input`` off the speed slot is 0 (the layer keeps its
+        shape), so the planner cannot copy "standing → stay standing" from its own speed (the copycat
+        problem; LAV / InterFuser / PlanT give their planners no speed). The speed head still predicts it."""
+        if not self.cfg.speed_input:
+            speed = torch.zeros_like(speed, dtype=target_point.dtype)
         return measurement_vector(speed, target_point, command)
+
+    def teacher_counterparts(self) -> list[tuple[str, str, bool]]:
+        """``(student module, teacher parameter prefix, reads the 256-d feature)`` of every layer with a
+        counterpart in the teacher (:mod:`students.teacher_init`): both value branches are the teacher's
+        value MLP + value layer, ``policy_head`` its policy MLP, ``dist.alpha`` / ``dist.beta`` the α / β
+        rows of its Beta layer (released TCP loads ``value_head``, ``dist_mu``, ``dist_sigma``; the policy
+        MLP, which TCP's student also has, is loaded as well)."""
+        value = [("0", "mlp_extractor.value_net.0", True), ("2", "mlp_extractor.value_net.2", False), ("4", "value_net", False)]
+        return [*((f"value_branch_traj.{a}", b, c) for a, b, c in value), *((f"value_branch_ctrl.{a}", b, c) for a, b, c in value),
+                ("policy_head.0", "mlp_extractor.policy_net.0", True), ("policy_head.2", "mlp_extractor.policy_net.2", False),
+                ("dist.alpha", "action_net.linear[:2]", False), ("dist.beta", "action_net.linear[2:]", False)]
 
     def forward(self, image: torch.Tensor, speed: torch.Tensor, target_point: torch.Tensor,
                 command: torch.Tensor) -> dict[str, torch.Tensor]:

@@ -1,0 +1,128 @@
+"""``train.teacher_init`` and the levers of the student recipe that live in TCP's model and control:
+teacher-initialised heads, the speed-free measurement encoder, the released blend."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from students.config import config_for
+from students.tcp.control import Fusion
+from students.teacher_init import frozen_now, load_teacher_layers, teacher_parameters
+from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
+
+TINY = {"model": {"backbone_depth": 18, "backbone_width": 8, "norm": "group", "image_embed": 32, "measurement_hidden": 16,
+                  "dropout": 0.0, "beta_head": "softplus", "image": {"source_hw": [64, 128], "crop": [0, 0, 64, 128]}},
+        "train": {"batch_size": 8, "epochs": 1, "num_workers": 0, "torch_threads": 1, "log_every_steps": 1,
+                  "checkpoint_every_steps": 2, "lr": 1e-3, "max_train_batches": 3, "val_fraction": 0.2}}
+
+
+def tiny_cfg(model: dict | None = None, **train):
+    return config_for("tcp", "cpu", {"model": {**TINY["model"], **(model or {})}, "train": {**TINY["train"], **train}})
+
+
+def _teacher_heads(feature: torch.Tensor):
+    pol = load_teacher(PACKAGED_CHECKPOINT).policy
+    with torch.no_grad():
+        lat_pi, lat_vf = pol.mlp_extractor(feature)
+        alpha, beta = pol.action_net(lat_pi)
+        return alpha, beta, pol.value_net(lat_vf).squeeze(-1)
+
+
+@pytest.mark.parametrize("scale", [1.0, 42.6])
+def test_loaded_heads_give_the_teachers_outputs_on_the_scaled_teacher_feature(scale):
+    """The student's Beta / value heads on f / scale equal the teacher's heads on f."""
+    from students.tcp.model import TCP
+
+    torch.manual_seed(0)
+    net = TCP(tiny_cfg().model).eval()
+    loaded = load_teacher_layers(net, PACKAGED_CHECKPOINT, scale)
+    assert len(loaded) == 2 * (3 + 3 + 2 + 2)
+    f = torch.relu(torch.randn(5, 256) * 40.0)  # post-ReLU, the teacher feature's size
+    alpha, beta, value = _teacher_heads(f)
+    with torch.no_grad():
+        a, b = net.dist(net.policy_head(f / scale))
+        v_traj, v_ctrl = net.value_branch_traj(f / scale).squeeze(1), net.value_branch_ctrl(f / scale).squeeze(1)
+    torch.testing.assert_close(a, alpha, rtol=1e-4, atol=1e-4)
+    torch.testing.assert_close(b, beta, rtol=1e-4, atol=1e-4)
+    torch.testing.assert_close(v_traj, value, rtol=1e-4, atol=1e-4)
+    torch.testing.assert_close(v_ctrl, value, rtol=1e-4, atol=1e-4)
+
+
+def test_teacher_init_needs_the_softplus_head_and_a_teacher():
+    from students.tcp.model import TCP
+
+    net = TCP(tiny_cfg({"beta_head": "exp"}).model)
+    with pytest.raises(ValueError, match="model.beta_head=softplus"):
+        load_teacher_layers(net, PACKAGED_CHECKPOINT)
+    with pytest.raises(FileNotFoundError, match="train.teacher_checkpoint"):
+        load_teacher_layers(TCP(tiny_cfg().model), "/nonexistent/roach.zip")
+    with pytest.raises(ValueError, match="unknown 'sometimes'"):
+        frozen_now("sometimes", 0, 0)
+    assert frozen_now("frozen", 10**6, 0) and frozen_now("warmup", 4, 5) and not frozen_now("warmup", 5, 5)
+    assert not frozen_now("trained", 0, 5) and not frozen_now("off", 0, 5)
+
+
+@pytest.mark.parametrize("mode,moved", [("frozen", False), ("warmup", True), ("trained", True)])
+def test_frozen_heads_keep_the_teachers_weights_through_training(demo, tmp_path, mode, moved):
+    """frozen: the teacher's layers end bit-equal to the teacher's after 3 steps while the rest moves;
+    warmup of 1 step and trained: they move. config.json names the teacher and its sha256."""
+    from students.tcp.model import TCP
+    from students.train import train
+
+    cfg = tiny_cfg(teacher_init=mode, teacher_init_warmup_steps=1, weight_decay=0.1)
+    train("tcp", cfg, demo, tmp_path / "r", log=lambda m: None)
+    doc = json.loads((tmp_path / "r" / "config.json").read_text())
+    assert doc["teacher_checkpoint"] == str(PACKAGED_CHECKPOINT) and len(doc["teacher_sha256"]) == 64
+    ref = TCP(cfg.model)
+    load_teacher_layers(ref, PACKAGED_CHECKPOINT, doc["feature_scale"])
+    sd = torch.load(tmp_path / "r" / "last.pt", weights_only=True)["state_dict"]
+    names = {n for n, p in ref.named_parameters() if any(p is q for q in teacher_parameters(ref))}
+    ref_sd = ref.state_dict()
+    same = [torch.equal(sd[n], ref_sd[n]) for n in sorted(names)]
+    assert (not any(same)) if moved else all(same)
+    assert not torch.equal(sd["backbone.conv1.weight"], ref_sd["backbone.conv1.weight"])
+
+
+def test_speed_input_off_hides_the_speed_from_the_planner_only():
+    from students.tcp.model import TCP
+
+    torch.manual_seed(0)
+    net = TCP(tiny_cfg({"speed_input": False}).model).eval()
+    img = torch.randint(0, 255, (2, 3, 64, 128), dtype=torch.uint8)
+    tp, cmd = torch.tensor([[10.0, 1.0]] * 2), torch.tensor([3, 3])
+    with torch.no_grad():
+        slow, fast = net(img, torch.tensor([0.0, 0.0]), tp, cmd), net(img, torch.tensor([9.0, 9.0]), tp, cmd)
+    for k in slow:
+        assert torch.equal(slow[k], fast[k]), k
+    torch.manual_seed(0)
+    seeing = TCP(tiny_cfg({"speed_input": True}).model).eval()
+    with torch.no_grad():
+        assert not torch.equal(seeing(img, torch.zeros(2), tp, cmd)["waypoints"], seeing(img, torch.full((2,), 9.0), tp, cmd)["waypoints"])
+
+
+def test_released_blend_gives_the_pid_0_7_and_the_head_0_7_while_turning():
+    """tcp_agent.py: alpha 0.3 to the head; more than 10 of the last 20 ticks (1 s at 20 Hz) with
+    |steer| > 0.1 swap the shares. At 10 Hz the window is 10 ticks."""
+    cfg = tiny_cfg().control.replace(blend="released")
+    f = Fusion(cfg, tick_hz=10.0)
+    assert f.steers.maxlen == 10 and f.head_weight() == pytest.approx(0.3)
+    head, pid = (0.0, 1.0, 0.0), (0.5, 0.0, 0.0)
+    out = f.step(head, pid)
+    assert out == pytest.approx((0.35, 0.3, 0.0))  # 0.3 * head + 0.7 * pid
+    for _ in range(4):
+        f.step(head, pid)
+    assert not f.turning  # 5 of 10 turning: not more than half
+    f.step(head, pid)
+    assert f.turning and f.head_weight() == pytest.approx(0.7)
+    assert f.step(head, pid) == pytest.approx((0.15, 0.7, 0.0))
+    straight = (0.5, 0.0, 0.0)
+    for _ in range(6):
+        f.step(straight, straight)
+    assert not f.turning
+    paper = Fusion(tiny_cfg().control, tick_hz=10.0)
+    assert paper.step(head, pid) == pytest.approx((0.25, 0.5, 0.0)) and paper.head_weight() == 0.5
+    assert np.isclose(Fusion(cfg, tick_hz=20.0).steers.maxlen, 20)
