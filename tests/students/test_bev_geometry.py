@@ -1,14 +1,13 @@
 """BEV geometry of the ThinkTwice student (students.thinktwice.geometry): numbers, not shapes.
 
 The calibration checks run twice: on the calibration the collection code builds
-(:func:`tt_data.record.calibration_of`, always) and on a real episode of ``/work/data/demo_v1``
-(skipped where that collection is absent, e.g. CI).
+(:func:`tt_data.record.calibration_of`) and on a real episode that the tests collect with the default
+sensors (12 frames of town01).
 """
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -34,7 +33,6 @@ from students.thinktwice.geometry import (
 from tt_data.schema import CAMERAS, CollectConfig
 from tt_envs import geometry as G
 
-DEMO = Path("/work/data/demo_v1")
 IMAGE_HW = (192, 384)
 LABEL_HW = (24, 48)
 
@@ -58,12 +56,15 @@ def code_calibration() -> dict:
 
 
 @pytest.fixture(scope="module")
-def demo():
-    if not (DEMO / "index.json").is_file():
-        pytest.skip(f"{DEMO} not present (no collection on this machine)")
+def demo(tmp_path_factory):
+    """A real episode at the default sensors (cameras 384 x 192, 32-channel LiDAR), collected here."""
+    from tt_data.collect import collect
     from tt_data.dataset import DemoDataset
 
-    return DemoDataset(DEMO, "val", fields=("lidar",), history=True)
+    out = tmp_path_factory.mktemp("geometry_demo")
+    collect(CollectConfig.from_dict(dict(towns=["town01"], traffic_scale=(0.1, 0.3), episode_frames=12, frames=12,
+                                         route_length=(150.0, 300.0), seed=11)), out)
+    return DemoDataset(out, "all", fields=("lidar",), history=True)
 
 
 def _ego2img(cal: dict) -> torch.Tensor:
