@@ -141,6 +141,9 @@ class World:
         self.n_vehicles = self.config.vehicles if self.config.vehicles is not None else dv
         self._capped_warned: set[int] = set()
         self.n_pedestrians = self.config.pedestrians if self.config.pedestrians is not None else dp
+        #: weather and daylight of the agent API's cameras (a tt_envs.sensors.weather.WeatherSpec; None:
+        #: ClearNoon); the leaderboard sets each route's (Suite.weather_for)
+        self.camera_weather = None
         # the ego sits Roach's 8 m above the bottom edge at any resolution (40 px at 5 px/m)
         ego_px = min(int(round(C.BEV_EGO_FROM_BOTTOM_PX / C.BEV_PIXELS_PER_METER * self.config.bev_pixels_per_meter)),
                      self.config.bev_size - 1)

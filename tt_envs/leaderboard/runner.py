@@ -50,6 +50,7 @@ from tt_envs.parallel import exit_with_parent, init_ray
 from tt_envs.leaderboard.benchmarks import Suite, load_benchmarks
 from tt_envs.leaderboard.routes_io import check_planned_route, plan_route_def
 from tt_envs.leaderboard.scoring import FAIL_CRASHED, FAIL_SETUP, RouteScorer, aggregate, summary_markdown
+from tt_envs.sensors.weather import WeatherSpec
 from tt_envs.world import World, WorldConfig
 
 RECORDS_DIR = "records"
@@ -117,9 +118,11 @@ def _world_for(suite: Suite, town: str):
 
 
 def drive_record(world, make_agent: Callable[[], Any], rules, route_id: str, keypoints, index: int, seed: int,
-                 scenarios: list[dict] | None = None, on_tick: Callable[[Any], None] | None = None) -> dict:
+                 scenarios: list[dict] | None = None, on_tick: Callable[[Any], None] | None = None,
+                 weather: tuple[str, str] | None = None) -> dict:
     """Reset ``world`` on a route, drive it with the agent ``make_agent()`` builds until the scorer ends
     it, and return the LB 1.0 record. The one driving loop of the runner and of the dev tools.
+    ``weather`` = (weather, daylight) of the agent's cameras (None: ClearNoon).
 
     The agent is built after the reset so that a failing setup still scores the route ("Failed - Agent
     couldn't be set up"); an exception in ``run_step`` (``SystemExit`` too: agent code must not end
@@ -129,6 +132,7 @@ def drive_record(world, make_agent: Callable[[], Any], rules, route_id: str, key
     """
     t0 = time.perf_counter()
     world.reset(seed, route_keypoints=keypoints, **_scenario_kwargs(world, list(scenarios or [])))
+    world.camera_weather = WeatherSpec.from_names(*weather) if weather is not None else None
     scorer = RouteScorer(rules, world.route, route_id, index)
     agent = None
     status = None
@@ -211,8 +215,9 @@ def evaluate_route(agent: AgentFactory, suite: Suite, job: Job, on_tick: Callabl
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
     world = _world_for(suite, route.town)
-    rec = drive_record(world, agent, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick)
-    rec["meta"].update(_provenance(suite, job, agent), traffic=dict(world.spawned))
+    weather = suite.weather_for(route, job.repetition)
+    rec = drive_record(world, agent, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick, weather)
+    rec["meta"].update(_provenance(suite, job, agent), traffic=dict(world.spawned), weather="".join(weather))
     return rec
 
 

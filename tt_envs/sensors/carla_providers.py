@@ -57,7 +57,7 @@ def _camera(world, spec: dict) -> Any:
         cam = CameraSpec("cam", x, y, z, roll, pitch, yaw, w, h, fov)
         st["renderers"][key] = CameraRenderer(static_scene(world.cmap), (cam,))
     if key not in st["frames"]:
-        st["frames"][key] = st["renderers"][key].render_world(world)["cam"]
+        st["frames"][key] = st["renderers"][key].render_world(world, weather=world.camera_weather)["cam"]
     img = st["frames"][key][out]
     if out == "rgb":
         return carla_image(img)

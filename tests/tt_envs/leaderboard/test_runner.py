@@ -309,3 +309,41 @@ def test_shards_merge_to_the_full_result(serial, tmp_path):
     merged = merge_results(tmp_path / "m", [tmp_path / "a", tmp_path / "b"], total=3)
     assert _strip(merged) == _strip(res)
     assert merged["global_record"]["scores"] == res["global_record"]["scores"]
+
+
+class FirstFrame(Agent):
+    """Saves the mean colour of its first front-camera frame, then stops the route (crash)."""
+
+    def setup(self, config):
+        self.out = config
+
+    def sensors(self):
+        return [{"type": "sensor.camera.rgb", "id": "rgb", "x": 1.5, "y": 0.0, "z": 2.5, "roll": 0.0, "pitch": 0.0, "yaw": 0.0,
+                 "width": 64, "height": 32, "fov": 150.0}]
+
+    def run_step(self, input_data, timestamp):
+        import numpy as np
+
+        np.save(self.out, input_data["rgb"][1][..., :3].astype(float).mean(axis=(0, 1)))
+        raise RuntimeError("done")
+
+
+def test_an_agents_cameras_see_the_routes_weather_and_daylight(tmp_path):
+    """Each route's (weather, daylight) reaches the agent API's cameras (longest6 gives every route its
+    own); without one they see ClearNoon. The record names the weather."""
+    import numpy as np
+
+    world = World(WorldConfig(town="town01", vehicles=0, pedestrians=0))
+    seen = {}
+    for w in (None, ("Clear", "Noon"), ("HardRain", "Night")):
+        p = tmp_path / f"{w}.npy"
+        drive_record(world, lambda p=p: FirstFrame(str(p)), Rules(), "0", None, 0, 0, weather=w)
+        seen[w] = np.load(p)
+    assert np.array_equal(seen[None], seen[("Clear", "Noon")])
+    assert seen[("HardRain", "Night")].mean() < 0.5 * seen[None].mean()  # night is dark
+    bench = load_benchmarks()
+    route = bench.suite("longest6").route_defs[0]
+    assert (route.weather, route.daylight) != ("Clear", "Noon")
+    res = run_suite(agent_factory(f"{__name__}:FirstFrame", str(tmp_path / "l6.npy")), "longest6", repetitions=1, shard=(0, 36))
+    rec = res["_checkpoint"]["records"][0]
+    assert rec["meta"]["weather"] == route.weather + route.daylight
