@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 from students.checkpoint import build_model, save_model
-from students.config import config_for
+from students.registry import config_for
 
 
 def main() -> None:

@@ -19,7 +19,7 @@ import numpy as np
 import torch
 
 from students.checkpoint import build_model, save_model
-from students.config import config_for
+from students.registry import config_for
 from tt_envs.config import parse_set_options
 
 

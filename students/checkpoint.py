@@ -14,7 +14,8 @@ from typing import Any
 
 import torch
 
-from students.config import MODELS, PACKAGED_DIR, ConfigModel
+from students.config import PACKAGED_DIR, ConfigModel
+from students.registry import student
 from tt_envs.fileio import atomic_write_bytes
 
 __all__ = ["FORMAT", "PACKAGED_DIR", "save_model", "load_model", "build_model"]
@@ -23,15 +24,7 @@ FORMAT = "thinktwice-student/1"
 
 
 def build_model(name: str, cfg: ConfigModel) -> torch.nn.Module:
-    if name == "tcp":
-        from students.tcp.model import TCP
-
-        return TCP(cfg.model)  # type: ignore[attr-defined]
-    if name == "thinktwice":
-        from students.thinktwice.model import ThinkTwice
-
-        return ThinkTwice(cfg.model)  # type: ignore[attr-defined]
-    raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
+    return student(name).build(cfg)
 
 
 def save_model(path: str | Path, name: str, cfg: ConfigModel, model: torch.nn.Module, meta: dict | None = None) -> Path:
@@ -58,7 +51,7 @@ def load_model(path: str | Path, expect: str | None = None, device: str = "cpu")
     name = d["model"]
     if expect is not None and name != expect:
         raise ValueError(f"checkpoint: {p} holds a {name!r} model, not {expect!r}")
-    cfg = MODELS[name].from_dict(d["config"])
+    cfg = student(name).config.from_dict(d["config"])
     net = build_model(name, cfg)
     net.load_state_dict(d["state_dict"])
     net.to(device).eval()

@@ -8,7 +8,7 @@ from typing import Optional
 
 import typer
 
-from students.config import config_for
+from students.registry import config_for
 from tt_envs.config import parse_set_options
 
 student_app = typer.Typer(help="Train, plot and ship the students (TCP).", no_args_is_help=True)

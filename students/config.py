@@ -1,5 +1,6 @@
 """Typed configs of the student framework: training (shared by every student) and TCP's model, loss
-and closed-loop control. Defaults are the shipped recipe; :data:`PRESETS` are named overrides.
+and closed-loop control. Defaults are the shipped recipe; :data:`TCP_PRESETS` / :data:`THINKTWICE_PRESETS` are
+named overrides (the registry, :mod:`students.registry`, pairs each student with its own).
 
 Every value comes from SPEC §8 (TCP) / §9 (ThinkTwice) or the released code where the SPEC is silent
 (noted per field). ``StudentConfig.from_dict`` refuses an unknown key with the key's dotted name.
@@ -12,11 +13,11 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from tt_envs.config import ConfigModel, deep_update
+from tt_envs.config import ConfigModel
 
-__all__ = ["PACKAGED_DIR", "TrainConfig", "ImageConfig", "TCPModelConfig", "TCPLossConfig", "TCPControlConfig", "TCPConfig",
+__all__ = ["PACKAGED_DIR", "ConfigModel", "TrainConfig", "ImageConfig", "TCPModelConfig", "TCPLossConfig", "TCPControlConfig", "TCPConfig",
            "ThinkTwiceModelConfig", "ThinkTwiceLossConfig", "ThinkTwiceControlConfig", "ThinkTwiceConfig",
-           "PRESETS", "MODELS", "config_for"]
+           "TCP_PRESETS", "THINKTWICE_PRESETS"]
 
 #: where shipped student checkpoints live (package data): ``<model>.pt`` + ``<model>.provenance.json``
 PACKAGED_DIR = Path(__file__).resolve().parent / "checkpoints"
@@ -251,42 +252,26 @@ class ThinkTwiceConfig(ConfigModel):
     train: TrainConfig = Field(default_factory=lambda: TrainConfig(epochs=60, schedule="cosine"))
 
 
-MODELS: dict[str, type[ConfigModel]] = {"tcp": TCPConfig, "thinktwice": ThinkTwiceConfig}
-
-#: Named overrides of a model's defaults. ``paper``: SPEC §8's sizes (ResNet-34, the whole stored
-#: front image) for a GPU; ``cpu``: what trains on this project's 2-core machine in 2 h (README).
-PRESETS: dict[str, dict[str, dict]] = {
-    "tcp": {
-        "paper": {},
-        "cpu": {
-            "model": {"backbone_depth": 18, "backbone_width": 24, "norm": "group", "image_embed": 256,
-                      "image": {"crop": (32, 64, 128, 256), "scale": 1.0}},
-            "loss": {"feature_norm": "rms"},
-            "train": {"epochs": 10, "batch_size": 32, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
-                      "torch_threads": 2, "num_workers": 1, "closed_loop_every": 5, "restart_repeat": 4},
-        },
-    },
-    "thinktwice": {
-        "paper": {},
-        "cpu": {
-            "model": {"image_scale": 0.5, "backbone_depth": 18, "backbone_width": 16, "norm": "group", "depth_stride": 8,
-                      "depth_bins": 40, "context_channels": 32, "lidar_max_points": 8192, "head_hidden": 256,
-                      "history_gradient": False, "look_embed": 32, "look_heads": 4, "look_levels": 3, "look_points": 4, "look_heights": (-1.0, 3.0, 5), "refine_hidden": 256, "bev_update_hidden": 32},
-            "loss": {"feature_norm": "rms"},
-            "train": {"epochs": 1, "batch_size": 16, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
-                      "torch_threads": 2, "num_workers": 1, "closed_loop_every": 1, "restart_repeat": 4},
-        },
+#: Named overrides of each student's defaults (:func:`students.registry.config_for`). ``paper``: SPEC's
+#: sizes for a GPU; ``cpu``: what trains on this project's 2-core machine in 2 h (README).
+TCP_PRESETS: dict[str, dict] = {
+    "paper": {},
+    "cpu": {
+        "model": {"backbone_depth": 18, "backbone_width": 24, "norm": "group", "image_embed": 256,
+                  "image": {"crop": (32, 64, 128, 256), "scale": 1.0}},
+        "loss": {"feature_norm": "rms"},
+        "train": {"epochs": 10, "batch_size": 32, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
+                  "torch_threads": 2, "num_workers": 1, "closed_loop_every": 5, "restart_repeat": 4},
     },
 }
-
-
-def config_for(model: str, preset: str = "cpu", overrides: dict | None = None) -> ConfigModel:
-    """The typed config of ``model`` under ``preset`` plus ``overrides`` (nested dict)."""
-    if model not in MODELS:
-        raise ValueError(f"model: unknown {model!r}; known: {', '.join(MODELS)}")
-    if preset not in PRESETS[model]:
-        raise ValueError(f"preset: {preset!r} is not a preset of {model!r}; known: {', '.join(PRESETS[model])}")
-    d = deep_update({}, PRESETS[model][preset])
-    if overrides:
-        d = deep_update(d, overrides)
-    return MODELS[model].from_dict(d)
+THINKTWICE_PRESETS: dict[str, dict] = {
+    "paper": {},
+    "cpu": {
+        "model": {"image_scale": 0.5, "backbone_depth": 18, "backbone_width": 16, "norm": "group", "depth_stride": 8,
+                  "depth_bins": 40, "context_channels": 32, "lidar_max_points": 8192, "head_hidden": 256,
+                  "history_gradient": False, "look_embed": 32, "look_heads": 4, "look_levels": 3, "look_points": 4, "look_heights": (-1.0, 3.0, 5), "refine_hidden": 256, "bev_update_hidden": 32},
+        "loss": {"feature_norm": "rms"},
+        "train": {"epochs": 1, "batch_size": 16, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
+                  "torch_threads": 2, "num_workers": 1, "closed_loop_every": 1, "restart_repeat": 4},
+    },
+}

@@ -19,7 +19,7 @@ from torch.utils.data import Dataset
 from students.config import ImageConfig
 from tt_data.dataset import DemoDataset
 
-__all__ = ["TCPFrames", "front_image", "restart_mask", "TCP_MEAS", "TCP_FUTURES"]
+__all__ = ["TCPFrames", "tcp_frames", "front_image", "restart_mask", "check_fields", "TCP_MEAS", "TCP_FUTURES"]
 
 #: per-frame values TCP trains on (``meas`` fields of tt_data.schema)
 TCP_MEAS = ("speed", "target_point", "command", "label_alpha", "label_beta", "teacher_value", "waypoints", "future_index")
@@ -47,7 +47,7 @@ def restart_mask(base: DemoDataset, speed_below: float) -> np.ndarray:
     return (base.column("speed") < speed_below) & (a[:, 0] > b[:, 0])
 
 
-def _check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> None:
+def check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> None:
     if not ds.episodes:
         return
     ep = ds.episodes[0]
@@ -75,7 +75,7 @@ class TCPFrames(Dataset):
             raise FileNotFoundError(f"--data: {root} is not a folder (collect one with `thinktwice collect --out {root}`)")
         self.base = DemoDataset(root, split, val_fraction=val_fraction, split_seed=split_seed,  # type: ignore[arg-type]
                                 fields=("rgb", "teacher_feature"), future_fields=TCP_FUTURES)
-        _check_fields(self.base, TCP_MEAS, ("rgb", "teacher_feature"))
+        check_fields(self.base, TCP_MEAS, ("rgb", "teacher_feature"))
         if self.base.episodes:
             ep = self.base.episodes[0]
             hw = tuple(ep.dataset("rgb").shape[2:4])
@@ -98,3 +98,16 @@ class TCPFrames(Dataset):
                 out[k] = out[k].float() / self.feature_scale
         out["image"] = torch.from_numpy(front_image(x["rgb"][0].numpy(), self.image))
         return out
+
+
+def tcp_frames(cfg, data: str | Path) -> tuple[TCPFrames, TCPFrames, dict]:
+    """TCP's (train split, val split, facts) of a collection (the student interface's ``frames``). With
+    ``loss.feature_norm: rms`` both splits' teacher features are divided by the training split's RMS
+    (the val split must not set its own scale)."""
+    t = cfg.train
+    kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
+    train_set = TCPFrames(data, "train", cfg.model.image, **kw)
+    scale = train_set.base.field_rms("teacher_feature") if cfg.loss.feature_norm == "rms" else 1.0
+    train_set.feature_scale = scale
+    val_set = TCPFrames(data, "val", cfg.model.image, feature_scale=scale, **kw)
+    return train_set, val_set, {"feature_scale": scale}

@@ -10,23 +10,23 @@ import torch
 import torch.distributed as dist
 
 from students.checkpoint import build_model
-from students.config import MODELS
 from students.distributed import DistInfo, rank_slice
-from students.train import _forward, loss_for
+from students.registry import student
 
 __all__ = ["first_step_gradients", "worker"]
 
 
 def first_step_gradients(name: str, cfg_dict: dict, batch: dict[str, torch.Tensor], info: DistInfo) -> dict[str, torch.Tensor]:
     """Gradients after one forward/backward of this process's share of ``batch`` (DDP-averaged when N > 1)."""
-    cfg = MODELS[name].from_dict(cfg_dict)
+    spec = student(name)
+    cfg = spec.config.from_dict(cfg_dict)
     torch.manual_seed(cfg.train.seed)  # type: ignore[attr-defined]
     net = build_model(name, cfg)
     net.train()
     model = torch.nn.parallel.DistributedDataParallel(net) if info.world > 1 else net
     part = rank_slice(len(batch["speed"]), info)
     mine = {k: v[part] for k, v in batch.items()}
-    total, _ = loss_for(name)(_forward(model, mine), mine, cfg.loss)  # type: ignore[attr-defined]
+    total, _ = spec.loss_fn()(spec.forward_fn()(model, mine), mine, cfg.loss)  # type: ignore[attr-defined]
     total.backward()
     return {n: p.grad.detach().clone() for n, p in net.named_parameters() if p.grad is not None}
 

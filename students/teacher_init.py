@@ -19,11 +19,14 @@ no moment, no weight decay), which also works under DDP, where ``requires_grad``
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
 import torch
 from torch import nn
+
+from teacher.checkpoint import PACKAGED_CHECKPOINT, policy_state
 
 __all__ = ["TEACHER_INIT_MODES", "teacher_checkpoint_for", "load_teacher_layers", "teacher_parameters", "frozen_now"]
 
@@ -35,10 +38,6 @@ def teacher_checkpoint_for(data: str | Path, explicit: str | None) -> Path:
     """The teacher whose layers a student starts from: ``explicit``, else the one that labelled the
     collection (its index's ``config.checkpoint``), else the shipped ``roach.zip``: the student must
     start from the network whose features and Betas it is trained on."""
-    import json
-
-    from teacher.checkpoint import PACKAGED_CHECKPOINT
-
     if explicit:
         return Path(explicit)
     index = Path(data) / "index.json"
@@ -74,8 +73,6 @@ def _teacher_tensor(state: dict[str, torch.Tensor], spec: str, leaf: str, where:
 def load_teacher_layers(net: nn.Module, teacher_path: str | Path, feature_scale: float = 1.0) -> list[str]:
     """Copy the teacher's weights into ``net``'s counterpart layers (in place); returns the parameter
     names loaded. Shapes must match exactly (the error names the layer)."""
-    from teacher.checkpoint import policy_state
-
     path = Path(teacher_path)
     if not path.is_file():
         raise FileNotFoundError(f"train.teacher_checkpoint: {path} does not exist")

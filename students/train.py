@@ -39,7 +39,8 @@ import torch
 from torch.utils.data import DataLoader, Sampler
 
 from students.checkpoint import build_model, load_model, save_model
-from students.config import MODELS, ConfigModel
+from students.config import ConfigModel
+from students.registry import student
 from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
 from students.teacher_init import frozen_now, load_teacher_layers, teacher_checkpoint_for, teacher_parameters
 from teacher.val_suites import TEACHER_BENCHMARKS
@@ -61,32 +62,8 @@ RESUMABLE_KEYS = ("closed_loop_every", "closed_loop_suite", "wall_budget_s", "nu
 
 
 def frames_for(name: str, cfg: ConfigModel, data: str | Path):
-    """(train split, val split, data facts for config.json) of student ``name``. With
-    ``loss.feature_norm: rms`` both splits' teacher features (ThinkTwice: and maps) are divided by the
-    training split's RMS (the val split must not set its own scale)."""
-    if name == "tcp":
-        from students.data import TCPFrames
-
-        t = cfg.train  # type: ignore[attr-defined]
-        kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
-        train_set = TCPFrames(data, "train", cfg.model.image, **kw)  # type: ignore[attr-defined]
-        scale = train_set.base.field_rms("teacher_feature") if cfg.loss.feature_norm == "rms" else 1.0  # type: ignore[attr-defined]
-        train_set.feature_scale = scale
-        val_set = TCPFrames(data, "val", cfg.model.image, feature_scale=scale, **kw)  # type: ignore[attr-defined]
-        return train_set, val_set, {"feature_scale": scale}
-    if name == "thinktwice":
-        from students.thinktwice.data import TEACHER_TARGETS, ThinkTwiceFrames, check_map_shapes
-        from students.thinktwice.encoder import TEACHER_MAP_SHAPES
-
-        t = cfg.train  # type: ignore[attr-defined]
-        kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
-        train_set = ThinkTwiceFrames(data, "train", cfg.model, **kw)  # type: ignore[attr-defined]
-        check_map_shapes(train_set.base, TEACHER_MAP_SHAPES)
-        scales = {k: train_set.base.field_rms(k) for k in TEACHER_TARGETS} if cfg.loss.feature_norm == "rms" else {}  # type: ignore[attr-defined]
-        train_set.scales = scales
-        val_set = ThinkTwiceFrames(data, "val", cfg.model, scales=scales, **kw)  # type: ignore[attr-defined]
-        return train_set, val_set, {"target_scales": scales}
-    raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
+    """(train split, val split, data facts for config.json) of student ``name`` (its registry entry)."""
+    return student(name).frames_for(cfg, data)
 
 
 def epoch_pool(train_set, t) -> np.ndarray:
@@ -115,15 +92,7 @@ def init_state(name: str, cfg: ConfigModel, path: Path) -> dict[str, torch.Tenso
 
 
 def loss_for(name: str) -> Callable:
-    if name == "tcp":
-        from students.tcp.loss import tcp_loss
-
-        return tcp_loss
-    if name == "thinktwice":
-        from students.thinktwice.loss import thinktwice_loss
-
-        return thinktwice_loss
-    raise ValueError(f"model: unknown {name!r}; known: {', '.join(MODELS)}")
+    return student(name).loss_fn()
 
 
 class RunFolder:
@@ -193,12 +162,6 @@ def _to(batch: dict[str, torch.Tensor], device: str) -> dict[str, torch.Tensor]:
     return {k: v.to(device, non_blocking=True) for k, v in batch.items()}
 
 
-def _forward(net, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    if getattr(getattr(net, "module", net), "takes_batch", False):
-        return net(batch)
-    return net(batch["image"], batch["speed"], batch["target_point"], batch["command"])
-
-
 def _truncate_csv(path: Path, key: str, upto: float) -> None:
     """Drop rows logged after the state being resumed (a session killed after its last checkpoint)."""
     if not path.is_file():
@@ -213,7 +176,7 @@ def _truncate_csv(path: Path, key: str, upto: float) -> None:
 
 
 @torch.no_grad()
-def evaluate(net, loader, loss_fn, cfg, device: str, max_batches: int | None) -> dict[str, float]:
+def evaluate(net, loader, loss_fn, forward, cfg, device: str, max_batches: int | None) -> dict[str, float]:
     net.eval()
     sums: dict[str, float] = {}
     n = 0
@@ -221,7 +184,7 @@ def evaluate(net, loader, loss_fn, cfg, device: str, max_batches: int | None) ->
         if max_batches and i >= max_batches:
             break
         batch = _to(batch, device)
-        total, parts = loss_fn(_forward(net, batch), batch, cfg.loss)
+        total, parts = loss_fn(forward(net, batch), batch, cfg.loss)
         k = len(batch["speed"])
         for name, v in {"loss": float(total), **parts}.items():
             sums[name] = sums.get(name, 0.0) + v * k
@@ -238,7 +201,10 @@ def closed_loop(name: str, model_file: Path, suite: str, log: Callable[[str], No
     # draws initial weights from torch's RNG, which the training's dropout continues from afterwards
     with torch.random.fork_rng(devices=[]):
         try:
-            res = run_suite(agent_factory(name, {"checkpoint": str(model_file)}), suite, workers=1, benchmarks_path=bench, log=log)
+            agent = student(name).agent
+            if agent is None:
+                raise ValueError(f"train.closed_loop_every: the {name!r} student has no agent to drive")
+            res = run_suite(agent_factory(agent, {"checkpoint": str(model_file)}), suite, workers=1, benchmarks_path=bench, log=log)
         finally:
             torch.set_num_threads(threads)
     sc = res["global_record"]["scores"]
@@ -264,7 +230,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
         doc = json.loads(rf.config.read_text())
         if doc["model"] != name:
             raise ResumeError(f"--resume: {rf.root} trains {doc['model']!r}, not {name!r}")
-        stored = MODELS[name].from_dict(doc["config"])
+        stored = student(name).config.from_dict(doc["config"])
         if resume_overrides:
             bad = sorted(set(resume_overrides) - set(RESUMABLE_KEYS))
             if bad:
@@ -319,6 +285,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
         _truncate_csv(rf.metrics, "step", st["step"])
     ddp = torch.nn.parallel.DistributedDataParallel(net) if info.world > 1 else net
     loss_fn = loss_for(name)
+    forward = student(name).forward_fn()
     autocast, scaler = _autocast(t.amp, info.device)
     spe = batches_per_epoch(len(pool), t.batch_size, t.max_train_batches)
     per_rank = t.batch_size // info.world
@@ -367,7 +334,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                 g["lr"] = lr
             batch = _to(batch, info.device)
             with autocast:
-                total, parts = loss_fn(_forward(ddp, batch), batch, cfg.loss)
+                total, parts = loss_fn(forward(ddp, batch), batch, cfg.loss)
             opt.zero_grad(set_to_none=True)
             if scaler is not None:
                 scaler.scale(total).backward()
@@ -417,7 +384,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
         st["sums"] = {}
         if info.main:
             vl = DataLoader(val_set, batch_size=per_rank, num_workers=t.num_workers, generator=torch.Generator().manual_seed(t.seed))
-            val = evaluate(net, vl, loss_fn, cfg,
+            val = evaluate(net, vl, loss_fn, forward, cfg,
                            info.device, t.max_val_batches) if len(val_set) else {}
             meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
             save_model(rf.last, name, cfg, net, meta)

@@ -17,7 +17,8 @@ import numpy as np
 
 from students.agent import StudentAgent
 from students.config import PACKAGED_DIR
-from students.tcp.control import Fusion, WaypointPID, head_control
+from students.common import WaypointPID, beta_mode, head_control
+from students.tcp.control import Fusion
 from tt_agents.base import Control
 from tt_envs import constants as C
 from tt_envs.sensors.camera import default_rig
@@ -61,8 +62,6 @@ class TCPAgent(StudentAgent):
 
     def run_step(self, input_data, timestamp) -> Control:
         import torch
-
-        from teacher.distributions import beta_mode
 
         obs = self.observe(input_data)
         with torch.inference_mode():

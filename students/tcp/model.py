@@ -7,7 +7,7 @@ says), ``speed`` (N,) m/s, ``target_point`` (N, 2) in the ego frame (x forward, 
 * trajectory branch: ``waypoints`` (N, 4, 2) — a GRUCell unrolled over the 4 waypoints (0.5 s apart),
   each step fed the previous waypoint and the target point —, ``value_traj`` and ``feature_traj``;
 * control branch: a spatial attention over the image map guided by the measurements gives
-  ``alpha`` / ``beta`` (N, 2) of the Beta over (acc, steer) now (an exp head, see :class:`_BetaHead`), ``value_ctrl``, ``feature_ctrl``;
+  ``alpha`` / ``beta`` (N, 2) of the Beta over (acc, steer) now (an exp head, see :class:`~students.common.BetaHead`), ``value_ctrl``, ``feature_ctrl``;
   then a GRU over ``future_steps`` steps, each attending to the image map with the trajectory branch's
   hidden state of that step, predicts ``future_alpha`` / ``future_beta`` (N, F, 2) and
   ``future_feature`` (N, F, 256);
@@ -23,60 +23,13 @@ from torch import nn
 from torch.nn import functional as F
 
 from students.backbone import ResNet
+from students.common import BetaHead, image_stats, mlp, normalise_image
 from students.config import TCPModelConfig
 
-__all__ = ["TCP", "measurement_vector", "N_COMMANDS", "SPEED_SCALE", "IMAGENET_MEAN", "IMAGENET_STD"]
+__all__ = ["TCP", "measurement_vector", "forward_batch", "N_COMMANDS", "SPEED_SCALE"]
 
 N_COMMANDS = 6
 SPEED_SCALE = 12.0  # SPEC §8: speed / 12
-IMAGENET_MEAN = (0.485, 0.456, 0.406)
-IMAGENET_STD = (0.229, 0.224, 0.225)
-
-
-def _mlp(*sizes: int, last_relu: bool = True, dropout_at: int | None = None, p: float = 0.0) -> nn.Sequential:
-    layers: list[nn.Module] = []
-    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:])):
-        layers.append(nn.Linear(a, b))
-        if dropout_at == i and p > 0:
-            layers.append(nn.Dropout(p))
-        if i < len(sizes) - 2 or last_relu:
-            layers.append(nn.ReLU(inplace=True))
-    return nn.Sequential(*layers)
-
-
-#: bound of the Beta head's log-concentration (α, β ∈ (e⁻¹⁰, e¹⁰) + floor), reached smoothly (tanh)
-LOG_CONCENTRATION_MAX = 10.0
-
-
-class _BetaHead(nn.Module):
-    """256 → (α, β) > 0 per action dimension: ``alpha`` / ``beta`` are TCP's ``dist_mu`` / ``dist_sigma``.
-
-    ``kind="softplus"`` is TCP's and the teacher's head (``softplus(Wx + b)``), the one
-    ``train.teacher_init`` can load the teacher's weights into. ``kind="exp"`` (the default) is
-    ``exp`` of a tanh-bounded linear output, a departure for training from scratch: our teacher's Betas
-    are sharp (α + β of the steer label: median 1202, 95th percentile 4739 on a 1249-frame collection;
-    acc: 45 / 376), and a softplus output must grow linearly to reach them, which the KL's gradients do
-    not manage from a random init; on a log scale the same concentrations are 7–8.5. The log is bounded
-    by a tanh rather than a clamp, which would stop the gradient of a head that overshoots.
-    """
-
-    def __init__(self, hidden: int, floor: float, kind: str = "exp") -> None:
-        super().__init__()
-        if kind not in ("exp", "softplus"):
-            raise ValueError(f"model.beta_head: unknown {kind!r}; known: exp, softplus")
-        self.alpha = nn.Linear(hidden, 2)
-        self.beta = nn.Linear(hidden, 2)
-        self.floor = float(floor)
-        self.kind = kind
-
-    def _positive(self, x: torch.Tensor) -> torch.Tensor:
-        if self.kind == "softplus":
-            return F.softplus(x) + self.floor
-        m = LOG_CONCENTRATION_MAX
-        return torch.exp(m * torch.tanh(x / m)) + self.floor
-
-    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        return self._positive(self.alpha(x)), self._positive(self.beta(x))
 
 
 def measurement_vector(speed: torch.Tensor, target_point: torch.Tensor, command: torch.Tensor) -> torch.Tensor:
@@ -95,26 +48,27 @@ class TCP(nn.Module):
         H, W = cfg.image.out_hw
         self.map_hw = (H // 32, W // 32)
         S = self.map_hw[0] * self.map_hw[1]
-        self.register_buffer("mean", torch.tensor(IMAGENET_MEAN).view(1, 3, 1, 1) * 255.0, persistent=False)
-        self.register_buffer("std", torch.tensor(IMAGENET_STD).view(1, 3, 1, 1) * 255.0, persistent=False)
+        mean, std = image_stats()
+        self.register_buffer("mean", mean, persistent=False)
+        self.register_buffer("std", std, persistent=False)
         self.image_fc = nn.Linear(C, cfg.image_embed)
-        self.measurements = _mlp(1 + 2 + N_COMMANDS, m, m)
+        self.measurements = mlp(1 + 2 + N_COMMANDS, m, m)
         # trajectory branch
-        self.join_traj = _mlp(cfg.image_embed + m, 512, 512, h)
-        self.speed_branch = _mlp(cfg.image_embed, 256, 256, 1, last_relu=False, dropout_at=1, p=cfg.dropout)
-        self.value_branch_traj = _mlp(h, 256, 256, 1, last_relu=False)
+        self.join_traj = mlp(cfg.image_embed + m, 512, 512, h)
+        self.speed_branch = mlp(cfg.image_embed, 256, 256, 1, last_relu=False, dropout_at=1, p=cfg.dropout)
+        self.value_branch_traj = mlp(h, 256, 256, 1, last_relu=False)
         self.decoder_traj = nn.GRUCell(input_size=4, hidden_size=h)
-        self.output_traj = _mlp(h, 256, 2, last_relu=False)
+        self.output_traj = mlp(h, 256, 2, last_relu=False)
         # control branch
-        self.init_att = _mlp(m, 256, S, last_relu=False)
-        self.join_ctrl = _mlp(C + m, 512, 512, h)
-        self.value_branch_ctrl = _mlp(h, 256, 256, 1, last_relu=False)
-        self.policy_head = _mlp(h, 256, 256, dropout_at=1, p=cfg.dropout)
-        self.dist = _BetaHead(256, cfg.min_concentration, cfg.beta_head)
+        self.init_att = mlp(m, 256, S, last_relu=False)
+        self.join_ctrl = mlp(C + m, 512, 512, h)
+        self.value_branch_ctrl = mlp(h, 256, 256, 1, last_relu=False)
+        self.policy_head = mlp(h, 256, 256, dropout_at=1, p=cfg.dropout)
+        self.dist = BetaHead(256, cfg.min_concentration, cfg.beta_head)
         self.decoder_ctrl = nn.GRUCell(input_size=h + 4, hidden_size=h)
-        self.wp_att = _mlp(h + h, 256, S, last_relu=False)
-        self.merge = _mlp(C + h, 512, h)
-        self.output_ctrl = _mlp(h, 256, h)
+        self.wp_att = mlp(h + h, 256, S, last_relu=False)
+        self.merge = mlp(C + h, 512, h)
+        self.output_ctrl = mlp(h, 256, h)
 
     def measurement_vector(self, speed: torch.Tensor, target_point: torch.Tensor, command: torch.Tensor) -> torch.Tensor:
         """SPEC §8's measurements; with ``speed_input`` off the speed slot is 0 (the layer keeps its
@@ -137,7 +91,7 @@ class TCP(nn.Module):
 
     def forward(self, image: torch.Tensor, speed: torch.Tensor, target_point: torch.Tensor,
                 command: torch.Tensor) -> dict[str, torch.Tensor]:
-        x = (image.float() - self.mean) / self.std
+        x = normalise_image(image, self.mean, self.std)
         fmap = self.backbone(x)  # (N, C, h, w)
         N = fmap.shape[0]
         if tuple(fmap.shape[2:]) != self.map_hw:
@@ -181,3 +135,8 @@ class TCP(nn.Module):
         if fa:
             out["future_alpha"], out["future_beta"], out["future_feature"] = torch.stack(fa, 1), torch.stack(fb, 1), torch.stack(ff, 1)
         return out
+
+
+def forward_batch(net: nn.Module, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """TCP's forward on a training batch (the student interface's ``forward``; ``net`` may be a DDP wrapper)."""
+    return net(batch["image"], batch["speed"], batch["target_point"], batch["command"])

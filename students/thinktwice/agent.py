@@ -100,7 +100,7 @@ class ThinkTwiceAgent(StudentAgent):
     def run_step(self, input_data, timestamp) -> Control:
         import torch
 
-        from teacher.distributions import beta_mode
+        from students.common import beta_mode
 
         obs = self.observe(input_data)
         with torch.inference_mode():

@@ -1,6 +1,6 @@
 """The released ThinkTwice agent's closed-loop control (SPEC §9), every constant a config value.
 
-Per tick: steer from the control head (its Beta mode); TCP's waypoint PID (:class:`students.tcp.control.WaypointPID`)
+Per tick: steer from the control head (its Beta mode); TCP's waypoint PID (:class:`students.common.WaypointPID`)
 gives a second opinion on throttle / brake; brake fully if either brakes more than ``brake_threshold``,
 else full throttle, capped at ``throttle`` (``throttle_turn`` while turning, |steer| > ``turn_steer``) and
 at ``crawl_throttle`` above ``speed_cap`` (``speed_cap_turn`` while turning). After standing (slower than
@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from students.config import ThinkTwiceControlConfig
-from students.tcp.control import WaypointPID, head_control
+from students.common import WaypointPID, head_control
 
 __all__ = ["ThinkTwiceController"]
 

@@ -22,12 +22,12 @@ import torch
 from torch.utils.data import Dataset
 
 from students.config import ThinkTwiceModelConfig
-from students.data import _check_fields
+from students.data import check_fields
 from tt_data.dataset import DemoDataset
 from tt_data.schema import CAMERAS, MAP_LEVELS
 from tt_data.teacher_io import load as load_teacher_io
 
-__all__ = ["ThinkTwiceFrames", "check_map_shapes", "camera_images", "thin_lidar", "scaled_ego2img", "TEACHER_TARGETS", "pooled_labels"]
+__all__ = ["ThinkTwiceFrames", "thinktwice_frames", "check_map_shapes", "camera_images", "thin_lidar", "scaled_ego2img", "TEACHER_TARGETS", "pooled_labels"]
 
 #: teacher outputs that a scale divides (feature and conv maps)
 TEACHER_TARGETS = ("teacher_feature", *(f"teacher_map{k}" for k in MAP_LEVELS))
@@ -104,7 +104,7 @@ class ThinkTwiceFrames(Dataset):
             raise FileNotFoundError(f"--data: {root} is not a folder (collect one with `thinktwice collect --out {root}`)")
         self.base = DemoDataset(root, split, val_fraction=val_fraction, split_seed=split_seed,  # type: ignore[arg-type]
                                 fields=_BIG, future_fields=_FUTURES, history=True)
-        _check_fields(self.base, _MEAS, _BIG)
+        check_fields(self.base, _MEAS, _BIG)
         self.cfg = model
         self.scales = dict(scales or {})
         self.ego2img = None
@@ -146,3 +146,19 @@ class ThinkTwiceFrames(Dataset):
         out["depth"], out["semantic"] = torch.from_numpy(d), torch.from_numpy(s)
         out["ego2img"] = torch.from_numpy(self.ego2img)
         return out
+
+
+def thinktwice_frames(cfg, data: str | Path) -> tuple[ThinkTwiceFrames, ThinkTwiceFrames, dict]:
+    """ThinkTwice's (train split, val split, facts) of a collection (the student interface's ``frames``):
+    the teacher's map shapes are checked first; with ``loss.feature_norm: rms`` the teacher feature and
+    maps are divided by their RMS over the training split, in both splits."""
+    from students.thinktwice.encoder import TEACHER_MAP_SHAPES
+
+    t = cfg.train
+    kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
+    train_set = ThinkTwiceFrames(data, "train", cfg.model, **kw)
+    check_map_shapes(train_set.base, TEACHER_MAP_SHAPES)
+    scales = {k: train_set.base.field_rms(k) for k in TEACHER_TARGETS} if cfg.loss.feature_norm == "rms" else {}
+    train_set.scales = scales
+    val_set = ThinkTwiceFrames(data, "val", cfg.model, scales=scales, **kw)
+    return train_set, val_set, {"target_scales": scales}

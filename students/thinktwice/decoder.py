@@ -31,7 +31,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from students.config import ThinkTwiceModelConfig
-from students.tcp.model import LOG_CONCENTRATION_MAX, _mlp
+from students.common import LOG_CONCENTRATION_MAX, mlp
 from students.thinktwice import geometry as G
 from students.thinktwice.deform_attn import MSDeformAttn
 from students.thinktwice.encoder import BEV_GRID, Pyramid
@@ -65,15 +65,15 @@ class CoarseHead(nn.Module):
     def __init__(self, c: ThinkTwiceModelConfig) -> None:
         super().__init__()
         H, f, m = c.head_hidden, c.hidden, c.measurement_hidden
-        self.speed = _mlp(f, 256, 256, 1, last_relu=False)
-        self.join_traj = _mlp(f + m, H, H, f)
-        self.value_traj = _mlp(f, 256, 256, 1, last_relu=False)
-        self.output_traj = _mlp(f, H, 2 * STEPS, last_relu=False)
-        self.join_ctrl = _mlp(f + m, H, H, f)
-        self.value_ctrl = _mlp(f, 256, 256, 1, last_relu=False)
-        self.policy = _mlp(f, H, H, dropout_at=0, p=c.dropout)
-        self.dist_alpha = _mlp(H, H, 2 * STEPS, last_relu=False)
-        self.dist_beta = _mlp(H, H, 2 * STEPS, last_relu=False)
+        self.speed = mlp(f, 256, 256, 1, last_relu=False)
+        self.join_traj = mlp(f + m, H, H, f)
+        self.value_traj = mlp(f, 256, 256, 1, last_relu=False)
+        self.output_traj = mlp(f, H, 2 * STEPS, last_relu=False)
+        self.join_ctrl = mlp(f + m, H, H, f)
+        self.value_ctrl = mlp(f, 256, 256, 1, last_relu=False)
+        self.policy = mlp(f, H, H, dropout_at=0, p=c.dropout)
+        self.dist_alpha = mlp(H, H, 2 * STEPS, last_relu=False)
+        self.dist_beta = mlp(H, H, 2 * STEPS, last_relu=False)
 
     def forward(self, feature: torch.Tensor, meas: torch.Tensor) -> dict[str, torch.Tensor]:
         N = feature.shape[0]
@@ -133,7 +133,7 @@ class Look(nn.Module):
         E, f, m = c.look_embed, c.hidden, c.measurement_hidden
         z0, z1, nz = c.look_heights
         self.register_buffer("heights", torch.linspace(float(z0), float(z1), int(nz)), persistent=False)
-        self.query = _mlp(4 + 3 + m + f + 64, 256, E, last_relu=False)
+        self.query = mlp(4 + 3 + m + f + 64, 256, E, last_relu=False)
         self.attn = MSDeformAttn(E, E, heads=c.look_heads, levels=c.look_levels, points=c.look_points)
         self.cam_embed = nn.Parameter(torch.zeros(4, E))
         self.level_embed = nn.Parameter(torch.zeros(c.look_levels, E))
@@ -201,13 +201,13 @@ class DecoderLayer(nn.Module):
         din = f + self.look_dim + 64 + m
         self.mlp = nn.Sequential(nn.LayerNorm(din), nn.Linear(din, R), nn.ReLU(inplace=True), nn.Dropout(c.dropout),
                                  nn.Linear(R, R), nn.ReLU(inplace=True))
-        self.traj_offset = _mlp(R + 2, 256, 64, 2, last_relu=False)
-        self.ctrl_offset = _mlp(R + 4, 256, 64, 4, last_relu=False)
+        self.traj_offset = mlp(R + 2, 256, 64, 2, last_relu=False)
+        self.ctrl_offset = mlp(R + 4, 256, 64, 4, last_relu=False)
         U = c.bev_update_hidden
         self.bev_conv = nn.Conv2d(C, U, 3, padding=1)
         self.bev_vec = nn.Linear(STEPS * R, U)
         self.bev_out = nn.Conv2d(U, C, 3, padding=1)
-        self.flat_update = _mlp(f + STEPS * R, 512, f, last_relu=False)
+        self.flat_update = mlp(f + STEPS * R, 512, f, last_relu=False)
 
     def forward(self, s: dict, wp: torch.Tensor, ctrl: torch.Tensor, prev_future: torch.Tensor | None,
                 pyramid: Pyramid, step_emb: torch.Tensor):

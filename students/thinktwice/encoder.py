@@ -26,7 +26,7 @@ from torch.nn import functional as F
 from students.backbone import ResNet, _norm
 from students.config import ThinkTwiceModelConfig
 from students.thinktwice import geometry as G
-from students.tcp.model import IMAGENET_MEAN, IMAGENET_STD
+from students.common import image_stats, normalise_image
 from tt_envs.sensors.scene import SEMANTIC_CLASSES
 
 __all__ = ["ImageEncoder", "CameraBEV", "Encoder", "Pyramid", "N_SEMANTIC", "BEV_GRID", "TEACHER_MAP_SHAPES"]
@@ -60,11 +60,12 @@ class ImageEncoder(nn.Module):
         self.head = nn.Sequential(nn.Conv2d(E, E, 3, padding=1), _norm(c.norm, E), nn.ReLU(inplace=True),
                                   nn.Conv2d(E, c.depth_bins + c.context_channels + N_SEMANTIC, 1))
         self.D, self.Fc = c.depth_bins, c.context_channels
-        self.register_buffer("mean", torch.tensor(IMAGENET_MEAN).view(1, 3, 1, 1) * 255.0, persistent=False)
-        self.register_buffer("std", torch.tensor(IMAGENET_STD).view(1, 3, 1, 1) * 255.0, persistent=False)
+        mean, std = image_stats()
+        self.register_buffer("mean", mean, persistent=False)
+        self.register_buffer("std", std, persistent=False)
 
     def forward(self, images: torch.Tensor) -> tuple[list[torch.Tensor], torch.Tensor, torch.Tensor, torch.Tensor]:
-        x = (images.float() - self.mean) / self.std
+        x = normalise_image(images, self.mean, self.std)
         stages = self.backbone.stages(x)[self.first :]
         lat = [l(s) for l, s in zip(self.lateral, stages)]
         for i in range(len(lat) - 2, -1, -1):  # top-down

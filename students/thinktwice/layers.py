@@ -23,7 +23,7 @@ import torch
 from students.checkpoint import load_model
 from students.data import restart_mask
 from students.thinktwice.data import ThinkTwiceFrames
-from teacher.distributions import beta_mode
+from students.common import beta_mode
 
 __all__ = ["layer_errors", "format_layer_errors"]
 

@@ -21,11 +21,12 @@ import torch
 from torch import nn
 
 from students.config import ThinkTwiceModelConfig
-from students.tcp.model import _mlp, measurement_vector
+from students.common import mlp
+from students.tcp.model import measurement_vector
 from students.thinktwice.decoder import CoarseHead, Decoder, beta_from_raw, raw_from_beta
 from students.thinktwice.encoder import Encoder
 
-__all__ = ["ThinkTwice", "equal_parameter_config", "count_parameters"]
+__all__ = ["ThinkTwice", "forward_batch", "equal_parameter_config", "count_parameters"]
 
 
 def count_parameters(cfg: ThinkTwiceModelConfig) -> int:
@@ -58,14 +59,13 @@ def equal_parameter_config(cfg: ThinkTwiceModelConfig) -> ThinkTwiceModelConfig:
 
 
 class ThinkTwice(nn.Module):
-    takes_batch = True  # forward(batch dict) (students.train)
 
     def __init__(self, cfg: ThinkTwiceModelConfig) -> None:
         super().__init__()
         cfg = equal_parameter_config(cfg)
         self.cfg = cfg
         self.encoder = Encoder(cfg)
-        self.measurements = _mlp(1 + 2 + 6, cfg.measurement_hidden, cfg.measurement_hidden)
+        self.measurements = mlp(1 + 2 + 6, cfg.measurement_hidden, cfg.measurement_hidden)
         self.coarse = CoarseHead(cfg)
         self.decoder = Decoder(cfg)
 
@@ -107,3 +107,8 @@ class ThinkTwice(nn.Module):
             a[:, t] = torch.where(valid[:, t, None], a[:, t], a[:, t - 1])
             bt[:, t] = torch.where(valid[:, t, None], bt[:, t], bt[:, t - 1])
         return b["waypoints"].float(), raw_from_beta(a, bt, self.cfg.min_concentration)
+
+
+def forward_batch(net: nn.Module, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """ThinkTwice's forward on a training batch (the student interface's ``forward``; ``net`` may be DDP)."""
+    return net(batch)

@@ -384,20 +384,21 @@ def test_the_plan_never_drives_a_validation_route_and_moves_no_other_episode():
 
     from teacher.config import EnvConfig
     from teacher.val_suites import TEACHER_BENCHMARKS
-    from tt_data.record import _train_suite, plan_episode
+    from tt_data.record import plan_episode
     from tt_envs.leaderboard.benchmarks import load_benchmarks
 
     cfg = CollectConfig.from_dict({"seed": 7})
     assert cfg.suite_holdout == EnvConfig().suite_holdout  # one notion of the held-out routes
     val = load_benchmarks(TEACHER_BENCHMARKS).suite("teacher_val")
     val_keys = {np.asarray(r.keypoints, float).round(2).tobytes() for r in val.route_defs}
+    bench = load_benchmarks()
     open_cfg = cfg.replace(suite_holdout=0)
     moved = 0
     for k in range(300):
         p, q = plan_episode(cfg, k), plan_episode(open_cfg, k)
         if p.route != "random":
             sname, rid = p.route.split("/")
-            assert np.asarray(_train_suite(p.town).route(rid).keypoints, float).round(2).tobytes() not in val_keys, p.route
+            assert np.asarray(bench.suite(sname).route(rid).keypoints, float).round(2).tobytes() not in val_keys, p.route
         if p != q:
             moved += 1
             assert p.route == "random" and q.route.split("/")[1] in {"48", "49"} and p == type(p)(**{**q.__dict__, "route": "random"})

@@ -49,7 +49,7 @@ class ParityDriver(RoachEBAgent):
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
     from students.checkpoint import save_model
-    from students.config import config_for
+    from students.registry import config_for
     from students.tcp.model import TCP
     from tt_data.collect import collect
     from tt_data.schema import CollectConfig

@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 import torch
 
-from students.config import config_for
+from students.registry import config_for
 from students.losses import beta_kl, masked_mean
-from students.tcp.control import PIDController, WaypointPID, fuse
+from students.common import PIDController, WaypointPID
+from students.tcp.control import fuse
 from tt_envs.config import ConfigError
 
 #: a tiny TCP on the tiny collection's 128 x 64 cameras (the 256-d feature is the teacher's)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import torch
 
-from students.config import config_for
+from students.registry import config_for
 from students.tcp.control import Fusion
 from students.teacher_init import frozen_now, load_teacher_layers, teacher_parameters
 from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 import torch
 
-from students.config import ThinkTwiceControlConfig, config_for
+from students.config import ThinkTwiceControlConfig
+from students.registry import config_for
 
 torch.set_num_threads(1)
 
