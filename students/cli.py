@@ -11,7 +11,7 @@ import typer
 from students.registry import config_for
 from tt_envs.config import parse_set_options
 
-student_app = typer.Typer(help="Train, plot and ship the students (TCP).", no_args_is_help=True)
+student_app = typer.Typer(help="Train, plot, diagnose and ship the students (TCP, ThinkTwice).", no_args_is_help=True)
 
 
 @student_app.command("train")
@@ -73,3 +73,16 @@ def layers_cmd(
     from students.thinktwice.layers import format_layer_errors, layer_errors  # torch
 
     typer.echo(format_layer_errors(layer_errors(checkpoint, data, split=split, frames=frames or None)))
+
+
+@student_app.command("restarts")
+def restarts_cmd(
+    checkpoint: Path = typer.Argument(..., help="a student checkpoint (RUN/best.pt)"),
+    data: Path = typer.Option(..., "--data", "-d", help="the collection it was trained on"),
+    split: str = typer.Option("val", "--split", help="val | train (the checkpoint's own split)"),
+    frames: int = typer.Option(0, "--frames", help="at most this many standing frames, spread evenly (0: all)"),
+) -> None:
+    """The go / stay decision at standstill, head and waypoints, against the teacher's."""
+    from students.restarts import format_restart_report, restart_report  # torch
+
+    typer.echo(format_restart_report(restart_report(checkpoint, data, split=split, frames=frames or None)))

@@ -126,3 +126,26 @@ def test_released_blend_gives_the_pid_0_7_and_the_head_0_7_while_turning():
     paper = Fusion(tiny_cfg().control, tick_hz=10.0)
     assert paper.step(head, pid) == pytest.approx((0.25, 0.5, 0.0)) and paper.head_weight() == 0.5
     assert np.isclose(Fusion(cfg, tick_hz=20.0).steers.maxlen, 20)
+
+
+def test_restart_report_counts_a_student_that_always_goes(demo, tmp_path):
+    """A TCP whose Beta head says full throttle and whose waypoints advance 1.5 m per step goes at every
+    standing frame: it agrees with every teacher restart and with none of the teacher's stops."""
+    from students.checkpoint import save_model
+    from students.restarts import restart_report
+    from students.tcp.model import TCP
+
+    cfg = tiny_cfg({"beta_head": "exp"}, restart_repeat=1)
+    net = TCP(cfg.model)
+    with torch.no_grad():
+        for lin, bias in ((net.dist.alpha, 5.0), (net.dist.beta, 0.0), (net.output_traj[-1], None)):
+            lin.weight.zero_()
+            if bias is None:
+                lin.bias.copy_(torch.tensor([1.5, 0.0]))
+            else:
+                lin.bias.fill_(bias)
+    ck = save_model(tmp_path / "go.pt", "tcp", cfg.replace(train=cfg.train.replace(val_fraction=0.5)), net)
+    r = restart_report(ck, demo, split="train")
+    assert r["standing_frames"] > 0 and 0 < r["teacher_go"] < r["standing_frames"]
+    assert r["head_go_when_teacher_go"] == 1.0 and r["head_stop_when_teacher_stop"] == 0.0
+    assert r["waypoints_go_when_teacher_go"] == 1.0 and r["both_go_when_teacher_go"] == 1.0
