@@ -18,7 +18,7 @@ from students.config import PACKAGED_DIR, ConfigModel
 from students.registry import student
 from tt_envs.fileio import atomic_write_bytes
 
-__all__ = ["FORMAT", "PACKAGED_DIR", "save_model", "load_model", "build_model"]
+__all__ = ["FORMAT", "PACKAGED_DIR", "save_model", "load_model", "build_model", "load_backbone"]
 
 FORMAT = "thinktwice-student/1"
 
@@ -56,3 +56,22 @@ def load_model(path: str | Path, expect: str | None = None, device: str = "cpu")
     net.load_state_dict(d["state_dict"])
     net.to(device).eval()
     return name, cfg, net, d.get("meta", {})
+
+
+def load_backbone(net: torch.nn.Module, path: str | Path) -> int:
+    """``net.backbone`` ← the backbone of the student checkpoint at ``path`` (``train.backbone_from``: a
+    ``perception`` pretraining run's); returns the number of tensors. Every tensor's name and shape
+    must match (the error names the first that does not)."""
+    _, _, src, _ = load_model(path)
+    mine, theirs = getattr(net, "backbone", None), getattr(src, "backbone", None)
+    if mine is None or theirs is None:
+        who = type(net).__name__ if mine is None else f"{path}'s {type(src).__name__}"
+        raise ValueError(f"train.backbone_from: {who} has no backbone module")
+    sd, own = theirs.state_dict(), mine.state_dict()
+    bad = [k for k in own if k not in sd or tuple(sd[k].shape) != tuple(own[k].shape)]
+    if bad or set(sd) - set(own):
+        k = bad[0] if bad else sorted(set(sd) - set(own))[0]
+        raise ValueError(f"train.backbone_from: {path}'s backbone differs from this model's at {k!r} "
+                         f"({tuple(sd[k].shape) if k in sd else 'absent'} there, {tuple(own[k].shape) if k in own else 'absent'} here)")
+    mine.load_state_dict(sd)
+    return len(sd)

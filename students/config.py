@@ -17,7 +17,8 @@ from tt_envs.config import ConfigModel
 
 __all__ = ["PACKAGED_DIR", "ConfigModel", "TrainConfig", "ImageConfig", "TCPModelConfig", "TCPLossConfig", "TCPControlConfig", "TCPConfig",
            "ThinkTwiceModelConfig", "ThinkTwiceLossConfig", "ThinkTwiceControlConfig", "ThinkTwiceConfig",
-           "TCP_PRESETS", "THINKTWICE_PRESETS"]
+           "PerceptionModelConfig", "PerceptionLossConfig", "PerceptionConfig", "LABEL_STRIDE",
+           "TCP_PRESETS", "THINKTWICE_PRESETS", "PERCEPTION_PRESETS"]
 
 #: where shipped student checkpoints live (package data): ``<model>.pt`` + ``<model>.provenance.json``
 PACKAGED_DIR = Path(__file__).resolve().parent / "checkpoints"
@@ -58,6 +59,8 @@ class TrainConfig(ConfigModel):
                            "_load_weight); frozen: never updated; warmup: frozen for teacher_init_warmup_steps, then trained")
     teacher_init_warmup_steps: int = Field(1000, ge=0, description="optimizer steps the teacher's layers stay frozen (warmup)")
     teacher_checkpoint: str | None = Field(None, description="teacher for teacher_init (None: the one that labelled the collection)")
+    backbone_from: str | None = Field(None, description="start the image backbone from this student checkpoint's (a perception "
+                                      "pretraining run: thinktwice student train --model perception)")
 
 
 class ImageConfig(ConfigModel):
@@ -83,6 +86,10 @@ class ImageConfig(ConfigModel):
     def out_hw(self) -> tuple[int, int]:
         _, _, h, w = self.crop
         return int(round(h * self.scale)), int(round(w * self.scale))
+
+
+#: the stride of the stored depth / semantic labels (tt_data.schema CollectConfig.label_stride default)
+LABEL_STRIDE = 8
 
 
 class TCPModelConfig(ConfigModel):
@@ -273,5 +280,45 @@ THINKTWICE_PRESETS: dict[str, dict] = {
         "loss": {"feature_norm": "rms"},
         "train": {"epochs": 1, "batch_size": 16, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
                   "torch_threads": 2, "num_workers": 1, "closed_loop_every": 1, "restart_repeat": 4},
+    },
+}
+
+
+class PerceptionModelConfig(ConfigModel):
+    """:mod:`students.perception`. The backbone's keys are TCP's (same names, same defaults), so a TCP config's backbone matches."""
+
+    backbone_depth: Literal[18, 34] = 34
+    backbone_width: int = Field(64, ge=8)
+    norm: Literal["batch", "group"] = "batch"
+    image: ImageConfig = Field(default_factory=ImageConfig)
+    decoder_channels: int = Field(64, ge=8)
+
+    @model_validator(mode="after")
+    def _check(self) -> "PerceptionModelConfig":
+        t, l, h, w = self.image.crop
+        if any(v % LABEL_STRIDE for v in (t, l, h, w)) or self.image.scale != 1.0:
+            raise ValueError(f"model.image: the crop {self.image.crop} must lie on the {LABEL_STRIDE}-pixel label grid, unscaled")
+        return self
+
+
+class PerceptionLossConfig(ConfigModel):
+    semantic: float = Field(1.0, ge=0.0)
+    depth: float = Field(1.0, ge=0.0)
+    depth_min: float = Field(1.0, gt=0.0)
+    depth_max: float = Field(100.0, gt=1.0, description="m; farther (and sky, stored as 1000 m) counts as this")
+
+
+class PerceptionConfig(ConfigModel):
+    model: PerceptionModelConfig = Field(default_factory=PerceptionModelConfig)
+    loss: PerceptionLossConfig = Field(default_factory=PerceptionLossConfig)
+    train: TrainConfig = Field(default_factory=lambda: TrainConfig(epochs=10, schedule="cosine"))
+
+
+#: ``cpu``: TCP's ``cpu`` backbone and crop (what it will initialise), 2 epochs.
+PERCEPTION_PRESETS: dict[str, dict] = {
+    "paper": {},
+    "cpu": {
+        "model": {"backbone_depth": 18, "backbone_width": 24, "norm": "group", "image": {"crop": (32, 64, 128, 256), "scale": 1.0}},
+        "train": {"epochs": 2, "batch_size": 32, "lr": 3e-4, "schedule": "cosine", "torch_threads": 2, "num_workers": 1},
     },
 }

@@ -23,7 +23,8 @@ import importlib
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
-from students.config import TCP_PRESETS, THINKTWICE_PRESETS, ConfigModel, TCPConfig, ThinkTwiceConfig
+from students.config import (PERCEPTION_PRESETS, TCP_PRESETS, THINKTWICE_PRESETS, ConfigModel, PerceptionConfig, TCPConfig,
+                             ThinkTwiceConfig)
 from tt_envs.config import deep_update
 
 __all__ = ["StudentSpec", "STUDENTS", "register", "student", "config_for"]
@@ -94,3 +95,6 @@ register(StudentSpec("tcp", TCPConfig, TCP_PRESETS, model="students.tcp.model:TC
 register(StudentSpec("thinktwice", ThinkTwiceConfig, THINKTWICE_PRESETS, model="students.thinktwice.model:ThinkTwice",
                      frames="students.thinktwice.data:thinktwice_frames", loss="students.thinktwice.loss:thinktwice_loss",
                      forward="students.thinktwice.model:forward_batch", agent="thinktwice"))
+register(StudentSpec("perception", PerceptionConfig, PERCEPTION_PRESETS,
+                     model="students.perception:Perception", frames="students.perception:perception_frames",
+                     loss="students.perception:perception_loss", forward="students.perception:forward_batch"))

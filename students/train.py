@@ -38,7 +38,7 @@ import numpy as np
 import torch
 from torch.utils.data import DataLoader, Sampler
 
-from students.checkpoint import build_model, load_model, save_model
+from students.checkpoint import build_model, load_backbone, load_model, save_model
 from students.config import ConfigModel
 from students.registry import student
 from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
@@ -250,6 +250,8 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     teacher_ckpt = teacher_checkpoint_for(data, t.teacher_checkpoint) if t.teacher_init != "off" else None
     if teacher_ckpt is not None and not teacher_ckpt.is_file():
         raise FileNotFoundError(f"train.teacher_checkpoint: {teacher_ckpt} does not exist")
+    if t.backbone_from and not Path(t.backbone_from).is_file():
+        raise FileNotFoundError(f"train.backbone_from: {t.backbone_from} does not exist")
     pool = epoch_pool(train_set, t)
     if len(train_set) < t.batch_size:
         raise ValueError(f"train.batch_size: {t.batch_size} exceeds the {len(train_set)} training frames of {data}")
@@ -261,16 +263,20 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                                       "epoch_items": len(pool), **facts,
                                       **({"init_from_sha256": sha256_file(Path(t.init_from))} if t.init_from else {}),
                                       **({"teacher_checkpoint": str(teacher_ckpt), "teacher_sha256": sha256_file(teacher_ckpt)}
-                                         if teacher_ckpt is not None else {})})
+                                         if teacher_ckpt is not None else {}),
+                                      **({"backbone_from_sha256": sha256_file(Path(t.backbone_from))} if t.backbone_from else {})})
     barrier(info)
 
     torch.manual_seed(t.seed)
     net = build_model(name, cfg).to(info.device)
     if init is not None:
         net.load_state_dict(init)
-    elif teacher_ckpt is not None and not resume:
-        loaded = load_teacher_layers(net, teacher_ckpt, float(facts.get("feature_scale", 1.0)))
-        say(f"teacher_init ({t.teacher_init}): {len(loaded)} tensors from {teacher_ckpt}")
+    elif not resume:
+        if t.backbone_from:
+            say(f"backbone_from: {load_backbone(net, t.backbone_from)} tensors from {t.backbone_from}")
+        if teacher_ckpt is not None:
+            loaded = load_teacher_layers(net, teacher_ckpt, float(facts.get("feature_scale", 1.0)))
+            say(f"teacher_init ({t.teacher_init}): {len(loaded)} tensors from {teacher_ckpt}")
     held = teacher_parameters(net) if t.teacher_init in ("frozen", "warmup") else []
     opt = torch.optim.AdamW(net.parameters(), lr=t.lr, weight_decay=t.weight_decay)
     # progress; ``sums`` are the current epoch's running loss sums, so a resumed epoch reports the same means

@@ -74,9 +74,11 @@ def test_a_third_student_trains_and_loads_through_the_shared_loop(demo, tmp_path
 
 
 def test_the_registry_names_every_students_agent_and_refuses_unknown_names():
-    for name, spec in STUDENTS.items():
+    drivers = {name: spec for name, spec in STUDENTS.items() if spec.agent is not None}
+    assert set(drivers) == {"tcp", "thinktwice"} and STUDENTS["perception"].agent is None  # pretraining does not drive
+    for name, spec in drivers.items():
         assert agent_class(spec.agent).name == name
-    with pytest.raises(ValueError, match="unknown 'nope'; known: tcp, thinktwice"):
+    with pytest.raises(ValueError, match="unknown 'nope'; known: tcp, thinktwice, perception"):
         student("nope")
     with pytest.raises(ValueError, match="preset: 'huge'"):
         config_for("tcp", "huge")
