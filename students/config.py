@@ -314,11 +314,10 @@ class PerceptionConfig(ConfigModel):
     train: TrainConfig = Field(default_factory=lambda: TrainConfig(epochs=10, schedule="cosine"))
 
 
-#: ``cpu``: TCP's ``cpu`` backbone and crop (what it will initialise), 2 epochs.
+#: Each preset takes TCP's backbone and crop of the same preset (what it will initialise); ``cpu``: 2 epochs.
 PERCEPTION_PRESETS: dict[str, dict] = {
-    "paper": {},
-    "cpu": {
-        "model": {"backbone_depth": 18, "backbone_width": 24, "norm": "group", "image": {"crop": (32, 64, 128, 256), "scale": 1.0}},
-        "train": {"epochs": 2, "batch_size": 32, "lr": 3e-4, "schedule": "cosine", "torch_threads": 2, "num_workers": 1},
-    },
+    name: {"model": {k: v for k, v in TCP_PRESETS[name].get("model", {}).items() if k in PerceptionModelConfig.model_fields},
+           "train": train}
+    for name, train in (("paper", {}), ("cpu", {"epochs": 2, "batch_size": 32, "lr": 3e-4, "schedule": "cosine", "torch_threads": 2,
+                                                "num_workers": 1}))
 }
