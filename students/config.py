@@ -59,6 +59,8 @@ class TrainConfig(ConfigModel):
                            "_load_weight); frozen: never updated; warmup: frozen for teacher_init_warmup_steps, then trained")
     teacher_init_warmup_steps: int = Field(1000, ge=0, description="optimizer steps the teacher's layers stay frozen (warmup)")
     teacher_checkpoint: str | None = Field(None, description="teacher for teacher_init (None: the one that labelled the collection)")
+    augment: Literal["off", "tcp"] = Field("off", description="tcp: released TCP's image augmentation on the training split "
+                                           "(students.augment; at the middle of its schedule)")
     backbone_from: str | None = Field(None, description="start the image backbone from this student checkpoint's (a perception "
                                       "pretraining run: thinktwice student train --model perception)")
 

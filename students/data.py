@@ -16,6 +16,7 @@ import numpy as np
 import torch
 from torch.utils.data import Dataset
 
+from students.augment import augment
 from students.config import ImageConfig
 from tt_data.dataset import DemoDataset
 
@@ -66,10 +67,11 @@ class TCPFrames(Dataset):
     """Item ``i``: ``image`` (3, h, w) uint8, ``speed``, ``target_point``, ``command``, the labels
     (``label_alpha`` / ``label_beta`` (2,), ``teacher_value``, ``teacher_feature`` (256,), ``waypoints``
     (4, 2)), ``future_valid`` (4,) and ``future_label_alpha`` / ``future_label_beta`` / ``future_teacher_feature``.
-    Both teacher features are divided by ``feature_scale``."""
+    Both teacher features are divided by ``feature_scale``. With ``augment="tcp"`` the image gets TCP's
+    augmentation (:mod:`students.augment`), drawn from ``(seed, epoch, i)``."""
 
     def __init__(self, root: str | Path, split: str, image: ImageConfig, *, val_fraction: float = 0.1, split_seed: int = 0,
-                 feature_scale: float = 1.0) -> None:
+                 feature_scale: float = 1.0, augment: str = "off", seed: int = 0) -> None:
         root = Path(root)
         if not root.is_dir():
             raise FileNotFoundError(f"--data: {root} is not a folder (collect one with `thinktwice collect --out {root}`)")
@@ -84,6 +86,13 @@ class TCPFrames(Dataset):
                                  f"(--set model.image.source_hw=[{hw[0]},{hw[1]}] and a crop inside it)")
         self.image = image
         self.feature_scale = float(feature_scale)
+        if augment not in ("off", "tcp"):
+            raise ValueError(f"train.augment: unknown {augment!r}; known: off, tcp")
+        self.augment, self.seed, self.epoch = augment, int(seed), 0
+
+    def set_epoch(self, epoch: int) -> None:
+        """The epoch the augmentation draws from (the training loop calls it before each epoch)."""
+        self.epoch = int(epoch)
 
     def __len__(self) -> int:
         return len(self.base)
@@ -96,7 +105,10 @@ class TCPFrames(Dataset):
         if self.feature_scale != 1.0:
             for k in ("teacher_feature", "future_teacher_feature"):
                 out[k] = out[k].float() / self.feature_scale
-        out["image"] = torch.from_numpy(front_image(x["rgb"][0].numpy(), self.image))
+        img = front_image(x["rgb"][0].numpy(), self.image)
+        if self.augment == "tcp":
+            img = augment(img, self.seed, self.epoch, i)
+        out["image"] = torch.from_numpy(img)
         return out
 
 
@@ -106,7 +118,7 @@ def tcp_frames(cfg, data: str | Path) -> tuple[TCPFrames, TCPFrames, dict]:
     (the val split must not set its own scale)."""
     t = cfg.train
     kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
-    train_set = TCPFrames(data, "train", cfg.model.image, **kw)
+    train_set = TCPFrames(data, "train", cfg.model.image, augment=t.augment, seed=t.seed, **kw)
     scale = train_set.base.field_rms("teacher_feature") if cfg.loss.feature_norm == "rms" else 1.0
     train_set.feature_scale = scale
     val_set = TCPFrames(data, "val", cfg.model.image, feature_scale=scale, **kw)

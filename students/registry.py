@@ -10,7 +10,8 @@ Interface of the named attributes:
 
 * ``model``: ``Class(cfg.model) -> nn.Module``;
 * ``frames``: ``fn(cfg, data) -> (train_set, val_set, facts)``; the sets are ``torch`` datasets with a
-  ``base`` :class:`tt_data.dataset.DemoDataset`; ``facts`` go to the run's ``config.json``
+  ``base`` :class:`tt_data.dataset.DemoDataset`, the training set optionally with ``set_epoch(epoch)``
+  (called before each epoch: augmentations draw from it); ``facts`` go to the run's ``config.json``
   (``feature_scale``: what the teacher features were divided by, for ``train.teacher_init``);
 * ``loss``: ``fn(pred, batch, cfg.loss) -> (total, {term: float})``;
 * ``forward``: ``fn(net, batch) -> pred`` (``net`` may be a DDP wrapper: call it, not its module);

@@ -327,6 +327,9 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     net.train()
     while st["epoch"] < t.epochs and not stopped:
         sampler = EpochSampler(pool, t.batch_size, t.seed, st["epoch"], st["batch"], info, t.max_train_batches)
+        set_epoch = getattr(train_set, "set_epoch", None)  # torch's convention (DistributedSampler.set_epoch)
+        if set_epoch is not None:
+            set_epoch(st["epoch"])  # before the loader's workers fork
         # the loaders get their own generator: creating one must not draw from torch's global RNG
         # (dropout's), or a resumed session would diverge from the uninterrupted run
         loader = DataLoader(train_set, batch_size=per_rank, sampler=sampler, num_workers=t.num_workers, drop_last=True,

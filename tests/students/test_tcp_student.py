@@ -358,3 +358,22 @@ def test_tcp_is_a_drop_in_leaderboard_agent(tmp_path):
     assert res["meta"]["agent"] == "tcp"
     with pytest.raises(FileNotFoundError, match="missing.pt does not exist"):
         load_agent("tcp", {"checkpoint": str(tmp_path / "missing.pt")})
+
+
+def test_tcp_augmentation_is_deterministic_per_epoch_and_leaves_val_alone(demo):
+    """train.augment=tcp: the same (seed, epoch, item) gives the same image, another epoch another one;
+    about 1 - 0.84^5 of the images change (5 of TCP's ops visibly change a frame, each at p 0.16); the
+    val split and augment=off give the raw crop."""
+    from students.data import TCPFrames, tcp_frames
+
+    cfg = tiny_cfg(augment="tcp")
+    tr, va, _ = tcp_frames(cfg, demo)
+    raw = TCPFrames(demo, "train", cfg.model.image, val_fraction=cfg.train.val_fraction)
+    n = min(len(tr), 40)
+    first = [tr[i]["image"] for i in range(n)]
+    assert all(torch.equal(first[i], tr[i]["image"]) for i in range(n))
+    changed = sum(not torch.equal(first[i], raw[i]["image"]) for i in range(n)) / n
+    assert 0.35 < changed < 0.9
+    tr.set_epoch(1)
+    assert sum(not torch.equal(first[i], tr[i]["image"]) for i in range(n)) > n // 3
+    assert va.augment == "off" and torch.equal(va[0]["image"], TCPFrames(demo, "val", cfg.model.image, val_fraction=cfg.train.val_fraction)[0]["image"])
