@@ -66,6 +66,15 @@ def frames_for(name: str, cfg: ConfigModel, data: str | Path):
     return student(name).frames_for(cfg, data)
 
 
+def target_scales(facts: dict) -> dict[str, float]:
+    """What each teacher target was divided by, from a student's frames facts (``feature_scale``: TCP's
+    feature; ``target_scales``: ThinkTwice's feature and maps)."""
+    out = dict(facts.get("target_scales") or {})
+    if "feature_scale" in facts:
+        out["teacher_feature"] = float(facts["feature_scale"])
+    return out
+
+
 def epoch_pool(train_set, t) -> np.ndarray:
     """The indices an epoch permutes: every frame once, the teacher's restarts from standstill
     (:func:`students.data.restart_mask`) ``restart_repeat`` times."""
@@ -275,7 +284,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
         if t.backbone_from:
             say(f"backbone_from: {load_backbone(net, t.backbone_from)} tensors from {t.backbone_from}")
         if teacher_ckpt is not None:
-            loaded = load_teacher_layers(net, teacher_ckpt, float(facts.get("feature_scale", 1.0)))
+            loaded = load_teacher_layers(net, teacher_ckpt, target_scales(facts))
             say(f"teacher_init ({t.teacher_init}): {len(loaded)} tensors from {teacher_ckpt}")
     held = teacher_parameters(net) if t.teacher_init in ("frozen", "warmup") else []
     opt = torch.optim.AdamW(net.parameters(), lr=t.lr, weight_decay=t.weight_decay)

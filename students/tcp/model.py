@@ -25,6 +25,7 @@ from torch.nn import functional as F
 from students.backbone import ResNet
 from students.common import BetaHead, image_stats, mlp, normalise_image
 from students.config import TCPModelConfig
+from students.teacher_init import Counterpart
 
 __all__ = ["TCP", "measurement_vector", "forward_batch", "N_COMMANDS", "SPEED_SCALE"]
 
@@ -78,16 +79,18 @@ class TCP(nn.Module):
             speed = torch.zeros_like(speed, dtype=target_point.dtype)
         return measurement_vector(speed, target_point, command)
 
-    def teacher_counterparts(self) -> list[tuple[str, str, bool]]:
-        """``(student module, teacher parameter prefix, reads the 256-d feature)`` of every layer with a
-        counterpart in the teacher (:mod:`students.teacher_init`): both value branches are the teacher's
-        value MLP + value layer, ``policy_head`` its policy MLP, ``dist.alpha`` / ``dist.beta`` the α / β
-        rows of its Beta layer (released TCP loads ``value_head``, ``dist_mu``, ``dist_sigma``; the policy
-        MLP, which TCP's student also has, is loaded as well)."""
-        value = [("0", "mlp_extractor.value_net.0", True), ("2", "mlp_extractor.value_net.2", False), ("4", "value_net", False)]
-        return [*((f"value_branch_traj.{a}", b, c) for a, b, c in value), *((f"value_branch_ctrl.{a}", b, c) for a, b, c in value),
-                ("policy_head.0", "mlp_extractor.policy_net.0", True), ("policy_head.2", "mlp_extractor.policy_net.2", False),
-                ("dist.alpha", "action_net.linear[:2]", False), ("dist.beta", "action_net.linear[2:]", False)]
+    def teacher_counterparts(self) -> list[Counterpart]:
+        """Every layer with a counterpart in the teacher (:mod:`students.teacher_init`): both value
+        branches are the teacher's value MLP + value layer, ``policy_head`` its policy MLP,
+        ``dist.alpha`` / ``dist.beta`` the α / β rows of its Beta layer (released TCP loads ``value_head``,
+        ``dist_mu``, ``dist_sigma``; the policy MLP, which TCP's student also has, is loaded as well). The
+        first layer of each reads the 256-d feature, trained toward the teacher's / ``teacher_feature``."""
+        f = "teacher_feature"
+        value = [("0", "mlp_extractor.value_net.0", f), ("2", "mlp_extractor.value_net.2", None), ("4", "value_net", None)]
+        return [*(Counterpart(f"{branch}.{i}", t, scale_in=s) for branch in ("value_branch_traj", "value_branch_ctrl") for i, t, s in value),
+                Counterpart("policy_head.0", "mlp_extractor.policy_net.0", scale_in=f),
+                Counterpart("policy_head.2", "mlp_extractor.policy_net.2"),
+                Counterpart("dist.alpha", "action_net.linear", rows=(0, 2)), Counterpart("dist.beta", "action_net.linear", rows=(2, 4))]
 
     def forward(self, image: torch.Tensor, speed: torch.Tensor, target_point: torch.Tensor,
                 command: torch.Tensor) -> dict[str, torch.Tensor]:

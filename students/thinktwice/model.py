@@ -24,6 +24,7 @@ from students.config import ThinkTwiceModelConfig
 from students.common import mlp
 from students.tcp.model import measurement_vector
 from students.thinktwice.decoder import CoarseHead, Decoder, beta_from_raw, raw_from_beta
+from students.teacher_init import Counterpart
 from students.thinktwice.encoder import Encoder
 
 __all__ = ["ThinkTwice", "forward_batch", "equal_parameter_config", "count_parameters"]
@@ -68,6 +69,25 @@ class ThinkTwice(nn.Module):
         self.measurements = mlp(1 + 2 + 6, cfg.measurement_hidden, cfg.measurement_hidden)
         self.coarse = CoarseHead(cfg)
         self.decoder = Decoder(cfg)
+
+    def teacher_counterparts(self) -> list[Counterpart]:
+        """Layers with a counterpart in the teacher (:mod:`students.teacher_init`): the pyramid's convs 3–5
+        (maps 2 → 5) and its fc (the conv columns of the teacher's fc; the state columns have no input
+        here), the coarse head's value MLPs, and its policy MLP when ``head_hidden`` is the teacher's 256.
+        Its Beta layers predict 4 steps through an MLP of their own: no counterpart."""
+        m = [f"teacher_map{k}" for k in (2, 3, 4, 5)]
+        f = "teacher_feature"
+        out = [Counterpart(f"encoder.pyramid.conv{k}", f"features_extractor.convs.{k}", scale_in=m[k - 3], scale_out=m[k - 2])
+               for k in (3, 4, 5)]
+        out += [Counterpart("encoder.pyramid.fc.0", "features_extractor.fc.0", cols=(0, 1024), scale_in=m[3], scale_out=f),
+                Counterpart("encoder.pyramid.fc.2", "features_extractor.fc.2", scale_in=f, scale_out=f)]
+        value = [("0", "mlp_extractor.value_net.0", f), ("2", "mlp_extractor.value_net.2", None), ("4", "value_net", None)]
+        out += [Counterpart(f"coarse.{b}.{i}", t, scale_in=s) for b in ("value_traj", "value_ctrl") for i, t, s in value]
+        if self.cfg.head_hidden == 256:
+            lin = [i for i, layer in enumerate(self.coarse.policy) if isinstance(layer, nn.Linear)]
+            out += [Counterpart(f"coarse.policy.{lin[0]}", "mlp_extractor.policy_net.0", scale_in=f),
+                    Counterpart(f"coarse.policy.{lin[1]}", "mlp_extractor.policy_net.2")]
+        return out
 
     def forward(self, b: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
         c = self.cfg

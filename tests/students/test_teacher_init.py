@@ -39,7 +39,7 @@ def test_loaded_heads_give_the_teachers_outputs_on_the_scaled_teacher_feature(sc
 
     torch.manual_seed(0)
     net = TCP(tiny_cfg().model).eval()
-    loaded = load_teacher_layers(net, PACKAGED_CHECKPOINT, scale)
+    loaded = load_teacher_layers(net, PACKAGED_CHECKPOINT, {"teacher_feature": scale})
     assert len(loaded) == 2 * (3 + 3 + 2 + 2)
     f = torch.relu(torch.randn(5, 256) * 40.0)  # post-ReLU, the teacher feature's size
     alpha, beta, value = _teacher_heads(f)
@@ -78,7 +78,7 @@ def test_frozen_heads_keep_the_teachers_weights_through_training(demo, tmp_path,
     doc = json.loads((tmp_path / "r" / "config.json").read_text())
     assert doc["teacher_checkpoint"] == str(PACKAGED_CHECKPOINT) and len(doc["teacher_sha256"]) == 64
     ref = TCP(cfg.model)
-    load_teacher_layers(ref, PACKAGED_CHECKPOINT, doc["feature_scale"])
+    load_teacher_layers(ref, PACKAGED_CHECKPOINT, {"teacher_feature": doc["feature_scale"]})
     sd = torch.load(tmp_path / "r" / "last.pt", weights_only=True)["state_dict"]
     names = {n for n, p in ref.named_parameters() if any(p is q for q in teacher_parameters(ref))}
     ref_sd = ref.state_dict()
@@ -149,3 +149,30 @@ def test_restart_report_counts_a_student_that_always_goes(demo, tmp_path):
     assert r["standing_frames"] > 0 and 0 < r["teacher_go"] < r["standing_frames"]
     assert r["head_go_when_teacher_go"] == 1.0 and r["head_stop_when_teacher_stop"] == 0.0
     assert r["waypoints_go_when_teacher_go"] == 1.0 and r["both_go_when_teacher_go"] == 1.0
+
+
+def test_thinktwice_pyramid_gives_the_teachers_maps_in_scaled_units():
+    """Loaded from the teacher with per-target scales, ThinkTwice's pyramid on the teacher's map 2 / s2
+    gives the teacher's maps 3-5 / s_k, and its fc the teacher's feature / s_f up to the state's
+    contribution (the columns of the teacher's fc that read the state, absent here: fed zero state
+    features, the teacher's fc agrees exactly)."""
+    from students.thinktwice.model import ThinkTwice
+
+    cfg = config_for("thinktwice", "cpu").model
+    torch.manual_seed(0)
+    net = ThinkTwice(cfg).eval()
+    scales = {"teacher_map2": 2.0, "teacher_map3": 3.0, "teacher_map4": 5.0, "teacher_map5": 7.0, "teacher_feature": 40.0}
+    loaded = load_teacher_layers(net, PACKAGED_CHECKPOINT, scales)
+    assert "encoder.pyramid.conv3.weight" in loaded and "coarse.policy.0.weight" in loaded
+    fe = load_teacher(PACKAGED_CHECKPOINT).policy.features_extractor
+    g = torch.Generator().manual_seed(1)
+    m2 = torch.relu(torch.randn(3, 32, 21, 21, generator=g))
+    with torch.no_grad():
+        t = [m2]
+        for conv in fe.convs[3:]:
+            t.append(torch.relu(conv(t[-1])))
+        feat = fe.fc(torch.cat([t[-1].flatten(1), torch.zeros(3, 256)], 1))
+        maps, mine = net.encoder.pyramid(m2 / scales["teacher_map2"])
+    for k, (a, b) in enumerate(zip(maps[1:], t[1:]), start=3):
+        torch.testing.assert_close(a, b / scales[f"teacher_map{k}"], rtol=1e-4, atol=1e-5)
+    torch.testing.assert_close(mine, feat / scales["teacher_feature"], rtol=1e-4, atol=1e-5)
