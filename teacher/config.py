@@ -33,9 +33,9 @@ from pydantic import Field, field_validator, model_validator
 from teacher.bev import TeacherBevSpec
 from tt_envs import constants as C
 from tt_envs.config import ConfigError, ConfigModel, deep_update
-from tt_envs.leaderboard.routes_io import HELD_OUT_TOWNS, TRAINING_TOWNS
+from tt_envs.towns import HELDOUT_TOWNS, TRAINING_TOWNS, check_town_name, heldout_of
 
-__all__ = ["TRAIN_TOWNS", "HELD_OUT_TOWNS", "DEFAULT_CONFIG", "REMOVED_KEYS", "PPOConfig", "PolicyConfig",
+__all__ = ["TRAIN_TOWNS", "HELDOUT_TOWNS", "DEFAULT_CONFIG", "REMOVED_KEYS", "PPOConfig", "PolicyConfig",
            "RewardConfig", "EnvConfig", "BCConfig", "TrainConfig", "TeacherConfig", "load_config", "drop_removed", "from_legacy", "LEGACY_ENV_ID"]
 
 #: the towns the teacher trains in and the held-out test town (the benchmark's own lists)
@@ -148,9 +148,10 @@ class EnvConfig(ConfigModel):
     def _training_towns(cls, v: tuple[str, ...]) -> tuple[str, ...]:
         if not v:
             raise ValueError("need at least one training town")
+        v = tuple(check_town_name(t) for t in v)
         for t in v:
-            if t in HELD_OUT_TOWNS:
-                raise ValueError(f"{t} is the held-out evaluation town; never train in it")
+            if heldout_of(t):
+                raise ValueError(f"{t} is (or matches) the held-out evaluation town {heldout_of(t)}; never train in it")
         return v
 
     @field_validator("density_range")

@@ -40,7 +40,8 @@ import numpy as np
 from gymnasium import spaces
 
 from teacher.bev import TeacherBevSpec, make_renderer
-from teacher.config import HELD_OUT_TOWNS, EnvConfig, RewardConfig
+from teacher.config import EnvConfig, RewardConfig
+from tt_envs.towns import heldout_of
 import tt_envs  # noqa: F401  (registers the envs)
 from tt_envs import constants as C
 from tt_envs.envs.route_env import checked_action
@@ -421,8 +422,8 @@ class MultiTownEnv(gym.Env):
         town = options.pop("town", None)
         if town is None:
             town = str(self.np_random.choice(list(self.env_cfg.towns), p=self._p))
-        elif town in HELD_OUT_TOWNS:
-            raise ValueError(f"reset: {town} is the held-out evaluation town; never train in it")
+        elif heldout_of(town):
+            raise ValueError(f"reset: {town} is (or matches) the held-out evaluation town {heldout_of(town)}; never train in it")
         self.town = town
         self.current = self._env(town)
         if "route" not in options and self.env_cfg.suite_share > 0 and self.np_random.random() < self.env_cfg.suite_share:

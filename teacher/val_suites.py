@@ -15,7 +15,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tt_envs.leaderboard.routes_io import (DEFAULT_SEED, TRAINING_TOWNS, RouteDef, ScenarioDef, generate_routes,
+from tt_envs.towns import TRAINING_TOWNS
+from tt_envs.leaderboard.routes_io import (DEFAULT_SEED, RouteDef, ScenarioDef, generate_routes,
                                            save_routes, save_scenarios)
 
 __all__ = ["TEACHER_BENCHMARKS", "LONG_SUITE", "LENGTH_M", "ROUTES_PER_TOWN", "DATA_DIR", "generate_long", "write_long"]

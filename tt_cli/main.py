@@ -1,8 +1,7 @@
 """``thinktwice``: every subcommand, in one place.
 
 ==========================  ===================================================================
-``towns``                   the towns with their size and junction counts
-``town-png``                draw a town to a PNG
+``towns [list|show|check]`` the towns (presets and ``gen:SEED``): list, draw to a PNG, map checks
 ``simulate``                background traffic only: collisions, gridlock, ticks/s
 ``eval``                    score an agent on a suite under CARLA Leaderboard 1.0 rules
 ``drive``                   drive one route of a suite (optionally to a dashboard video)
@@ -26,7 +25,8 @@ from rich.console import Console
 from teacher.cli import teacher_app
 from tt_cli.leaderboard import drive, eval_, merge
 from tt_cli.routes import routes_app
-from tt_cli.sim import simulate, town_png, towns
+from tt_cli.sim import simulate
+from tt_cli.towns import towns_app
 from students.cli import student_app
 from tt_data.cli import collect_cmd, data_app
 
@@ -40,8 +40,7 @@ _err = Console(stderr=True)
 def _root(debug: bool = typer.Option(False, "--debug", help="show the full traceback of an error")) -> None:
     """thinktwice-gym: ThinkTwice / Roach / CARLA-LB-1.0 without CARLA."""
 
-app.command()(towns)
-app.command("town-png")(town_png)
+app.add_typer(towns_app, name="towns")
 app.command()(simulate)
 app.command("eval")(eval_)
 app.command()(drive)

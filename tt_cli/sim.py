@@ -1,53 +1,21 @@
-"""``thinktwice towns | town-png | simulate``: the towns and their background traffic."""
+"""``thinktwice simulate``: background traffic alone, its collisions, gridlock and ticks/s."""
 
 from __future__ import annotations
 
 import time
 from pathlib import Path
 
-import cv2
 import numpy as np
 import typer
 from rich.console import Console
 from rich.progress import track
 from rich.table import Table
 
-from tt_envs.geometry import box_corners, pairwise_overlap_matrix
-from tt_envs.towns import PRESETS, get_town
-from tt_envs.world import World, WorldConfig, static_layers
+from tt_envs.geometry import pairwise_overlap_matrix
+from tt_envs.towns import get_town
+from tt_envs.world import World, WorldConfig
 
 console = Console()
-
-
-def towns() -> None:
-    """List the towns with their size and junction counts."""
-    table = Table("town", "lanes", "lane km", "junctions", "signals", "stop", "description")
-    for name in sorted(PRESETS):
-        m = get_town(name)
-        table.add_row(
-            name,
-            str(m.num_lanes),
-            f"{m.lane_length[~m.lane_is_connector].sum() / 1000:.1f}",
-            str(len(m.layout.junctions)),
-            str(int((m.junction_control == 1).sum())),
-            str(int((m.junction_control == 2).sum())),
-            m.layout.description,
-        )
-    console.print(table)
-
-
-def town_png(town: str = typer.Argument(..., help="town name, e.g. town05"), out: Path = typer.Option(Path("town.png")), ppm: float = 1.5) -> None:
-    """Draw a town (roads, markings) to a PNG."""
-    m = get_town(town)
-    layers = static_layers(m, ppm)
-    img = np.zeros((*layers.road.shape, 3), np.uint8)
-    img[layers.road > 0] = (80, 80, 80)
-    img[layers.markings > 0] = (230, 230, 230)
-    for b in m.static_boxes:
-        pts = ((box_corners(*[np.array([v]) for v in b])[0] - layers.origin_xy) * ppm).astype(np.int32)
-        cv2.fillPoly(img, [pts], (60, 110, 160))
-    cv2.imwrite(str(out), img)
-    console.print(f"wrote {out} ({img.shape[1]}x{img.shape[0]} px)")
 
 
 def simulate(

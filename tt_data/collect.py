@@ -33,6 +33,7 @@ from tt_data.index import episode_filename, read_index, write_index
 from tt_data.record import plan_episode, record_episode
 from tt_data.schema import CollectConfig, frame_fields
 from tt_envs.parallel import exit_with_parent, init_ray
+from tt_envs.towns import GENERATOR_VERSION
 
 __all__ = ["collect", "CollectError", "check_driver", "run_episode"]
 
@@ -81,7 +82,8 @@ def _entry_from_file(path: Path) -> dict:
     ep = EpisodeFile(path)
     try:
         m = ep.meta
-        e = {"episode": int(m["episode"]), "file": path.name, "town": m["town"], "route": m["route"], "driver": m["driver"],
+        e = {"episode": int(m["episode"]), "file": path.name, "town": m["town"], "town_generator": m.get("town_generator", ""),
+             "route": m["route"], "driver": m["driver"],
              "weather": f"{m['weather']}{m['daylight']}", "vehicles": m["vehicles"], "pedestrians": m["pedestrians"],
              "rows": int(m["rows"]), "frames": int(m["frames"]), "dropped": m["dropped"], "end": m["end"],
              "emergency_brake_frames": m["emergency_brake_frames"], "sha256": sha256_file(path), "bytes": path.stat().st_size}
@@ -225,6 +227,12 @@ def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bo
                 f.unlink()  # not a finished episode of this plan: redo it
                 continue
         done[int(e["episode"])] = e
+    stale = sorted(k for k, e in done.items() if e.get("town_generator") and e["town_generator"] != GENERATOR_VERSION)
+    if stale:
+        e = done[stale[0]]
+        raise CollectError(f"--resume: episode {stale[0]} ({e['town']}) was collected on town generator "
+                           f"{e['town_generator']!r}, this code has {GENERATOR_VERSION!r}; the same seeds now give other "
+                           f"towns, so collect into a new folder ({len(stale)} episode(s) affected)")
     fields = _fields_doc(cfg)
 
     def prefix() -> tuple[int | None, int]:

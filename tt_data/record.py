@@ -23,6 +23,8 @@ file, as history and futures, but are not kept.
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import json
 import math
 import time
@@ -52,6 +54,7 @@ from tt_envs.sensors.camera import default_rig, lidar2img
 from tt_envs.sensors.lidar import LidarSpec
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
+from tt_envs.towns import GEN_PREFIX
 from tt_envs.world import World, WorldConfig
 
 __all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "expert_mask", "futures_from_poses", "downsample_labels"]
@@ -76,7 +79,13 @@ class EpisodePlan:
 def plan_episode(cfg: CollectConfig, k: int) -> EpisodePlan:
     """Episode ``k`` of the collection of ``cfg`` (every draw in a fixed order, whatever the branch)."""
     rng = np.random.default_rng([int(cfg.seed) & 0xFFFFFFFF, int(k)])
-    town = cfg.towns[int(rng.integers(len(cfg.towns)))]
+    if cfg.generated_share is None:
+        town = cfg.towns[int(rng.integers(len(cfg.towns)))]
+    else:  # two draws: which kind of town, then which town of that kind (one kind alone: that kind)
+        generated = [t for t in cfg.towns if t.startswith(GEN_PREFIX)]
+        presets = [t for t in cfg.towns if not t.startswith(GEN_PREFIX)]
+        pool = generated if (rng.random() < cfg.generated_share and generated) or not presets else presets
+        town = pool[int(rng.integers(len(pool)))]
     use_suite = bool(rng.random() < cfg.suite_route_share)
     pick = float(rng.random())
     weather = cfg.weathers[int(rng.integers(len(cfg.weathers)))]
@@ -155,18 +164,28 @@ def downsample_labels(depth: np.ndarray, semantic: np.ndarray, stride: int) -> t
 
 
 # --------------------------------------------------------------------------------------------------
-# per-process runtime: one World + SensorSuite per town (towns compile once per process)
+# per-process runtime: one World + SensorSuite per town, the most recent RUNTIME_TOWNS of them kept
 # --------------------------------------------------------------------------------------------------
+#: Towns whose World + SensorSuite a worker keeps: enough for every preset, bounded for collections
+#: over hundreds of generated towns (each holds its map, rasters and scene).
+RUNTIME_TOWNS = 8
+
+
 class _Runtime:
     def __init__(self, cfg: CollectConfig) -> None:
         self.cfg = cfg
-        self.worlds: dict[str, Any] = {}
+        self.worlds: OrderedDict[str, Any] = OrderedDict()
         self.suites: dict[str, Any] = {}
         self.defaults: dict[str, tuple[int, int]] = {}
         self.tio = teacher_io.load(cfg.checkpoint)
 
     def get(self, town: str):
-        if town not in self.worlds:
+        if town in self.worlds:
+            self.worlds.move_to_end(town)
+        else:
+            if len(self.worlds) >= RUNTIME_TOWNS:
+                old, _ = self.worlds.popitem(last=False)
+                self.suites.pop(old, None)
             c = self.cfg
             w = World(WorldConfig(town=town, tick_hz=c.tick_hz, route_length=tuple(c.route_length)))
             rig = {s.id: s for s in default_rig(c.camera_width, c.camera_height, c.camera_fov)}
@@ -296,6 +315,7 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
         meta = {
             "schema_version": SCHEMA_VERSION, "episode": plan.episode, "plan": asdict(plan), "town": plan.town,
             "route": plan.route, "route_length_m": float(world.route.length), "weather": plan.weather,
+            "town_generator": world.cmap.layout.generator,
             "daylight": plan.daylight, "vehicles": int(world.n_vehicles), "pedestrians": int(world.n_pedestrians),
             "driver": cfg.driver, "teacher_checkpoint": Path(tio.path).name, "bev_layout": tio.bev_layout(),
             "tick_hz": float(cfg.tick_hz), "frame_every": int(cfg.frame_every), "end": end, "rows": n, "recorded": recorded,
@@ -306,7 +326,8 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
     except BaseException:
         writer.abort()
         raise
-    return {"episode": plan.episode, "file": Path(path).name, "town": plan.town, "route": plan.route,
+    return {"episode": plan.episode, "file": Path(path).name, "town": plan.town, "town_generator": meta["town_generator"],
+            "route": plan.route,
             "driver": cfg.driver, "weather": f"{plan.weather}{plan.daylight}", "vehicles": meta["vehicles"],
             "pedestrians": meta["pedestrians"], "rows": n, "frames": meta["frames"], "dropped": dropped, "end": end,
             "emergency_brake_frames": meta["emergency_brake_frames"], "sha256": digest, "bytes": size,

@@ -36,14 +36,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from tt_envs.config import ConfigModel
 from tt_envs.sensors.weather import DAYLIGHTS, WEATHERS
-from tt_envs.towns import town_names
+from tt_envs.towns import HELDOUT_TOWNS, TRAINING_TOWNS, expand_towns, heldout_of, town_names
 
 __all__ = [
     "CollectConfig",
@@ -62,9 +62,6 @@ __all__ = [
 SCHEMA_VERSION = 1
 #: The four cameras of SPEC §6, in storage order.
 CAMERAS = ("front", "left", "right", "back")
-TRAINING_TOWNS = ("town01", "town03", "town04", "town06")
-#: Never collected without ``allow_heldout`` (town05 is the evaluation town of SPEC §5).
-HELDOUT_TOWNS = ("town05",)
 #: The teacher conv maps (0-based index into ``export_features(...)["maps"]``) the ThinkTwice pyramid
 #: distils (SPEC §7/§9: 32×21², 64×10², 128×4², 256×2²).
 MAP_LEVELS = (2, 3, 4, 5)
@@ -101,6 +98,8 @@ class CollectConfig(ConfigModel):
     episode_frames: int = Field(240, ge=8, description="saved frames per episode at most (240 = 120 s)")
     # episode draw
     suite_route_share: float = Field(0.5, ge=0.0, le=1.0, description="share of episodes on the training suites' routes")
+    generated_share: float | None = Field(None, ge=0.0, le=1.0, description="share of episodes in the gen: towns of `towns` "
+                                          "(the rest in its presets); None: every town equally likely")
     suite_holdout: int = Field(2, ge=0, description="the last routes of each training suite are teacher_val's (the teacher's "
                                "EnvConfig.suite_holdout): never collected; a draw that lands on one drives a random route")
     route_length: tuple[float, float] = (300.0, 1000.0)
@@ -115,11 +114,19 @@ class CollectConfig(ConfigModel):
     stuck_keep_s: float = Field(3.0, ge=0.0, description="of that final standstill, the first seconds are kept")
     compression_level: int = Field(1, ge=1, le=9, description="Blosc zstd level (1: 2 ms less per frame than 3 for ~5 KiB more)")
 
-    @field_validator("towns", "weathers", "daylights")
+    @field_validator("towns", mode="before")
+    @classmethod
+    def _town_names(cls, v: Any) -> list[str]:
+        """Presets and ``gen:SEED[:FAMILY]`` towns; ``gen:A-B`` ranges and comma-separated strings expand."""
+        towns = expand_towns(v) if isinstance(v, (str, list, tuple)) else v
+        if not towns:
+            raise ValueError(f"need at least one town; known: {', '.join(town_names())} or gen:SEED[:FAMILY]")
+        return towns
+
+    @field_validator("weathers", "daylights")
     @classmethod
     def _known_names(cls, v: list[str], info: ValidationInfo) -> list[str]:
-        what, known = {"towns": ("or no town", town_names()), "weathers": ("weather", WEATHERS),
-                       "daylights": ("daylight", DAYLIGHTS)}[info.field_name]
+        what, known = {"weathers": ("weather", WEATHERS), "daylights": ("daylight", DAYLIGHTS)}[info.field_name]
         bad = [x for x in v if x not in known]
         if bad or not v:
             raise ValueError(f"unknown {what}(s) {bad}; known: {', '.join(known)}")
@@ -127,7 +134,7 @@ class CollectConfig(ConfigModel):
 
     @model_validator(mode="after")
     def _check(self) -> "CollectConfig":
-        held = [t for t in self.towns if t in HELDOUT_TOWNS]
+        held = [t for t in self.towns if heldout_of(t)]
         if held and not self.allow_heldout:
             raise ValueError(f"towns: {held} held out for evaluation; collecting there needs allow_heldout (--allow-heldout)")
         s = self.label_stride

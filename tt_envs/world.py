@@ -29,7 +29,7 @@ from tt_envs.route.planning import DenseRoute, RoutePlanner, global_plan, plan_r
 from tt_envs.sensors.bev import BevConfig, BevRenderer, StaticLayers, rasterize_static_layers
 from tt_envs.sensors.measurements import imu_reading, location_to_gnss
 from tt_envs.scenarios import ScenarioManager
-from tt_envs.towns import CompiledMap, get_town, town_names
+from tt_envs.towns import CompiledMap, check_town_name, get_town
 from tt_envs.traffic.pedestrians import PedestrianCrowd
 from tt_envs.traffic.signals import GREEN, RED, YELLOW, SignalController
 from tt_envs.traffic.vehicles import VehicleFleet
@@ -137,7 +137,7 @@ class World:
         self.signals = SignalController(self.cmap)
         self.fleet = VehicleFleet(self.cmap)
         if self.config.vehicles is None or self.config.pedestrians is None:
-            dv, dp = _default_density(self.cmap.name) if self.cmap.name in _town_names() else (20, 0)
+            dv, dp = _default_density(self.cmap.name) if _is_town_name(self.cmap.name) else (20, 0)
         self.n_vehicles = self.config.vehicles if self.config.vehicles is not None else dv
         self._capped_warned: set[int] = set()
         self.n_pedestrians = self.config.pedestrians if self.config.pedestrians is not None else dp
@@ -450,8 +450,13 @@ class World:
         return self.config.rules.timeout_s(float(self.route.length))
 
 
-def _town_names() -> set[str]:
-    return set(town_names())
+def _is_town_name(name: str) -> bool:
+    """Whether ``name`` is a preset or ``gen:`` town (a map compiled from a foreign network is not)."""
+    try:
+        check_town_name(name)
+    except ValueError:
+        return False
+    return True
 
 
 __all__ = ["World", "WorldConfig", "static_layers", "GREEN", "YELLOW", "RED"]

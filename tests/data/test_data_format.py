@@ -26,8 +26,14 @@ def test_config_refuses_heldout_town_and_bad_values():
     with pytest.raises(ConfigError, match="town05.*allow_heldout"):
         CollectConfig.from_dict({"towns": ["town01", "town05"]})
     assert CollectConfig.from_dict({"towns": ["town05"], "allow_heldout": True}).towns == ["town05"]
-    with pytest.raises(ConfigError, match="unknown or no town"):
+    with pytest.raises(ConfigError, match="unknown town 'town99'"):
         CollectConfig.from_dict({"towns": ["town99"]})
+    with pytest.raises(ConfigError, match="need at least one town"):
+        CollectConfig.from_dict({"towns": []})
+    with pytest.raises(ConfigError, match="'nosuch'"):
+        CollectConfig.from_dict({"towns": ["gen:3:nosuch"]})
+    # generated towns: ranges expand, names become canonical
+    assert CollectConfig.from_dict({"towns": "town02,gen:07-9"}).towns == ["town02", "gen:7", "gen:8", "gen:9"]
     with pytest.raises(ConfigError, match="label_stride"):
         CollectConfig.from_dict({"camera_width": 100, "label_stride": 8})
     with pytest.raises(ConfigError, match="unknown key"):

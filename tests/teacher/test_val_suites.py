@@ -8,7 +8,7 @@ from pathlib import Path
 def test_teacher_validation_suites_are_training_towns_and_the_long_one_regenerates(tmp_path):
     from teacher.val_suites import DATA_DIR, LENGTH_M, LONG_SUITE, write_long
     from tt_envs.leaderboard.benchmarks import load_benchmarks
-    from tt_envs.leaderboard.routes_io import TRAINING_TOWNS
+    from tt_envs.towns import TRAINING_TOWNS
 
     bench = load_benchmarks(Path(__file__).resolve().parents[2] / "teacher" / "configs" / "benchmarks_teacher.yaml")
     for name in ("teacher_val", LONG_SUITE):

@@ -50,7 +50,6 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError,
 from tt_envs.leaderboard.routes_io import (
     DATA_DIR,
     DAYLIGHTS,
-    HELD_OUT_TOWNS,
     KNOWN_WEATHERS,
     RouteDef,
     ScenarioDef,
@@ -60,7 +59,7 @@ from tt_envs.leaderboard.routes_io import (
 from tt_envs.config import ConfigModel, deep_update
 from tt_envs.fileio import sha256_file
 from tt_envs.leaderboard.rules import Penalties, Rules
-from tt_envs.towns import town_names
+from tt_envs.towns import check_town_name, heldout_of, town_names
 from tt_envs.world import _default_density
 
 __all__ = [
@@ -184,9 +183,15 @@ class Suite(_Model):
     @classmethod
     def _known_towns(cls, v: list[str]) -> list[str]:
         known = town_names()
-        bad = [t for t in v if t not in known]
+        bad = []
+        for t in v:
+            try:
+                check_town_name(t)
+            except ValueError:
+                bad.append(t)
         if bad:
-            raise ValueError(f"unknown town(s) {', '.join(map(repr, bad))}; known towns: {', '.join(known)}")
+            raise ValueError(f"unknown town(s) {', '.join(map(repr, bad))}; known towns: {', '.join(known)} or gen:SEED[:FAMILY]")
+        v = [check_town_name(t) for t in v]
         if len(set(v)) != len(v):
             raise ValueError(f"duplicate towns in {v}")
         return v
@@ -416,7 +421,7 @@ def _check_suite(name: str, s: Suite, where: str) -> list[str]:
     if isinstance(s.seeds, list) and len(s.seeds) != s.repetitions:
         errors.append(f"{p}.seeds: needs one seed per repetition ({s.repetitions}), got {len(s.seeds)} (got {s.seeds!r})")
     if s.training:
-        held = [t for t in s.towns if t in HELD_OUT_TOWNS]
+        held = [t for t in s.towns if heldout_of(t)]
         if held:
             errors.append(f"{p}.towns: a training suite must not use the held-out town(s) {', '.join(held)} (got {s.towns!r})")
     for key, path in (("routes", s.routes_path), ("scenarios", s.scenarios_path)):

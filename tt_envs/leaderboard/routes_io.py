@@ -57,7 +57,7 @@ from tt_envs.constants import RoadOption
 from tt_envs.fileio import atomic_write_bytes
 from tt_envs.route.planning import DenseRoute, plan_route, random_route, route_keypoints
 from tt_envs.scenarios.base import MAX_TRIGGER_OFFSET_M
-from tt_envs.towns import CompiledMap, get_town
+from tt_envs.towns import TRAINING_TOWNS, CompiledMap, get_town
 
 
 __all__ = [
@@ -66,14 +66,12 @@ __all__ = [
     "DEFAULT_DAYLIGHT",
     "DEFAULT_SEED",
     "DEFAULT_WEATHER",
-    "HELD_OUT_TOWNS",
     "KNOWN_WEATHERS",
     "LONGEST6_TOWNS",
     "MIN_TRIGGER_SPACING_M",
     "SCENARIO_TYPES",
     "SUITE_NAMES",
     "TOWN05_LONG_LENGTHS",
-    "TRAINING_TOWNS",
     "WEATHERS",
     "RouteDef",
     "ScenarioDef",
@@ -114,9 +112,6 @@ SCENARIO_TYPES: dict[int, str] = {
     10: "unsignalized_junction_crossing",
 }
 
-#: Held out from every training suite (SPEC §5).
-HELD_OUT_TOWNS = ("town05",)
-TRAINING_TOWNS = ("town01", "town03", "town04", "town06")
 LONGEST6_TOWNS = ("town01", "town02", "town03", "town04", "town05", "town06")
 #: Town05 Long's route lengths (m), SPEC §5.
 TOWN05_LONG_LENGTHS = (1071.0, 862.0, 1018.0, 1651.0, 1248.0, 531.0, 992.0, 1272.0, 2101.0, 1555.0)

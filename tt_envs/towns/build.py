@@ -3,8 +3,9 @@
 Geometry, for right-hand traffic in the world frame of :mod:`tt_envs.constants` (y is to the right of x):
 
 * A road a→b is a set of ``StraightLane`` s; lane 0 is the leftmost (next to the centre line), lane k
-  lies ``(k + 0.5) · lane_width`` to the right of the road's centre line. Lanes stop ``box_radius``
-  short of each node; that end is the stop line.
+  lies ``(k + 0.5) · lane_width`` to the right of the road's centre line (a one-way road's lanes are
+  centred on the line between its nodes instead). Lanes stop ``box_radius`` short of each node; that
+  end is the stop line.
 * Inside a junction every legal movement gets a connector lane from the end of an incoming lane to
   the start of an outgoing lane: straight lanes k→k, right turns from the rightmost lane, left turns
   from the leftmost lane, no U-turns. Turns are cubic Bézier curves sampled at 1 m and stored as
@@ -102,6 +103,8 @@ class TownLayout:
     poles: np.ndarray  # (P, 5)
     signal_timing: tuple[float, float, float] = (15.0, 3.0, 2.0)
     signal_offsets: np.ndarray = field(default_factory=lambda: np.zeros(0))  # per junction (s)
+    node_radius: dict[str, float] = field(default_factory=dict)  # junction box / bend arc radius per node (m)
+    generator: str = ""  # the generator version of a generated town (tt_envs.towns.generator), "" for presets
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -130,7 +133,7 @@ def _bezier(p0, t0, p3, t1, step: float = 1.0) -> np.ndarray:
     return np.stack([np.interp(si, s, pts[:, 0]), np.interp(si, s, pts[:, 1])], axis=1)
 
 
-def _min_radius(pts: np.ndarray) -> float:
+def min_radius(pts: np.ndarray) -> float:
     h = np.unwrap(np.arctan2(np.diff(pts[:, 1]), np.diff(pts[:, 0])))
     ds = np.linalg.norm(np.diff(pts, axis=0), axis=1)[:-1]
     curv = np.abs(np.diff(h)) / np.maximum(ds, 1e-6)
@@ -214,8 +217,9 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
         rt = _right(d)
         p0 = pos[a] + d * radius[a]
         p1 = pos[b] - d * radius[b]
+        base = 0.0 if two_way else -n_lanes * w / 2.0  # a one-way road is centred on its node line
         for k in range(n_lanes):
-            off = (k + 0.5) * w
+            off = base + (k + 0.5) * w
             left = LineType.CONTINUOUS if (k == 0 and two_way) else (LineType.CONTINUOUS_LINE if k == 0 else LineType.STRIPED)
             right = LineType.CONTINUOUS_LINE if k == n_lanes - 1 else LineType.NONE
             lane = StraightLane(p0 + rt * off, p1 + rt * off, width=w, line_types=(left, right), speed_limit=speed)
@@ -265,7 +269,9 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
             rt = _right(d_in)
             end = c - d_in * r_box
             a_lanes = [(f"{nb}>{name}:s", f"{nb}>{name}:e", k) for k in range(lanes_in)]
-            stop_line = np.stack([end + rt * 0.0, end + rt * (lanes_in * w)])
+            base = 0.0 if (road.lanes_ab and road.lanes_ba) else -lanes_in * w / 2.0
+            end = end + rt * base
+            stop_line = np.stack([end, end + rt * (lanes_in * w)])
             back = end - d_in * STOP_TRIGGER_LENGTH_M
             trigger = np.stack([end, end + rt * lanes_in * w, back + rt * lanes_in * w, back])
             aid = len(approaches)
@@ -303,7 +309,7 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
                         lane_speed = speed
                     else:
                         pts = _bezier(p0, d_in, p3, d_out)
-                        lane_speed = min(speed, math.sqrt(TURN_LATERAL_ACCEL * _min_radius(pts)))
+                        lane_speed = min(speed, math.sqrt(TURN_LATERAL_ACCEL * min_radius(pts)))
                         lane = PolyLaneFixedWidth([tuple(p) for p in pts], width=w, line_types=nones, speed_limit=lane_speed)
                     k_idx = len(net.graph.get(frm, {}).get(to, []))
                     net.add_lane(frm, to, lane)
@@ -386,6 +392,8 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
         poles=poles,
         signal_timing=spec.signal_timing,
         signal_offsets=offsets,
+        node_radius=dict(radius),
+        generator=str(spec.extra.get("generator", "")),
     )
     return net, layout
 

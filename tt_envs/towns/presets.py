@@ -191,3 +191,6 @@ PRESETS: dict[str, Callable[[], TownSpec]] = {
     "town05": town05,
     "town06": town06,
 }
+
+#: The towns students and the teacher train in (SPEC §5: every town but the held-out town05).
+TRAINING_TOWNS = ("town01", "town03", "town04", "town06")
