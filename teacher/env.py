@@ -16,7 +16,7 @@
 * optional per-episode traffic density: the town's default vehicle / pedestrian counts times a
   factor drawn uniformly from ``density_range``.
 
-:class:`MultiTownEnv` draws a training town per episode (town01/03/04/06 by default; ``town05`` is
+:class:`MultiTownEnv` draws a training town per episode (the training towns by default; ``town05`` is
 refused: it is the held-out town) and keeps one wrapped env per town.
 
 Hazards for the desired speed (SPEC §7, Roach's ``valeo`` reward): v_des = 6 m/s, lowered linearly to

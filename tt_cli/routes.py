@@ -2,7 +2,8 @@
 
 ``generate --suite NAME|all [--seed S] [--out DIR]`` writes ``routes_<suite>.xml`` and
 ``scenarios_<suite>.json`` (default: the packaged ``tt_envs/leaderboard/data/``; same seed, same
-bytes). ``show --suite NAME --route ID --out route.png`` draws the route over its town with its
+bytes); ``generate --town gen:17 --n 50 --seed S --out DIR`` does the same for routes on any town, with
+the LB 1.0 scenarios wherever its layout allows them. ``show --suite NAME --route ID --out route.png`` draws the route over its town with its
 scenario triggers labelled. :mod:`tt_cli.main` mounts :data:`routes_app` as ``routes``.
 """
 
@@ -19,9 +20,10 @@ from rich.table import Table
 from tt_envs.fileio import atomic_write_bytes
 from tt_envs.leaderboard.benchmarks import (_CHECKOUT_YAML, _PACKAGED_YAML, BenchmarkError, load_benchmarks,
                                             packaged_yaml_text)
-from tt_envs.leaderboard.routes_io import (DATA_DIR, DEFAULT_SEED, SCENARIO_TYPES, SUITE_NAMES, generate_suite,
-                                           plan_route_def, save_routes, save_scenarios, suite_filenames)
-from tt_envs.towns import get_town
+from tt_envs.leaderboard.routes_io import (DATA_DIR, DEFAULT_SEED, SCENARIO_TYPES, SUITE_NAMES, TRAINING_RANGE_M,
+                                           TRAINING_ROUTES, generate_routes, generate_suite, plan_route_def, save_routes,
+                                           save_scenarios, suite_filenames)
+from tt_envs.towns import check_town_name, get_town
 
 routes_app = typer.Typer(help="Benchmark routes and scenarios: generate the files, draw a route.", no_args_is_help=True)
 console = Console()
@@ -48,32 +50,58 @@ def generate(
     suite: str = typer.Option("all", "--suite", help=f"suite name or 'all' ({', '.join(SUITE_NAMES)})"),
     seed: int = typer.Option(DEFAULT_SEED, "--seed", help="generation seed"),
     out: Path | None = typer.Option(None, "--out", help="output folder (default: the packaged data folder)"),
+    town: str | None = typer.Option(None, "--town", help="instead of --suite: routes on this town (town01, gen:17, ...)"),
+    n: int = typer.Option(TRAINING_ROUTES, "--n", min=1, help="with --town: number of routes"),
+    length: str = typer.Option(f"{TRAINING_RANGE_M[0]:.0f}-{TRAINING_RANGE_M[1]:.0f}", "--length",
+                               help="with --town: route length range MIN-MAX in metres"),
+    name: str | None = typer.Option(None, "--name", help="with --town: suite name of the files (default: the town, ':' as '_')"),
 ) -> None:
-    """Generate the routes XML and scenario JSON of one suite (or all), deterministically."""
-    names = list(SUITE_NAMES) if suite == "all" else [suite]
-    unknown = [n for n in names if n not in SUITE_NAMES]
-    if unknown:
-        console.print(f"[red]unknown suite {unknown[0]!r}; known suites: {', '.join(SUITE_NAMES)}, all[/red]")
-        raise typer.Exit(2)
-    folder = out if out is not None else DATA_DIR
+    """Generate the routes XML and scenario JSON of one suite (or all), or of ``--n`` routes on any
+    ``--town``, deterministically (same seed, same bytes)."""
     table = Table("suite", "routes", "min m", "mean m", "max m", "scenarios", "files")
-    for name in names:
-        routes, scen = generate_suite(name, seed)
-        xml_name, json_name = suite_filenames(name)
-        save_routes(folder / xml_name, routes, suite=name, seed=seed)
-        save_scenarios(folder / json_name, scen, suite=name, seed=seed)
-        lengths = np.array([r.length for r in routes])
-        table.add_row(
-            name,
-            str(len(routes)),
-            f"{lengths.min():.0f}",
-            f"{lengths.mean():.0f}",
-            f"{lengths.max():.0f}",
-            str(sum(len(v) for v in scen.values())),
-            f"{xml_name}, {json_name}",
-        )
+    folder = out if out is not None else DATA_DIR
+    if town is not None:
+        try:
+            town = check_town_name(town)
+            lo, hi = _length_range(length)
+        except ValueError as e:
+            console.print(f"[red]{e}[/red]")
+            raise typer.Exit(2) from None
+        if out is None:
+            console.print("[red]--town: give --out (the packaged folder holds the benchmark suites only)[/red]")
+            raise typer.Exit(2)
+        label = name or town.replace(":", "_")
+        _write(table, folder, label, *generate_routes(label, [(town, lo, hi)] * n, seed), seed)
+    else:
+        names = list(SUITE_NAMES) if suite == "all" else [suite]
+        unknown = [x for x in names if x not in SUITE_NAMES]
+        if unknown:
+            console.print(f"[red]unknown suite {unknown[0]!r}; known suites: {', '.join(SUITE_NAMES)}, all[/red]")
+            raise typer.Exit(2)
+        for label in names:
+            _write(table, folder, label, *generate_suite(label, seed), seed)
     console.print(table)
     console.print(f"written to {folder}")
+
+
+def _length_range(text: str) -> tuple[float, float]:
+    lo, sep, hi = text.partition("-")
+    try:
+        a, b = float(lo), float(hi)
+    except ValueError:
+        a = b = float("nan")
+    if not sep or not (0.0 < a < b):
+        raise ValueError(f"--length: expected MIN-MAX metres with 0 < MIN < MAX, got {text!r}")
+    return a, b
+
+
+def _write(table: Table, folder: Path, label: str, routes, scen, seed: int) -> None:
+    xml_name, json_name = suite_filenames(label)
+    save_routes(folder / xml_name, routes, suite=label, seed=seed)
+    save_scenarios(folder / json_name, scen, suite=label, seed=seed)
+    lengths = np.array([r.length for r in routes])
+    table.add_row(label, str(len(routes)), f"{lengths.min():.0f}", f"{lengths.mean():.0f}", f"{lengths.max():.0f}",
+                  str(sum(len(v) for v in scen.values())), f"{xml_name}, {json_name}")
 
 
 @routes_app.command("sync-yaml")

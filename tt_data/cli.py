@@ -37,7 +37,7 @@ def collect_cmd(
     resume: bool = typer.Option(False, "--resume", help="keep the finished episodes in --out and collect the rest"),
     backend: str = typer.Option("process", "--backend", help="process (a local pool) or ray"),
     ray_address: str | None = typer.Option(None, "--ray-address", help="Ray cluster address (default: ray.init() locally)"),
-    towns: str | None = typer.Option(None, "--towns", help="comma-separated towns (default: town01,town03,town04,town06)"),
+    towns: str | None = typer.Option(None, "--towns", help="comma-separated towns or ranges (gen:0-199); default: the training towns"),
     allow_heldout: bool = typer.Option(False, "--allow-heldout", help="allow the held-out evaluation town (town05)"),
     config: Path | None = typer.Option(None, "--config", help="JSON or YAML file of CollectConfig fields"),
     set_: list[str] = typer.Option([], "--set", help="override a CollectConfig field, key=JSON value (repeatable)"),

@@ -8,7 +8,7 @@ Layout (every mapping rejects unknown keys)::
     suites:
       town05_long:
         description: "..."
-        towns: [town05]                      # each one of tt_envs.towns.town_names()
+        towns: [town05]                      # tt_envs.towns.town_names(), gen:SEED[:FAMILY] or gen:A-B
         routes: tt_envs/leaderboard/data/routes_town05_long.xml      # relative to the YAML file
         scenarios: tt_envs/leaderboard/data/scenarios_town05_long.json
         traffic: {vehicles: 120, pedestrians: default, density: 1.0}
@@ -59,7 +59,7 @@ from tt_envs.leaderboard.routes_io import (
 from tt_envs.config import ConfigModel, deep_update
 from tt_envs.fileio import sha256_file
 from tt_envs.leaderboard.rules import Penalties, Rules
-from tt_envs.towns import check_town_name, heldout_of, town_names
+from tt_envs.towns import expand_towns, heldout_of, town_names
 from tt_envs.world import _default_density
 
 __all__ = [
@@ -183,15 +183,17 @@ class Suite(_Model):
     @classmethod
     def _known_towns(cls, v: list[str]) -> list[str]:
         known = town_names()
-        bad = []
-        for t in v:
+        bad: list[str] = []
+        names: list[str] = []
+        for t in v:  # a generated range gen:A-B stands for its towns
             try:
-                check_town_name(t)
+                names += expand_towns([t])
             except ValueError:
                 bad.append(t)
         if bad:
-            raise ValueError(f"unknown town(s) {', '.join(map(repr, bad))}; known towns: {', '.join(known)} or gen:SEED[:FAMILY]")
-        v = [check_town_name(t) for t in v]
+            raise ValueError(f"unknown town(s) {', '.join(map(repr, bad))}; known towns: {', '.join(known)}, "
+                             "gen:SEED[:FAMILY] or gen:A-B")
+        v = names
         if len(set(v)) != len(v):
             raise ValueError(f"duplicate towns in {v}")
         return v

@@ -115,7 +115,8 @@ SCENARIO_TYPES: dict[int, str] = {
 LONGEST6_TOWNS = ("town01", "town02", "town03", "town04", "town05", "town06")
 #: Town05 Long's route lengths (m), SPEC §5.
 TOWN05_LONG_LENGTHS = (1071.0, 862.0, 1018.0, 1651.0, 1248.0, 531.0, 992.0, 1272.0, 2101.0, 1555.0)
-SUITE_NAMES = ("town05_long", "longest6", "train_town01", "train_town03", "train_town04", "train_town06", "smoke")
+SUITE_NAMES = ("town05_long", "longest6", "train_town01", "train_town02", "train_town03", "train_town04", "train_town06", "smoke",
+               "gen_val")
 
 DEFAULT_SEED = 2023
 FORMAT_SCENARIOS = "thinktwice-scenarios/1"
@@ -134,6 +135,10 @@ TRAINING_ROUTES = 50
 TRAINING_RANGE_M = (200.0, 600.0)
 SMOKE_ROUTES = 3
 SMOKE_RANGE_M = (150.0, 300.0)
+#: ``gen_val``: generated towns outside the training range gen:0-999, a few routes in each.
+GEN_VAL_TOWNS = tuple(f"gen:{s}" for s in range(1000, 1020))
+GEN_VAL_ROUTES = 5
+GEN_VAL_RANGE_M = (400.0, 1200.0)
 ROUTE_TRIES = 60
 
 # --- scenario placement -----------------------------------------------------------------------------
@@ -618,6 +623,8 @@ def _suite_specs(name: str, seed: int) -> list[_RouteSpec]:
         return [_RouteSpec(town, *TRAINING_RANGE_M) for _ in range(TRAINING_ROUTES)]
     if name == "smoke":
         return [_RouteSpec("town01", *SMOKE_RANGE_M) for _ in range(SMOKE_ROUTES)]
+    if name == "gen_val":
+        return [_RouteSpec(town, *GEN_VAL_RANGE_M) for town in GEN_VAL_TOWNS for _ in range(GEN_VAL_ROUTES)]
     raise ValueError(f"generate_suite: unknown suite {name!r}; known suites: {', '.join(SUITE_NAMES)}")
 
 

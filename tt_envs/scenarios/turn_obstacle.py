@@ -8,7 +8,8 @@ stands on the ``side`` (default right) sidewalk of the exit road from the episod
 scenario fires and the ego has entered the turn, it crosses the road at ``speed_ms`` (pedestrian
 2 m/s, cyclist 4.5 m/s), setting off when the ego would reach the crossing about when the walker
 reaches the ego's lane (at once if that moment has passed; never with the ego farther than
-``start_distance_m``, default 40 m).
+``start_distance_m``, default 40 m), and at the latest when the ego is a stopping distance from
+the crossing (:func:`~tt_envs.scenarios.walker.avoid_distance`), so that the collision is avoidable.
 
 The cyclist is a 1.8 × 0.7 m body of the pedestrian crowd (our traffic has no cyclists that leave
 the lanes), so a collision with it counts as a pedestrian collision and the BEV draws it on the

@@ -3,7 +3,8 @@
 The walker is a member of the world's pedestrian crowd, added at reset on a sidewalk beside the
 route and standing still. Once the scenario runs and the ego is within ``start_distance`` of the
 crossing line (route distance from the ego's centre; with ``timing = "eta"`` also only once the ego
-would reach the line about when the walker reaches the ego's lane), it crosses the road perpendicularly to the
+would reach the line about when the walker reaches the ego's lane, or once the ego is a stopping
+distance from it, whichever comes first: :func:`avoid_distance`), it crosses the road perpendicularly to the
 sidewalk opposite at ``speed``, without gap acceptance towards the ego — but only when no background
 vehicle is on the crossing or would reach it within :data:`BACKGROUND_GAP_S`, and no fast one
 (> :data:`FAST_VEHICLE_MS`, too fast to stop once it sees the walker) before the walker is across,
@@ -36,6 +37,22 @@ FAST_VEHICLE_MS = 12.0
 STEP_LOOK_S = 0.6
 #: After this long on the road the walker stops yielding and walks on (s).
 CROSSING_TIMEOUT_S = 60.0
+#: With ``timing = "eta"`` the walker sets off at the latest when an attentive driver could still
+#: stop before the crossing line: once the ego's front is within ``v · AVOID_REACTION_S +
+#: v² / (2 · AVOID_DECEL_MS2) + AVOID_MARGIN_M`` of it. The ETA rule alone lets a fast walker (scenario
+#: 4's 4.5 m/s cyclist needs 0.5 s to reach the lane) set off 5 m in front of an ego at 7 m/s, a
+#: collision no driver can avoid; the conflict stays (the walker is in the ego's lane when the ego
+#: would arrive), only its warning is a stopping distance.
+AVOID_REACTION_S = 0.5
+AVOID_DECEL_MS2 = 5.0
+AVOID_MARGIN_M = 1.0
+
+
+def avoid_distance(speed: float, half_length: float) -> float:
+    """Distance from the ego's centre to the crossing line below which an attentive driver at
+    ``speed`` (m/s) could no longer stop before it (m)."""
+    v = max(float(speed), 0.0)
+    return half_length + AVOID_MARGIN_M + v * AVOID_REACTION_S + v * v / (2.0 * AVOID_DECEL_MS2)
 
 
 class CrossingWalkerScenario(Scenario):
@@ -128,7 +145,7 @@ class CrossingWalkerScenario(Scenario):
                 t_walk = max(lat - world.ego.params.width / 2.0, 0.0) / self.speed
                 v = world.ego.speed
                 cruise = max(v, 0.8 * float(world.cmap.lane_speed[r.lane[self.cross_index]]))
-                if eta(d, v, cruise) > t_walk + 0.3:
+                if eta(d, v, cruise) > t_walk + 0.3 and d > avoid_distance(v, world.ego.params.length / 2.0):
                     return
             p0 = crowd.xy[i][None].copy()
             opp = self.spot.opposite

@@ -1,7 +1,7 @@
 """The six named towns ``town01`` … ``town06``: deterministic specs, each with its own character.
 
 They mimic the roles of CARLA's towns in the benchmarks (SPEC §5): ``town05`` is the held-out
-test town (a large multi-lane grid), ``town01/03/04/06`` are training towns. Every town has roads
+test town (a large multi-lane grid), ``town01/02/03/04/06`` are training towns. Every town has roads
 enough for 2–3 km routes that do not revisit a road.
 """
 
@@ -192,5 +192,8 @@ PRESETS: dict[str, Callable[[], TownSpec]] = {
     "town06": town06,
 }
 
-#: The towns students and the teacher train in (SPEC §5: every town but the held-out town05).
-TRAINING_TOWNS = ("town01", "town03", "town04", "town06")
+#: The towns students and the teacher train in (SPEC §5: every town but the held-out town05). town02
+#: comes last because it joined last: suites built town by town from this tuple (``teacher_val``,
+#: ``teacher_val_long``) keep their earlier routes, and a seed's collection plan over the first four
+#: towns is unchanged when ``--towns`` names them.
+TRAINING_TOWNS = ("town01", "town03", "town04", "town06", "town02")

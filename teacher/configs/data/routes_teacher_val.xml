@@ -60,4 +60,29 @@
     <waypoint x="321.750" y="299.088" z="0.0" />
     <waypoint x="297.500" y="158.250" z="0.0" />
   </route>
+  <route id="town02_48" town="town02" weather="Clear" daylight="Noon" length="515.4">
+    <waypoint x="419.750" y="390.221" z="0.0" />
+    <waypoint x="407.560" y="419.750" z="0.0" />
+    <waypoint x="322.654" y="419.750" z="0.0" />
+    <waypoint x="237.747" y="419.750" z="0.0" />
+    <waypoint x="175.250" y="407.564" z="0.0" />
+    <waypoint x="175.250" y="401.571" z="0.0" />
+    <waypoint x="171.750" y="385.068" z="0.0" />
+    <waypoint x="152.872" y="338.250" z="0.0" />
+    <waypoint x="83.250" y="357.298" z="0.0" />
+    <waypoint x="83.250" y="363.291" z="0.0" />
+    <waypoint x="79.750" y="379.794" z="0.0" />
+    <waypoint x="66.000" y="419.750" z="0.0" />
+  </route>
+  <route id="town02_49" town="town02" weather="Clear" daylight="Noon" length="483.8">
+    <waypoint x="60.100" y="253.250" z="0.0" />
+    <waypoint x="-1.750" y="272.129" z="0.0" />
+    <waypoint x="17.356" y="341.750" z="0.0" />
+    <waypoint x="102.320" y="341.750" z="0.0" />
+    <waypoint x="187.284" y="341.750" z="0.0" />
+    <waypoint x="272.248" y="341.750" z="0.0" />
+    <waypoint x="278.246" y="341.750" z="0.0" />
+    <waypoint x="294.760" y="345.250" z="0.0" />
+    <waypoint x="334.750" y="359.000" z="0.0" />
+  </route>
 </routes>

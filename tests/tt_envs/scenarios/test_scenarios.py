@@ -17,7 +17,9 @@ from tt_envs.constants import RoadOption
 from tt_envs.geometry import boxes_overlap, pairwise_overlap_matrix, points_in_boxes
 from tt_envs.route.planning import plan_route, random_route, route_keypoints
 from tt_envs.scenarios import DONE, IDLE, RUNNING, ScenarioManager, make_scenario, scenario_feasible
+from tt_envs.scenarios.base import ego_route_s
 from tt_envs.scenarios.tools import eta
+from tt_envs.scenarios.walker import avoid_distance
 from tt_envs.traffic.signals import GREEN, RED, YELLOW
 from tt_envs.world import World, WorldConfig
 
@@ -267,6 +269,11 @@ def test_turn_obstacle_crosses_past_the_exit_after_the_turn(empty, movement, act
         if start_index is None and w.crowd.jaywalking[i]:
             start_index = w.route_index
             assert sc.state == RUNNING
+            # set off while an attentive driver could still stop (1 m: one tick of travel and of
+            # acceleration since the check); the ETA rule alone set the cyclist off ~5 m ahead
+            v = w.ego.speed
+            gap = float(r.s_along[sc.cross_index]) - ego_route_s(w)
+            assert gap >= avoid_distance(v, w.ego.params.length / 2.0) - 1.0, (gap, v)
         if start_index is not None and entered is None and in_lane(w, w.crowd.xy[i], ego_lane):
             entered = ahead_of_ego(w, w.crowd.xy[i])
         if sc.state == DONE:

@@ -173,3 +173,42 @@ def test_public_suites_keep_their_digests():
     bm = load_benchmarks()
     pinned = {"town05_long": "5da436f834d1bac2", "longest6": "f66bd18a3585a83c", "smoke": "48cc286cda0f2c85"}
     assert {n: suite_digest(bm.suite(n)) for n in pinned} == pinned
+
+
+def test_routes_cli_on_a_generated_town_loads_as_a_suite_that_passes_check_suite(tmp_path):
+    """``routes generate --town gen:17 --n 4 --seed 3 --out DIR`` writes a suite a benchmarks YAML can use,
+    the same bytes twice; bad lengths and a missing --out are one-line errors."""
+    import textwrap
+
+    from typer.testing import CliRunner
+
+    from tt_cli.routes import routes_app
+    from tt_envs.leaderboard.benchmarks import load_benchmarks
+    from tt_envs.leaderboard.runner import check_suite
+
+    runner = CliRunner()
+    args = ["generate", "--town", "gen:17", "--n", "4", "--seed", "3", "--length", "300-700", "--out", str(tmp_path)]
+    assert runner.invoke(routes_app, args).exit_code == 0
+    first = (tmp_path / "routes_gen_17.xml").read_bytes()
+    assert runner.invoke(routes_app, args).exit_code == 0
+    assert (tmp_path / "routes_gen_17.xml").read_bytes() == first
+    (tmp_path / "bench.yaml").write_text(textwrap.dedent("""
+        version: 1
+        suites:
+          mine:
+            towns: [gen:17]
+            routes: routes_gen_17.xml
+            scenarios: scenarios_gen_17.json
+            traffic: {vehicles: default, pedestrians: default}
+            repetitions: 1
+            seeds: 0
+            training: true
+    """))
+    suite = load_benchmarks(tmp_path / "bench.yaml").suite("mine")
+    assert len(suite.route_defs) == 4 and all(300.0 <= r.length <= 700.0 for r in suite.route_defs)
+    assert sum(len(v) for v in suite.scenario_defs.values()) > 0
+    check_suite(suite)
+    bad = runner.invoke(routes_app, ["generate", "--town", "gen:17", "--length", "700-300", "--out", str(tmp_path)])
+    assert bad.exit_code == 2 and "--length" in bad.output and "'700-300'" in bad.output
+    bad = runner.invoke(routes_app, ["generate", "--town", "gen:x", "--out", str(tmp_path)])
+    assert bad.exit_code == 2 and "'x'" in bad.output

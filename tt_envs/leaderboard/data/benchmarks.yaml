@@ -49,6 +49,16 @@ suites:
     seeds: 0
     training: true
 
+  train_town02:
+    description: 50 training routes of 200-600 m in town02.
+    towns: [town02]
+    routes: routes_train_town02.xml
+    scenarios: scenarios_train_town02.json
+    traffic: {vehicles: default, pedestrians: default}
+    repetitions: 1
+    seeds: 0
+    training: true
+
   train_town03:
     description: 50 training routes of 200-600 m in town03.
     towns: [town03]
@@ -88,3 +98,13 @@ suites:
     repetitions: 1
     seeds: [0]
     training: false
+
+  gen_val:
+    description: 100 routes of 400-1200 m, 5 in each of the generated towns gen:1000-1019 (outside the training range gen:0-999; every family), scenarios, default traffic; validation of students and the teacher in towns they never saw.
+    towns: [gen:1000-1019]
+    routes: routes_gen_val.xml
+    scenarios: scenarios_gen_val.json
+    traffic: {vehicles: default, pedestrians: default}
+    repetitions: 1
+    seeds: 0
+    training: true
