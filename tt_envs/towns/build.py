@@ -57,6 +57,7 @@ class Approach:
     direction: np.ndarray  # (2,) unit heading of traffic entering the junction
     group: int  # signal phase group (0/1); -1 for unsignalized
     trigger_area: np.ndarray  # (4, 2) polygon of the stop-sign trigger area before the stop line
+    priority: bool = False  # arrives on a priority road (RoadSpec.priority)
 
 
 @dataclass
@@ -276,7 +277,8 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
             trigger = np.stack([end, end + rt * lanes_in * w, back + rt * lanes_in * w, back])
             aid = len(approaches)
             approaches.append(
-                Approach(aid, jid, (nb, name), a_lanes, stop_line, d_in, groups[ai] if control == "signal" else -1, trigger)
+                Approach(aid, jid, (nb, name), a_lanes, stop_line, d_in, groups[ai] if control == "signal" else -1, trigger,
+                         bool(road.priority))
             )
             app_ids.append(aid)
         # connectors

@@ -137,6 +137,12 @@ class CompiledMap:
         self.approach_trigger = np.array([a.trigger_area for a in A]).reshape(-1, 4, 2)
         self.approach_trigger_box = quads_to_boxes(self.approach_trigger)  # (A, 5) oriented boxes
         self.approach_control = self.junction_control[self.approach_junction] if len(A) else np.zeros(0, np.int64)
+        # priority roads: at an uncontrolled junction with one, the other approaches yield to it
+        self.approach_priority = np.array([a.priority for a in A], bool).reshape(-1)
+        has_priority = np.zeros(len(J), bool)
+        has_priority[self.approach_junction[self.approach_priority]] = True
+        self.approach_yield = (~self.approach_priority & (self.approach_control == 0)
+                               & has_priority[self.approach_junction]) if len(A) else np.zeros(0, bool)
         self.buildings = layout.buildings
         self.poles = layout.poles
         self.static_boxes = np.concatenate([layout.buildings.reshape(-1, 5), layout.poles.reshape(-1, 5)])

@@ -31,7 +31,8 @@ recorded in the spec (``extra["generator"]``), in the built layout and so in eve
 suite made on it: bump it whenever a change would alter the towns some seed gives.
 
 town05 stays unseen: a draw whose layout matches town05's (:func:`tt_envs.towns.heldout.matches_heldout`)
-is redrawn from the next sub-seed, and the attempt is recorded.
+is redrawn from the next sub-seed, and the attempt is recorded; so is a draw with two junction arms
+closer than :data:`MIN_ARM_ANGLE_DEG`.
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ from tt_envs.towns.spec import Control, NodeSpec, RoadSpec, TownSpec
 __all__ = ["FAMILIES", "GENERATOR_VERSION", "GEN_PREFIX", "generate", "parse_generated"]
 
 #: Recorded in every generated town; bump it with any change that alters the town some seed gives.
-GENERATOR_VERSION = "thinktwice-gym towns.generator/1"
+GENERATOR_VERSION = "thinktwice-gym towns.generator/2"
 #: A town name ``gen:SEED`` or ``gen:SEED:FAMILY``.
 GEN_PREFIX = "gen:"
 FAMILIES = ("grid", "ring", "oneway", "roundabout", "curved")
@@ -126,10 +127,30 @@ def generate(seed: int, family: str | None = None) -> TownSpec:
             seed=int(rng.integers(2**31)),
             extra={"generator": GENERATOR_VERSION, "family": fam, "seed": seed, "attempt": attempt},
         )
-        if matches_heldout(spec) is None:
+        if matches_heldout(spec) is None and _sharpest_arm_angle(spec) >= MIN_ARM_ANGLE_DEG:
             spec.validate()
             return spec
-    raise RuntimeError(f"generate: {name} matched a held-out town in {MAX_ATTEMPTS} draws")
+    raise RuntimeError(f"generate: {name} matched a held-out town or had acute junction arms in {MAX_ATTEMPTS} draws")
+
+
+def _sharpest_arm_angle(spec: TownSpec) -> float:
+    """The smallest angle (degrees) between neighbouring arms at any junction of ``spec``. Jittered
+    nodes can leave two arms closer than :data:`MIN_ARM_ANGLE_DEG` (bends are softened, straight roads
+    cannot be), and the turn between them is then tighter than a car turns; such a draw is redrawn."""
+    pos = {n.name: (n.x, n.y) for n in spec.nodes}
+    bearings: dict[str, list[float]] = {n.name: [] for n in spec.nodes}
+    for r in spec.roads:
+        (ax, ay), (bx, by) = pos[r.a], pos[r.b]
+        bearings[r.a].append(math.atan2(by - ay, bx - ax))
+        bearings[r.b].append(math.atan2(ay - by, ax - bx))
+    sharpest = 180.0
+    for b in bearings.values():
+        if len(b) < 3:
+            continue
+        t = np.sort(np.asarray(b))
+        gaps = np.diff(np.append(t, t[0] + 2 * math.pi))
+        sharpest = min(sharpest, float(np.degrees(gaps.min())))
+    return sharpest
 
 
 # --- shared pieces ---------------------------------------------------------------------------------
@@ -244,7 +265,7 @@ class _Plan:
         return name
 
     def road(self, a: str, b: str, lanes_ab: int, lanes_ba: int, speed: float, sidewalks: bool = True,
-             bends: list[tuple[float, float]] = (), bend_radius: float = 18.0) -> None:
+             bends: list[tuple[float, float]] = (), bend_radius: float = 18.0, priority: bool = False) -> None:
         """A road a→b, through bend nodes at the given (along, lateral) fractions of its chord."""
         pa, pb = np.array(self.nodes[a][:2]), np.array(self.nodes[b][:2])
         d = pb - pa
@@ -258,7 +279,7 @@ class _Plan:
         if bends:
             self._chains.append((a, b, list(bends), chain[1:-1]))
         for u, v in zip(chain, chain[1:]):
-            self.roads.append(RoadSpec(u, v, lanes_ab, lanes_ba, speed, sidewalks))
+            self.roads.append(RoadSpec(u, v, lanes_ab, lanes_ba, speed, sidewalks, priority))
 
     def soften(self, min_angle_deg: float = MIN_ARM_ANGLE_DEG, passes: int = 4) -> None:
         """Halve the bends of roads that leave a junction less than ``min_angle_deg`` from a
@@ -481,7 +502,7 @@ def _roundabout(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec
             ring_nodes.append(plan.node(f"r{k}_{m}", c[0] + radius * math.cos(t), c[1] + radius * math.sin(t),
                                         bend_radius=6.0))
     for u, v in zip(ring_nodes, ring_nodes[1:] + ring_nodes[:1]):
-        plan.road(v, u, ring_lanes, 0, URBAN_SPEED[1])
+        plan.road(v, u, ring_lanes, 0, URBAN_SPEED[1], priority=True)  # entries yield to the ring
     for k, (_theta, nb, n) in enumerate(entries):
         plan.road(nb, f"r{k}", n, n, URBAN_SPEED[n])
     for a, b in edges:

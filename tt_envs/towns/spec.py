@@ -40,7 +40,12 @@ class NodeSpec:
 
 @dataclass(frozen=True)
 class RoadSpec:
-    """A road between nodes ``a`` and ``b``: ``lanes_ab`` lanes driving a→b, ``lanes_ba`` driving b→a."""
+    """A road between nodes ``a`` and ``b``: ``lanes_ab`` lanes driving a→b, ``lanes_ba`` driving b→a.
+
+    ``priority``: at an uncontrolled junction, traffic arriving on this road goes first and traffic
+    from the junction's other roads yields to it (a roundabout's ring). Without that rule a full ring
+    locks: every ring vehicle waits for room that only the next one's move would make.
+    """
 
     a: str
     b: str
@@ -48,6 +53,7 @@ class RoadSpec:
     lanes_ba: int = 1
     speed_limit: float = 30.0 / 3.6
     sidewalks: bool = True
+    priority: bool = False
 
 
 @dataclass

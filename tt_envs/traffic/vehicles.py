@@ -18,7 +18,9 @@ whole tick budget. Here every rule is an array operation over all vehicles:
   (or yellow and it cannot stop), after a full stop at stop signs, when its exit lane has room,
   when no cleared vehicle on a conflicting connector is still inside the conflict zone, and when no
   conflicting request has priority (straight/right before left at signals, first stopped first at
-  stop signs, then the nearest). Clearance is held until the vehicle's tail leaves the junction.
+  stop signs, then the nearest; at an uncontrolled junction with a priority road, a roundabout's
+  ring, the other roads wait while a ring vehicle asks for a conflicting connector or the same exit).
+  Clearance is held until the vehicle's tail leaves the junction.
   A vehicle first in its queue that has waited STARVATION_S for cleared conflicting traffic alone
   reserves the junction (no new conflicting clearance until it enters): a left turner is not starved
   by a steady oncoming stream.
@@ -507,7 +509,10 @@ class VehicleFleet:
         ready &= near if ig is None else (near | ig)
         # exit room
         exit_lane = np.where(k[cand] + 1 < PATH_SLOTS, path[cand, np.minimum(k[cand] + 1, PATH_SLOTS - 1)], -1)
-        ready &= self._exit_room(exit_lane, self.length[cand])
+        # an entry onto a priority road (a roundabout's ring) leaves room for one more vehicle behind
+        # it: entries then never fill a ring stretch, so the ring can never be full all round and lock
+        room_for = np.where(cm.approach_yield[c_app], 2.0 * self.length[cand] + EXIT_ROOM_M, self.length[cand])
+        ready &= self._exit_room(path[cand], k[cand] + 1, room_for)
         allowed = ready.copy()  # everything but the traffic cleared inside
         # conflicts with vehicles holding a clearance
         holders = np.nonzero(self.grant >= 0)[0]
@@ -520,12 +525,27 @@ class VehicleFleet:
             tail = s_h - self.length[holders] / 2.0
             blocked = self.conf.conflict[c_lane[:, None], h_lane[None, :]] & (tail[None, :] < self.conf.clear_s[c_lane[:, None], h_lane[None, :]])
             ready &= ~blocked.any(axis=1)
-        # starvation: a head vehicle held only by cleared traffic long enough reserves the junction
+        # priority roads (a roundabout's ring): a request from a yielding approach waits while a
+        # vehicle of the same junction's priority approach asks for a conflicting connector or the same
+        # exit, unless it can no longer stop before the line (it would stand in the ring's way)
+        before_yield = ready.copy()
+        yields = cm.approach_yield[c_app] & can_stop
+        if yields.any():
+            pri = np.nonzero(cm.approach_priority[c_app])[0]
+            yi = np.nonzero(yields)[0]
+            if len(pri):
+                ly, lp = c_lane[yi][:, None], c_lane[pri][None, :]
+                same_j = cm.lane_junction[ly] == cm.lane_junction[lp]
+                cf = self.conf.conflict[ly, lp] | self.conf.conflict[lp, ly] | (exit_lane[yi][:, None] == exit_lane[pri][None, :])
+                ready[yi[(same_j & cf).any(axis=1)]] = False
+        # starvation: a head vehicle held only by cleared traffic, or by a priority road, long enough
+        # reserves the junction (an entry is not starved by a steady stream on the ring either)
         self.starve_s = np.where(head, self.starve_s, 0.0)
         waiting = cand[allowed & ~ready]
         self.starve_s[waiting] += dt
         starved = allowed & (self.starve_s[cand] >= STARVATION_S)
         if starved.any():
+            ready |= starved & before_yield  # a starved entry stops yielding
             sl = c_lane[starved]
             cf = self.conf.conflict[c_lane[:, None], sl[None, :]] | self.conf.conflict[sl[:, None], c_lane[None, :]].T
             ready &= starved | ~cf.any(axis=1)
@@ -554,10 +574,18 @@ class VehicleFleet:
         gap[go] = np.inf
         return gap
 
-    def _exit_room(self, exit_lane: np.ndarray, own_length: np.ndarray) -> np.ndarray:
-        """Whether each exit lane has room for one more vehicle beyond those already heading there."""
+    def _exit_room(self, paths: np.ndarray, first: np.ndarray, own_length: np.ndarray) -> np.ndarray:
+        """Whether each vehicle finds room for itself beyond its next connector: the free road from
+        ``paths[:, first]`` (its exit lane, -1: none) on along its path up to the next junction or
+        the rear of the first vehicle there, less what vehicles already cleared towards the exit lane
+        will take. Counting the lanes after the exit lane matters where a road is a chain of short
+        lanes (bends, a roundabout's ring): one vehicle fills an 8 m lane, and a rule that looked at
+        that lane alone would lock a ring that still has room."""
         cm = self.cmap
-        ok = np.ones(len(exit_lane), dtype=bool)
+        n = len(first)
+        ok = np.ones(n, dtype=bool)
+        rows = np.arange(n)
+        exit_lane = np.where(first < PATH_SLOTS, paths[rows, np.minimum(first, PATH_SLOTS - 1)], -1)
         valid = exit_lane >= 0
         if not valid.any():
             return ok
@@ -572,7 +600,18 @@ class VehicleFleet:
             nxt = self._next_after_grant(held)
             np.add.at(load, nxt, self.length[held] + EXIT_ROOM_M)
         need = own_length + EXIT_ROOM_M + load[np.maximum(exit_lane, 0)]
-        free = np.minimum(rear[np.maximum(exit_lane, 0)], cm.lane_length[np.maximum(exit_lane, 0)])
+        # free road along the path from the exit lane: whole empty lanes, then the gap on the first
+        # occupied one; it ends at the next junction (the connector after that is another request)
+        lanes = np.maximum(paths, 0)
+        slot = np.arange(PATH_SLOTS)[None, :]
+        on_road = (slot >= first[:, None]) & (paths >= 0) & (cm.lane_junction[lanes] < 0)
+        stretch = np.cumprod(on_road | (slot < first[:, None]), axis=1).astype(bool) & (slot >= first[:, None])
+        occupied = np.isfinite(rear[lanes]) & stretch
+        before_occ = np.cumsum(occupied, axis=1) - occupied == 0  # slots up to the first occupied one
+        lane_free = np.where(occupied, np.minimum(rear[lanes], cm.lane_length[lanes]), cm.lane_length[lanes])
+        free = np.where(stretch & before_occ, lane_free, 0.0).sum(axis=1)
+        ends_open = stretch[:, -1] & ~occupied.any(axis=1)  # the known path ends before any vehicle
+        free = np.where(ends_open, np.inf, free)
         ok[valid] = (free >= need)[valid]
         return ok
 

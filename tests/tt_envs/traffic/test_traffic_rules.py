@@ -345,6 +345,24 @@ def test_three_minutes_no_vehicle_overlaps(town):
     assert r["max_jump"] < 0.5
 
 
+def test_a_dense_one_lane_roundabout_keeps_flowing():
+    """gen:1000 has a one-lane roundabout in the middle of a 3x3 grid, where most routes meet. With 48
+    vehicles for 5 minutes the ring must not lock: its entries yield to the ring, leave room for one
+    more vehicle behind them, and exit room counts the ring's short lanes beyond the exit lane.
+    Locked, nearly every vehicle stands still (5 % moving); flowing, over half of them move."""
+    w = World(WorldConfig(town="gen:1000", vehicles=48))
+    w.reset(seed=0)
+    cm, f = w.cmap, w.fleet
+    assert cm.approach_priority.sum() >= 3 and cm.approach_yield.sum() >= 3  # the ring's and the entries'
+    x0, y0, _, _ = cm.bounds
+    w.ego.reset(x0 + 5.0, y0 + 5.0, 0.0, 0.0)  # out of the way (see _safety_run)
+    moving = []
+    for _ in range(3000):
+        w.step(0.0, 0.0, 1.0)
+        moving.append(float((f.v > 0.5).mean()))
+    assert np.mean(moving[-1000:]) > 0.4, np.mean(moving[-1000:])
+
+
 @pytest.mark.parametrize("town", town_names())
 def test_every_successor_starts_where_its_lane_ends(town):
     """The lane graph only continues a lane onto lanes starting at its end (no sideways links)."""
