@@ -338,6 +338,15 @@ class _Plan:
             else:
                 self.nodes[n][2] = "none"
 
+    def finish(self, rng: np.random.Generator, fixed: dict[str, Control] = {}, soften: bool = False
+               ) -> tuple[list[NodeSpec], list[RoadSpec]]:
+        """The spec's nodes and roads, after softening acute bends (``soften``) and drawing the
+        junction controls (``fixed`` overrides)."""
+        if soften:
+            self.soften()
+        self.set_controls(rng, fixed)
+        return self.spec_parts()
+
     def spec_parts(self) -> tuple[list[NodeSpec], list[RoadSpec]]:
         used = {r.a for r in self.roads} | {r.b for r in self.roads}
         nodes = [NodeSpec(n, x, y, c, br) for n, (x, y, c, br) in self.nodes.items() if n in used]
@@ -397,9 +406,7 @@ def _grid(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec], str
         na, nb = f"n{a[0]}_{a[1]}", f"n{b[0]}_{b[1]}"
         n = table[(a, b)]
         plan.road(na, nb, n, n, URBAN_SPEED[n], bends=_kinks(rng, _dist(plan, na, nb)))
-    plan.soften()
-    plan.set_controls(rng)
-    nodes, roads = plan.spec_parts()
+    nodes, roads = plan.finish(rng, soften=True)
     return nodes, roads, f"{nx}x{ny} irregular grid, {len(_grid_edges(nx, ny)) - len(edges)} edges removed"
 
 
@@ -428,9 +435,7 @@ def _oneway(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec], s
         n = table[e]
         ab, ba = (n, n) if d == 0 else ((n, 0) if d > 0 else (0, n))
         plan.road(na, nb, ab, ba, URBAN_SPEED[n], bends=_kinks(rng, _dist(plan, na, nb), share=0.15))
-    plan.soften()
-    plan.set_controls(rng)
-    nodes, roads = plan.spec_parts()
+    nodes, roads = plan.finish(rng, soften=True)
     return nodes, roads, f"{nx}x{ny} grid of one-way streets in a two-way frame"
 
 
@@ -465,8 +470,7 @@ def _ring(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec], str
     for side in ramp_sides:
         i, j = hubs[side][2]
         plan.road(f"n{i}_{j}", f"h{side}", 1, 1, 50 * KMH, sidewalks=False)
-    plan.set_controls(rng, {f"h{s}": "signal" for s in ramp_sides})
-    nodes, roads = plan.spec_parts()
+    nodes, roads = plan.finish(rng, {f"h{s}": "signal" for s in ramp_sides})
     return nodes, roads, f"{hl}-lane highway loop with {n_ramps} ramps around a {nx}x{ny} town"
 
 
@@ -510,8 +514,7 @@ def _roundabout(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec
             continue
         n = table[(a, b)]
         plan.road(f"n{a[0]}_{a[1]}", f"n{b[0]}_{b[1]}", n, n, URBAN_SPEED[n])
-    plan.set_controls(rng, {f"r{k}": "none" for k in range(len(entries))})
-    nodes, roads = plan.spec_parts()
+    nodes, roads = plan.finish(rng, {f"r{k}": "none" for k in range(len(entries))})
     return nodes, roads, f"{nx}x{ny} grid with a {ring_lanes}-lane roundabout of radius {radius:.0f} m"
 
 
@@ -531,9 +534,7 @@ def _curved(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec], s
         amp = float(rng.uniform(10.0, 25.0) * rng.choice([-1.0, 1.0]))
         bends = [((k + 1) / (m + 1), amp * math.sin(math.pi * (k + 1) / (m + 1))) for k in range(m)]
         plan.road(na, nb, n, n, URBAN_SPEED[n], bends=bends, bend_radius=14.0)
-    plan.soften()
-    plan.set_controls(rng)
-    nodes, roads = plan.spec_parts()
+    nodes, roads = plan.finish(rng, soften=True)
     return nodes, roads, f"{nx}x{ny} distorted grid of curved roads"
 
 
