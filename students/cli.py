@@ -51,7 +51,8 @@ def curves_cmd(run: Path = typer.Argument(..., help="a student run folder"),
 @student_app.command("ship")
 def ship_cmd(
     run: Path = typer.Argument(..., help="the run folder the checkpoint comes from"),
-    eval_: list[Path] = typer.Option(..., "--eval", "-e", help="leaderboard folder(s) that scored this checkpoint"),
+    eval_: list[Path] = typer.Option([], "--eval", "-e", help="leaderboard folder(s) that scored this checkpoint "
+                                     "(required for a driving student; the perception backbone has none)"),
     checkpoint: Optional[Path] = typer.Option(None, "--checkpoint", help="default RUN/best.pt"),
     note: str = typer.Option("", "--note"),
 ) -> None:

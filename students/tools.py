@@ -79,7 +79,10 @@ def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | N
         raise ValueError(f"checkpoint: {src} is {size / 2**20:.1f} MiB, over the {MAX_SHIPPED_BYTES / 2**20:.0f} MiB limit")
     dest = Path(dest) if dest else PACKAGED_DIR / f"{name}.pt"
     digest = sha256_file(src)
-    results = scored_results(evals, name, src, digest, dest)
+    if not evals and name != "perception":
+        raise ValueError(f"--eval: a driving student ({name}) ships with the leaderboard folder(s) that scored it")
+    # the perception backbone does not drive: its evidence is the val semantic / depth rows in metrics
+    results = scored_results(evals, name, src, digest, dest) if evals else []
     sessions = json.loads(rf.sessions.read_text())["sessions"] if rf.sessions.is_file() else []
     state_wall = sum(float(s.get("wall_s") or 0.0) for s in sessions)
     prov = {

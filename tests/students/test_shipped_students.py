@@ -61,3 +61,21 @@ def test_shipped_student_matches_its_provenance_and_drives_a_step(name):
     for i in range(3):
         c = agent.run_step(_sensor_data(agent, i), 0.1 * i)
         assert 0.0 <= c.throttle <= 1.0 and -1.0 <= c.steer <= 1.0 and 0.0 <= c.brake <= 1.0
+
+
+def test_shipped_perception_backbone_matches_its_provenance_and_loads_into_tcp():
+    """``perception.pt`` (the stand-in for ImageNet weights) matches its provenance, which holds its val
+    semantic accuracy, and ``train.backbone_from`` loads every backbone tensor of the cpu-preset TCP."""
+    import torch
+
+    from students.checkpoint import load_backbone
+    from students.registry import config_for, student
+
+    ck, prov_file = PACKAGED_DIR / "perception.pt", PACKAGED_DIR / "perception.provenance.json"
+    prov = json.loads(prov_file.read_text())
+    assert prov["model"] == "perception" and prov["sha256"] == sha256_file(ck) and prov["bytes"] == ck.stat().st_size
+    assert prov["training"]["commands"] and float(prov["training"]["metrics"][-1]["val_semantic_acc"]) > 0.9
+    net = student("tcp").build(config_for("tcp", "cpu"))
+    before = {k: v.clone() for k, v in net.backbone.state_dict().items()}
+    n = load_backbone(net, ck)
+    assert n == len(before) and any(not torch.equal(before[k], v) for k, v in net.backbone.state_dict().items())
