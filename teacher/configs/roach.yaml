@@ -38,7 +38,7 @@ bev:
   pedestrian_min_side_m: 1.6     # Roach's code; at 2.5 px/m SPEC's 0.8 m is 2 px
 
 env:
-  towns: [town01, town03, town04, town06]   # never town05 (held out)
+  towns: [town01, town03, town04, town06, town02]   # the training towns; never town05 (held out)
   town_weights: null
   density_range: [0.5, 1.5]
   route_length: [200.0, 1000.0]

@@ -42,7 +42,11 @@ def test_the_shipped_checkpoints_metadata_is_the_recipes():
 
     t = load_teacher(DEFAULT_CHECKPOINT)
     cfg = TeacherConfig()
-    assert t.bev_spec == cfg.bev and t.env == cfg.env and t.reward == cfg.reward
+    assert t.bev_spec == cfg.bev and t.reward == cfg.reward
+    # the shipped teacher was trained before town02 joined the training towns: the recipe's towns are
+    # its towns with town02 appended, and the rest of its env is the recipe's
+    assert cfg.env.towns == (*t.env.towns, "town02")
+    assert t.env.model_copy(update={"towns": cfg.env.towns}) == cfg.env
     assert t.meta["config"]  # the config file it was trained with
 
 
