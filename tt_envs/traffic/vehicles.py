@@ -15,12 +15,12 @@ whole tick budget. Here every rule is an array operation over all vehicles:
   traffic), a virtual stop at the stop line while not cleared to enter the junction, and the lower
   speed limit of the next lanes. A final clamp never lets a vehicle advance past its leader gap.
 * **Junctions.** A vehicle near its stop line asks to enter. It is cleared when its light is green
-  (or yellow and it cannot stop), after a full stop at stop signs, when its exit lane has room,
-  when no cleared vehicle on a conflicting connector is still inside the conflict zone, and when no
-  conflicting request has priority (straight/right before left at signals, first stopped first at
-  stop signs, then the nearest; at an uncontrolled junction with a priority road, a roundabout's
-  ring, the other roads wait while a ring vehicle asks for a conflicting connector or the same exit).
-  Clearance is held until the vehicle's tail leaves the junction.
+  (or yellow and it cannot stop), after a full stop at stop signs, when the road after the junction
+  has room (up to the next junction), when no cleared vehicle on a conflicting connector is still
+  inside the conflict zone, and when no conflicting request has priority (straight/right before left
+  at signals, first stopped first at stop signs, then the nearest; at an uncontrolled junction with a
+  priority road, a roundabout's ring, the other roads wait while a ring vehicle asks for a conflicting
+  connector or the same exit). Clearance is held until the vehicle's tail leaves the junction.
   A vehicle first in its queue that has waited STARVATION_S for cleared conflicting traffic alone
   reserves the junction (no new conflicting clearance until it enters): a left turner is not starved
   by a steady oncoming stream.
