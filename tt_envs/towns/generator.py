@@ -393,15 +393,23 @@ def _dist(plan: _Plan, a: str, b: str) -> float:
 # --- the families ----------------------------------------------------------------------------------
 
 
-def _grid(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec], str]:
-    nx, ny = int(rng.integers(4, 8)), int(rng.integers(3, 7))
-    xs, ys = _blocks(rng, nx), _blocks(rng, ny)
-    lanes = _street_lanes(rng, nx, ny)
+def _street_grid(rng: np.random.Generator, nx: int, ny: int, xs: list[float], ys: list[float],
+                 lanes: Callable[[Edge], int], jitter: tuple[float, float]) -> tuple[list[Edge], dict[Edge, int], _Plan]:
+    """The street grid of the grid and curved families: up to an eighth of its edges removed, lanes per
+    edge, and a plan holding its jittered nodes (draws in this order, so a seed keeps its town)."""
     edges = _grid_edges(nx, ny)
     edges = _remove_edges(rng, edges, int(rng.integers(0, len(edges) // 8 + 1)))
     table = _lane_table(edges, lanes)
     plan = _Plan()
-    _grid_nodes(plan, rng, xs, ys, edges, jitter=float(rng.uniform(0.0, 8.0)))
+    _grid_nodes(plan, rng, xs, ys, edges, jitter=float(rng.uniform(*jitter)))
+    return edges, table, plan
+
+
+def _grid(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec], str]:
+    nx, ny = int(rng.integers(4, 8)), int(rng.integers(3, 7))
+    xs, ys = _blocks(rng, nx), _blocks(rng, ny)
+    lanes = _street_lanes(rng, nx, ny)
+    edges, table, plan = _street_grid(rng, nx, ny, xs, ys, lanes, (0.0, 8.0))
     for a, b in edges:
         na, nb = f"n{a[0]}_{a[1]}", f"n{b[0]}_{b[1]}"
         n = table[(a, b)]
@@ -522,11 +530,7 @@ def _curved(rng: np.random.Generator) -> tuple[list[NodeSpec], list[RoadSpec], s
     nx, ny = int(rng.integers(3, 6)), int(rng.integers(3, 5))
     xs, ys = _blocks(rng, nx, 150.0, 230.0), _blocks(rng, ny, 150.0, 230.0)
     lanes = _street_lanes(rng, nx, ny, (1, 2, 3), (0.5, 0.35, 0.15))
-    edges = _grid_edges(nx, ny)
-    edges = _remove_edges(rng, edges, int(rng.integers(0, len(edges) // 8 + 1)))
-    table = _lane_table(edges, lanes)
-    plan = _Plan()
-    _grid_nodes(plan, rng, xs, ys, edges, jitter=float(rng.uniform(6.0, 15.0)))
+    edges, table, plan = _street_grid(rng, nx, ny, xs, ys, lanes, (6.0, 15.0))
     for a, b in edges:
         na, nb = f"n{a[0]}_{a[1]}", f"n{b[0]}_{b[1]}"
         n = table[(a, b)]
