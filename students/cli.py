@@ -4,14 +4,35 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Optional
+from typing import Callable, Optional
 
 import typer
 
 from students.registry import config_for
+from tt_data.integrity import check_collection
 from tt_envs.config import parse_set_options
 
 student_app = typer.Typer(help="Train, plot, diagnose and ship the students (TCP, ThinkTwice).", no_args_is_help=True)
+
+
+def hash_progress() -> Callable[[int, int], None]:
+    """A ``progress(bytes_done, bytes_total)`` for :mod:`tt_data.integrity`: a rich bar on stderr
+    (bytes, rate, time left) that appears with the first hashed file and goes when the last is done."""
+    from rich.console import Console
+    from rich.progress import BarColumn, DownloadColumn, Progress, TextColumn, TimeRemainingColumn, TransferSpeedColumn
+
+    bar = Progress(TextColumn("checking the data's sha256"), BarColumn(), DownloadColumn(), TransferSpeedColumn(),
+                   TimeRemainingColumn(), console=Console(stderr=True), transient=True)
+    task = bar.add_task("sha256", total=None)
+
+    def update(done: int, total: int) -> None:
+        if not bar.live.is_started:
+            bar.start()
+        bar.update(task, completed=done, total=total)
+        if done >= total:
+            bar.stop()
+
+    return update
 
 
 @student_app.command("train")
@@ -23,20 +44,23 @@ def train_cmd(
     set_: Optional[list[str]] = typer.Option(None, "--set", help="override a config value, e.g. --set train.epochs=3"),
     resume: bool = typer.Option(False, "--resume", help="continue the run in --out with its stored config (--set only for train.closed_loop_every, wall_budget_s, num_workers, ...)"),
     steps: Optional[int] = typer.Option(None, "--steps", help="stop this session after N optimizer steps (resume later)"),
+    trust_data: bool = typer.Option(False, "--trust-data", help="skip the sha256 check of every episode file before "
+                                    "the first step (after `thinktwice data verify DATA`)"),
 ) -> None:
     """Train a student; resumable, DDP under torchrun, TensorBoard logs in OUT/tb."""
     from students.train import train  # torch
 
+    kw = {"trust_data": trust_data, "data_progress": hash_progress()}
     over = parse_set_options(set_)
     if resume:
         extra = sorted(k for k in over if k != "train")
         if extra:
             raise ValueError(f"--resume: {extra[0]}.* cannot change on resume (the run's stored config is used)")
         train(model, config_for(model, preset), data, out, resume=True, resume_overrides=over.get("train"),
-              session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]))
+              session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]), **kw)
         return
     cfg = config_for(model, preset, over)
-    train(model, cfg, data, out, session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]))
+    train(model, cfg, data, out, session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]), **kw)
 
 
 @student_app.command("curves")
@@ -73,6 +97,7 @@ def layers_cmd(
     """ThinkTwice's open-loop errors layer by layer: waypoints per horizon, controls, restarts."""
     from students.thinktwice.layers import format_layer_errors, layer_errors  # torch
 
+    check_collection(data, progress=hash_progress())
     typer.echo(format_layer_errors(layer_errors(checkpoint, data, split=split, frames=frames or None)))
 
 
@@ -86,4 +111,5 @@ def restarts_cmd(
     """The go / stay decision at standstill, head and waypoints, against the teacher's."""
     from students.restarts import format_restart_report, restart_report  # torch
 
+    check_collection(data, progress=hash_progress())
     typer.echo(format_restart_report(restart_report(checkpoint, data, split=split, frames=frames or None)))

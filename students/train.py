@@ -45,6 +45,8 @@ from students.distributed import DistInfo, barrier, init_distributed, rank_slice
 from students.teacher_init import frozen_now, load_teacher_layers, teacher_checkpoint_for, teacher_parameters
 from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
+from tt_data import integrity
+from tt_data.episode import ShardError
 from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json, sha256_file
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.runner import run_suite
@@ -220,13 +222,40 @@ def closed_loop(name: str, model_file: Path, suite: str, log: Callable[[str], No
     return {"ds": float(sc["score_composed"]), "rc": float(sc["score_route"]), "is": float(sc["score_penalty"])}
 
 
+def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, Any], rf: "RunFolder",
+             data: Path) -> Iterator[Any]:
+    """The loader's batches; a row that fails to decode saves the state (at the last finished step,
+    so ``--resume`` redoes this batch) and stops with one line naming the file and frame. A DataLoader
+    worker's error arrives with its traceback in the message: its last line is the reader's own."""
+    it = iter(loader)
+    while True:
+        try:
+            batch = next(it)
+        except StopIteration:
+            return
+        except ShardError as e:
+            save_state()
+            msg = str(e).strip().splitlines()[-1].removeprefix("tt_data.episode.ShardError: ")
+            raise ShardError(f"{msg}; training stopped at step {st['step']} (state saved in {rf.state}): re-collect "
+                             f"that episode (delete it, then thinktwice collect ... --resume into {data}) and "
+                             "train again with --resume") from None
+        yield batch
+
+
 def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, resume: bool = False,
           resume_overrides: dict[str, Any] | None = None, session_steps: int | None = None, command: str | None = None,
-          log: Callable[[str], None] = print) -> dict[str, Any]:
+          log: Callable[[str], None] = print, trust_data: bool = False,
+          data_progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     """Train (or with ``resume`` continue) student ``name`` on the collection ``data`` into ``out``;
     ``resume`` uses the run's stored config (``cfg`` is ignored) with ``resume_overrides`` of
     :data:`RESUMABLE_KEYS` applied; ``session_steps`` stops this session after that many optimizer
-    steps (state saved). Returns the last metrics row."""
+    steps (state saved). Returns the last metrics row.
+
+    Every episode file of ``data`` is checked against its index's sha256 before the first step
+    (:mod:`tt_data.integrity`; ``data_progress(bytes_done, bytes_total)`` follows it) unless
+    ``trust_data``. A row that fails to decode during training (the disk went bad after the check)
+    saves the state at the last finished step and raises :class:`~tt_data.episode.ShardError` naming
+    the file and frame: the run resumes once the episode is re-collected."""
     info = init_distributed()
     say = log if info.main else (lambda _m: None)
     rf = RunFolder(out)
@@ -251,6 +280,11 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     else:
         if rf.state.is_file() or rf.config.is_file():
             raise ResumeError(f"--out: {rf.root} already holds a run; pass --resume to continue it or choose another folder")
+    if trust_data:
+        integrity.trust(data)
+    else:
+        nbytes = integrity.check_collection(data, progress=data_progress)
+        say(f"data: every episode file of {data} matches its index's sha256 ({nbytes / 2**30:.2f} GiB hashed)")
     t = cfg.train  # type: ignore[attr-defined]
     threads = t.torch_threads or max(1, (torch.get_num_threads() if info.world == 1 else 1) - t.num_workers)
     torch.set_num_threads(threads)
@@ -346,7 +380,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
         sums: dict[str, float] = st["sums"]
         seen, te = 0, time.perf_counter()
         tl = time.perf_counter()
-        for batch in loader:
+        for batch in _batches(loader, save_state, st, rf, data):
             lr = lr_at(st["step"], spe, t)
             for g in opt.param_groups:
                 g["lr"] = lr

@@ -9,7 +9,9 @@ files (byte for byte: :func:`tt_data.episode.EpisodeWriter` writes no timestamps
 Crash safety: an episode file appears only complete (temp + rename); ``index.json`` is rewritten
 atomically after each one. A killed worker loses its current episode, nothing else; ``--resume``
 removes stray temporary files, keeps every finished episode of the same plan (the index entry, or the
-file's own metadata when the index missed it) and runs the rest. A resume with a different config is
+file's own metadata when the index missed it) and runs the rest; a kept episode whose bytes no longer
+match the index's sha256 stops the resume (:mod:`tt_data.integrity`; delete the file and resume again
+to re-collect it, bit for bit). A resume with a different config is
 refused, naming the differing keys.
 """
 
@@ -30,6 +32,7 @@ from tt_agents.registry import AgentLoadError, agent_class, known_agents
 from tt_data import teacher_io
 from tt_data.episode import EpisodeFile, ShardError, sha256_file
 from tt_data.index import episode_filename, read_index, write_index
+from tt_data.integrity import check_episodes
 from tt_data.record import plan_episode, record_episode
 from tt_data.schema import CollectConfig, frame_fields
 from tt_envs.parallel import exit_with_parent, init_ray
@@ -227,6 +230,8 @@ def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bo
                 f.unlink()  # not a finished episode of this plan: redo it
                 continue
         done[int(e["episode"])] = e
+    # a kept episode is part of the result: it must still be the file the index recorded
+    check_episodes(out, [e for e in done.values() if known.get(e["file"]) is e])
     stale = sorted(k for k, e in done.items() if e.get("town_generator") and e["town_generator"] != GENERATOR_VERSION)
     if stale:
         e = done[stale[0]]

@@ -8,7 +8,8 @@ source's files are prefixed with its folder name (``dagger_v1--ep_000003.h5``). 
 them with each one's sha256 and source, the sources' own configs and index digests under ``sources``,
 and the first source's field list; sources whose fields (names, shapes, dtypes) differ are refused,
 naming the field. A combined folder is read like any collection (``DemoDataset``, ``student train``,
-``data verify``); it is not resumable by ``collect`` (its ``config`` is ``None``).
+``data verify``); it is not resumable by ``collect`` (its ``config`` is ``None``). Every source episode is checked
+against its index's sha256 first (:mod:`tt_data.integrity`).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from pathlib import Path
 
 from tt_data.episode import sha256_file
 from tt_data.index import INDEX_NAME, read_index, write_index
+from tt_data.integrity import check_episodes
 
 __all__ = ["combine", "CombineError", "SEPARATOR"]
 
@@ -46,6 +48,7 @@ def combine(sources: list[str | Path], out: str | Path) -> dict:
         doc = read_index(s)
         if doc is None:
             raise CombineError(f"sources: {s} has no {INDEX_NAME} (not a collection folder)")
+        check_episodes(s, doc["episodes"])  # an aggregate never inherits a changed file
         docs.append((Path(s).resolve(), doc))
     names = [p.name for p, _ in docs]
     if len(set(names)) != len(names):

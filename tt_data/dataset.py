@@ -16,8 +16,11 @@ dict of tensors:
   then repeats frame t).
 
 The split is by episode (a hash of the file name and ``split_seed``), so no val frame shares an
-episode with a train frame. A corrupt or truncated file raises :class:`~tt_data.episode.ShardError`
-naming the file, the frame and the field.
+episode with a train frame. Before any row is read, each chosen episode file is checked against the
+sha256 the index recorded, once per process (:mod:`tt_data.integrity`: a mismatch raises
+:class:`~tt_data.integrity.IntegrityError` naming the file and both hashes). A file that goes bad
+after that check, or a decode error, raises :class:`~tt_data.episode.ShardError` naming the file, the
+frame and the field.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ from torch.utils.data import Dataset
 
 from tt_data.episode import EpisodeFile, ShardError
 from tt_data.index import read_index
+from tt_data.integrity import check_episodes
 from tt_data.schema import FUTURE_STEPS, MAP_LEVELS
 
 __all__ = ["DemoDataset", "split_episodes", "DEFAULT_FUTURE_FIELDS", "BIG_FIELDS"]
@@ -83,8 +87,9 @@ class DemoDataset(Dataset):
             raise ValueError(f"fields: unknown {bad}; known: {', '.join(BIG_FIELDS)}")
         self.future_fields = tuple(future_fields)
         self.history = bool(history)
-        self.episodes = [EpisodeFile(self.root / f) for f in chosen]
         by_name = {e["file"]: e for e in doc["episodes"]}
+        check_episodes(self.root, [by_name[f] for f in chosen])
+        self.episodes = [EpisodeFile(self.root / f) for f in chosen]
         ep_idx, row_idx = [], []
         for k, ep in enumerate(self.episodes):
             keep = ep.meas["keep"]

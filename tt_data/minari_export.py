@@ -26,6 +26,7 @@ from gymnasium import spaces
 
 from tt_data.episode import EpisodeFile
 from tt_data.index import read_index
+from tt_data.integrity import check_episodes
 
 __all__ = ["export_minari", "MEAS_OBS"]
 
@@ -59,6 +60,7 @@ def export_minari(data: str | Path, name: str, *, with_bev: bool = False, root: 
     doc = read_index(data)
     if doc is None:
         raise FileNotFoundError(f"{data}: no index.json (not a collection folder)")
+    check_episodes(data, doc["episodes"])  # before any row becomes part of a dataset
     f32 = np.float32
     obs_spaces = {k: spaces.Box(-np.inf, np.inf, shape, np.float64 if k == "gnss" else f32) for k, shape in MEAS_OBS.items()}
     obs_spaces["command"] = spaces.Discrete(6)

@@ -15,7 +15,9 @@ import pytest
 from tt_data.collect import CollectError, collect
 from tt_data.dataset import DemoDataset
 from tt_data.episode import EpisodeFile, ShardError
+from tt_data import integrity
 from tt_data.index import read_index
+from tt_data.integrity import IntegrityError
 from tt_data.schema import CollectConfig
 from tt_data.stats import collection_stats, verify_collection
 
@@ -185,6 +187,9 @@ def test_bad_input_is_a_clear_error_and_leaves_episodes_intact(serial, tmp_path)
     p.write_bytes(bytes(raw))
     problems = verify_collection(data)
     assert len(problems) == 1 and "ep_000001.h5" in problems[0] and "sha256" in problems[0]
+    with pytest.raises(IntegrityError, match=r"ep_000001\.h5: sha256 [0-9a-f]{64} but the index says " + before["ep_000001.h5"]):
+        DemoDataset(data, "all")
+    integrity.trust(data)  # as after the check, when the disk goes bad: the row names file and frame
     ds = DemoDataset(data, "all")
     i = next(i for i in range(len(ds)) if ds.locate(i) == (p, 3))
     with pytest.raises(ShardError, match=r"ep_000001\.h5: frame 3: field 'rgb'"):
