@@ -27,8 +27,10 @@ import io
 import json
 import math
 import resource
+import signal
 import subprocess
 import sys
+import threading
 import time
 from contextlib import nullcontext
 from pathlib import Path
@@ -222,11 +224,35 @@ def closed_loop(name: str, model_file: Path, suite: str, log: Callable[[str], No
     return {"ds": float(sc["score_composed"]), "rc": float(sc["score_route"]), "is": float(sc["score_penalty"])}
 
 
+class _StopSignals:
+    """SIGINT (Ctrl-C) and SIGTERM during training set :attr:`name`; the loop then finishes its step,
+    saves the state and says how to resume, and :func:`train` re-raises (KeyboardInterrupt; exit
+    143). A second signal acts at once (the previous handler is back). Single-process runs only: under
+    torchrun the ranks would stop at different steps."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.name: str | None = None
+        self._old: dict[int, Any] = {}
+        if enabled and threading.current_thread() is threading.main_thread():
+            for s in (signal.SIGINT, signal.SIGTERM):
+                self._old[s] = signal.signal(s, self._handle)
+
+    def _handle(self, signum: int, _frame: Any) -> None:
+        self.name = signal.Signals(signum).name
+        signal.signal(signum, self._old[signum])
+
+    def restore(self) -> None:
+        for s, h in self._old.items():
+            signal.signal(s, h)
+        self._old = {}
+
+
 def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, Any], rf: "RunFolder",
-             data: Path) -> Iterator[Any]:
+             data: Path, signals: _StopSignals) -> Iterator[Any]:
     """The loader's batches; a row that fails to decode saves the state (at the last finished step,
     so ``--resume`` redoes this batch) and stops with one line naming the file and frame. A DataLoader
-    worker's error arrives with its traceback in the message: its last line is the reader's own."""
+    worker's error arrives with its traceback in the message: its last line is the reader's own. A
+    Ctrl-C in a terminal also reaches the loader's workers, which exit: the batches end there."""
     it = iter(loader)
     while True:
         try:
@@ -239,6 +265,10 @@ def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, A
             raise ShardError(f"{msg}; training stopped at step {st['step']} (state saved in {rf.state}): re-collect "
                              f"that episode (delete it, then thinktwice collect ... --resume into {data}) and "
                              "train again with --resume") from None
+        except RuntimeError:
+            if signals.name:
+                return
+            raise
         yield batch
 
 
@@ -367,107 +397,128 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     session_start_step = st["step"]
     row: dict[str, Any] = {}
     stopped = False
+    why = ""
+    signals = _StopSignals(enabled=info.world == 1)
     net.train()
-    while st["epoch"] < t.epochs and not stopped:
-        sampler = EpochSampler(pool, t.batch_size, t.seed, st["epoch"], st["batch"], info, t.max_train_batches)
-        set_epoch = getattr(train_set, "set_epoch", None)  # torch's convention (DistributedSampler.set_epoch)
-        if set_epoch is not None:
-            set_epoch(st["epoch"])  # before the loader's workers fork
-        # the loaders get their own generator: creating one must not draw from torch's global RNG
-        # (dropout's), or a resumed session would diverge from the uninterrupted run
-        loader = DataLoader(train_set, batch_size=per_rank, sampler=sampler, num_workers=t.num_workers, drop_last=True,
-                            pin_memory=info.device.startswith("cuda"), generator=torch.Generator().manual_seed(t.seed))
-        sums: dict[str, float] = st["sums"]
-        seen, te = 0, time.perf_counter()
-        tl = time.perf_counter()
-        for batch in _batches(loader, save_state, st, rf, data):
-            lr = lr_at(st["step"], spe, t)
-            for g in opt.param_groups:
-                g["lr"] = lr
-            batch = _to(batch, info.device)
-            with autocast:
-                total, parts = loss_fn(forward(ddp, batch), batch, cfg.loss)
-            opt.zero_grad(set_to_none=True)
-            if scaler is not None:
-                scaler.scale(total).backward()
-                scaler.unscale_(opt)
-            else:
-                total.backward()
-            if held and frozen_now(t.teacher_init, st["step"], t.teacher_init_warmup_steps):
-                for p in held:
-                    p.grad = None  # AdamW skips them: no moment, no weight decay
-            if t.grad_clip:
-                torch.nn.utils.clip_grad_norm_(net.parameters(), t.grad_clip)
-            if scaler is not None:
-                scaler.step(opt)
-                scaler.update()
-            else:
-                opt.step()
-            st["step"] += 1
-            st["batch"] += 1
-            seen += t.batch_size
-            loss_v = float(total.detach())
-            for k, v in {"loss": loss_v, **parts}.items():
-                sums[k] = sums.get(k, 0.0) + v
-            if info.main and st["step"] % t.log_every_steps == 0:
-                now = time.perf_counter()
-                sps = t.log_every_steps * t.batch_size / max(now - tl, 1e-9)
-                tl = now
-                rec = {"step": st["step"], "epoch": st["epoch"], "lr": lr, "loss": loss_v, **parts,
-                       "samples_per_s": round(sps, 2), "elapsed_s": round(elapsed0 + now - t0, 1)}
-                append_csv_row(rf.log, rec)
-                for k in ("loss", *parts):
-                    writer.add_scalar(f"train/{k}", rec[k], st["step"])  # type: ignore[union-attr]
-                writer.add_scalar("train/lr", lr, st["step"])  # type: ignore[union-attr]
-                writer.add_scalar("train/samples_per_s", sps, st["step"])  # type: ignore[union-attr]
-                say(f"epoch {st['epoch']:3d} step {st['step']:6d}  loss {loss_v:.4f}  lr {lr:.2e}  {sps:6.1f} samples/s")
-            if st["step"] % t.checkpoint_every_steps == 0:
-                save_state()
-            if (session_steps is not None and st["step"] - session_start_step >= session_steps) or budget_spent():
-                stopped = True
-                break
-        if stopped and st["batch"] < spe:
-            break  # mid-epoch: the state is saved below; the epoch finishes on --resume
-        # --- end of epoch
-        train_means = {k: v / max(1, st["batch"]) for k, v in sums.items()}
-        ep_wall = time.perf_counter() - te
-        st["epoch"] += 1
-        st["batch"] = 0
-        st["sums"] = {}
-        if info.main:
-            vl = DataLoader(val_set, batch_size=per_rank, num_workers=t.num_workers, generator=torch.Generator().manual_seed(t.seed))
-            val = evaluate(net, vl, loss_fn, forward, cfg,
-                           info.device, t.max_val_batches) if len(val_set) else {}
-            meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
-            save_model(rf.last, name, cfg, net, meta)
-            if val and (st["best_val"] is None or val["loss"] < st["best_val"]):
-                st["best_val"] = val["loss"]
-                save_model(rf.best, name, cfg, net, meta)
-            elif not val and not rf.best.exists():
-                save_model(rf.best, name, cfg, net, meta)
-            row = {"epoch": st["epoch"], "step": st["step"], "lr": lr_at(st["step"], spe, t),
-                   **{f"train_{k}": round(v, 6) for k, v in train_means.items()},
-                   **{f"val_{k}": round(v, 6) for k, v in val.items()},
-                   "samples_per_s": round(seen / max(ep_wall, 1e-9), 2), "epoch_wall_s": round(ep_wall, 1),
-                   "elapsed_s": round(elapsed0 + time.perf_counter() - t0, 1),
-                   "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
-                   "closed_loop_ds": "", "closed_loop_rc": "", "closed_loop_is": ""}  # every row, one CSV header
-        save_state()  # before the closed loop: an error there costs no training
-        if info.main:
-            if t.closed_loop_every and st["epoch"] % t.closed_loop_every == 0:
-                row.update({f"closed_loop_{k}": v for k, v in closed_loop(name, rf.last, t.closed_loop_suite, say).items()})
-            append_csv_row(rf.metrics, row)
-            for k, v in row.items():
-                if k.startswith(("val_", "closed_loop_")) and v != "":
-                    writer.add_scalar(k.replace("_", "/", 1), v, st["step"])  # type: ignore[union-attr]
-            say(f"epoch {st['epoch']:3d} done: train {train_means.get('loss', float('nan')):.4f}  val {val.get('loss', float('nan')):.4f}"
-                f"  {row['samples_per_s']:.1f} samples/s")
-        barrier(info)
-        if budget_spent():
-            stopped = True
+    try:
+        while st["epoch"] < t.epochs and not stopped:
+            sampler = EpochSampler(pool, t.batch_size, t.seed, st["epoch"], st["batch"], info, t.max_train_batches)
+            set_epoch = getattr(train_set, "set_epoch", None)  # torch's convention (DistributedSampler.set_epoch)
+            if set_epoch is not None:
+                set_epoch(st["epoch"])  # before the loader's workers fork
+            # the loaders get their own generator: creating one must not draw from torch's global RNG
+            # (dropout's), or a resumed session would diverge from the uninterrupted run
+            loader = DataLoader(train_set, batch_size=per_rank, sampler=sampler, num_workers=t.num_workers, drop_last=True,
+                                pin_memory=info.device.startswith("cuda"), generator=torch.Generator().manual_seed(t.seed))
+            sums: dict[str, float] = st["sums"]
+            seen, te = 0, time.perf_counter()
+            tl = time.perf_counter()
+            for batch in _batches(loader, save_state, st, rf, data, signals):
+                lr = lr_at(st["step"], spe, t)
+                for g in opt.param_groups:
+                    g["lr"] = lr
+                batch = _to(batch, info.device)
+                with autocast:
+                    total, parts = loss_fn(forward(ddp, batch), batch, cfg.loss)
+                opt.zero_grad(set_to_none=True)
+                if scaler is not None:
+                    scaler.scale(total).backward()
+                    scaler.unscale_(opt)
+                else:
+                    total.backward()
+                if held and frozen_now(t.teacher_init, st["step"], t.teacher_init_warmup_steps):
+                    for p in held:
+                        p.grad = None  # AdamW skips them: no moment, no weight decay
+                if t.grad_clip:
+                    torch.nn.utils.clip_grad_norm_(net.parameters(), t.grad_clip)
+                if scaler is not None:
+                    scaler.step(opt)
+                    scaler.update()
+                else:
+                    opt.step()
+                st["step"] += 1
+                st["batch"] += 1
+                seen += t.batch_size
+                loss_v = float(total.detach())
+                for k, v in {"loss": loss_v, **parts}.items():
+                    sums[k] = sums.get(k, 0.0) + v
+                if info.main and st["step"] % t.log_every_steps == 0:
+                    now = time.perf_counter()
+                    sps = t.log_every_steps * t.batch_size / max(now - tl, 1e-9)
+                    tl = now
+                    rec = {"step": st["step"], "epoch": st["epoch"], "lr": lr, "loss": loss_v, **parts,
+                           "samples_per_s": round(sps, 2), "elapsed_s": round(elapsed0 + now - t0, 1)}
+                    append_csv_row(rf.log, rec)
+                    for k in ("loss", *parts):
+                        writer.add_scalar(f"train/{k}", rec[k], st["step"])  # type: ignore[union-attr]
+                    writer.add_scalar("train/lr", lr, st["step"])  # type: ignore[union-attr]
+                    writer.add_scalar("train/samples_per_s", sps, st["step"])  # type: ignore[union-attr]
+                    say(f"epoch {st['epoch']:3d} step {st['step']:6d}  loss {loss_v:.4f}  lr {lr:.2e}  {sps:6.1f} samples/s")
+                if st["step"] % t.checkpoint_every_steps == 0:
+                    save_state()
+                if session_steps is not None and st["step"] - session_start_step >= session_steps:
+                    stopped, why = True, f"after --steps {session_steps}"
+                elif budget_spent():
+                    stopped, why = True, f"at the wall budget (train.wall_budget_s = {t.wall_budget_s:g})"
+                elif signals.name:
+                    stopped, why = True, f"on {signals.name}"
+                if stopped:
+                    break
+            if stopped and st["batch"] < spe:
+                break  # mid-epoch: the state is saved below; the epoch finishes on --resume
+            # --- end of epoch
+            train_means = {k: v / max(1, st["batch"]) for k, v in sums.items()}
+            ep_wall = time.perf_counter() - te
+            st["epoch"] += 1
+            st["batch"] = 0
+            st["sums"] = {}
+            if info.main:
+                vl = DataLoader(val_set, batch_size=per_rank, num_workers=t.num_workers, generator=torch.Generator().manual_seed(t.seed))
+                val = evaluate(net, vl, loss_fn, forward, cfg,
+                               info.device, t.max_val_batches) if len(val_set) else {}
+                meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
+                save_model(rf.last, name, cfg, net, meta)
+                if val and (st["best_val"] is None or val["loss"] < st["best_val"]):
+                    st["best_val"] = val["loss"]
+                    save_model(rf.best, name, cfg, net, meta)
+                elif not val and not rf.best.exists():
+                    save_model(rf.best, name, cfg, net, meta)
+                row = {"epoch": st["epoch"], "step": st["step"], "lr": lr_at(st["step"], spe, t),
+                       **{f"train_{k}": round(v, 6) for k, v in train_means.items()},
+                       **{f"val_{k}": round(v, 6) for k, v in val.items()},
+                       "samples_per_s": round(seen / max(ep_wall, 1e-9), 2), "epoch_wall_s": round(ep_wall, 1),
+                       "elapsed_s": round(elapsed0 + time.perf_counter() - t0, 1),
+                       "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
+                       "closed_loop_ds": "", "closed_loop_rc": "", "closed_loop_is": ""}  # every row, one CSV header
+            save_state()  # before the closed loop: an error there costs no training
+            if info.main:
+                if t.closed_loop_every and st["epoch"] % t.closed_loop_every == 0:
+                    row.update({f"closed_loop_{k}": v for k, v in closed_loop(name, rf.last, t.closed_loop_suite, say).items()})
+                append_csv_row(rf.metrics, row)
+                for k, v in row.items():
+                    if k.startswith(("val_", "closed_loop_")) and v != "":
+                        writer.add_scalar(k.replace("_", "/", 1), v, st["step"])  # type: ignore[union-attr]
+                say(f"epoch {st['epoch']:3d} done: train {train_means.get('loss', float('nan')):.4f}  val {val.get('loss', float('nan')):.4f}"
+                    f"  {row['samples_per_s']:.1f} samples/s")
+            barrier(info)
+            if budget_spent() and st["epoch"] < t.epochs:
+                stopped, why = True, f"at the wall budget (train.wall_budget_s = {t.wall_budget_s:g})"
+            elif signals.name and st["epoch"] < t.epochs:
+                stopped, why = True, f"on {signals.name}"
+    finally:
+        signals.restore()
     if stopped:
         save_state()
+        say(f"stopped {why} at step {st['step']} (epoch {st['epoch'] + 1} of {t.epochs}, batch {st['batch']} of {spe}); "
+            f"state saved in {rf.state}; continue with: thinktwice student train --model {name} --data {data} "
+            f"--out {rf.root} --resume")
+    else:
+        say(f"done: {t.epochs} epochs, {st['step']} steps; {rf.best} (lowest val loss) and {rf.last}")
     if writer is not None:
         writer.close()
     shutdown(info)
+    if stopped and signals.name == "SIGINT":
+        raise KeyboardInterrupt
+    if stopped and signals.name == "SIGTERM":
+        raise SystemExit(128 + signal.SIGTERM)
     return row

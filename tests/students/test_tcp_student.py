@@ -312,7 +312,7 @@ def test_bad_input_gives_clear_errors(demo, tmp_path):
         with h5py.File(f, "r+") as h:
             del h["teacher_feature"]
     with pytest.raises(ValueError, match="'teacher_feature' missing"):
-        train("tcp", tiny_cfg(), broken, tmp_path / "r3", log=lambda m: None)
+        train("tcp", tiny_cfg(), broken, tmp_path / "r3", trust_data=True, log=lambda m: None)  # edited: past the sha256 check
     with pytest.raises(ValueError, match="--resume"):
         train("tcp", tiny_cfg(), demo, tmp_path / "r4", resume=True, log=lambda m: None)
 

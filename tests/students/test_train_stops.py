@@ -1,0 +1,58 @@
+"""Every stop of ``student train`` says what happened: SIGTERM (and Ctrl-C) finish the step, save the
+state, print the step and the exact ``--resume`` command and exit 143 (130); ``--steps`` says the same
+and exits 0; the resumed run goes on from the saved step."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import torch
+
+ROOT = Path(__file__).resolve().parents[2]
+#: the tiny TCP of test_tcp_student, many epochs so that the signal lands mid-run
+SETS = ["model.backbone_depth=18", "model.backbone_width=8", "model.norm=group", "model.image_embed=32",
+        "model.measurement_hidden=16", "model.dropout=0.0", "model.image.source_hw=[64,128]", "model.image.crop=[0,0,64,128]",
+        "train.batch_size=8", "train.epochs=200", "train.num_workers=0", "train.torch_threads=1", "train.log_every_steps=1",
+        "train.checkpoint_every_steps=1000", "train.val_fraction=0.2"]
+
+
+def _cmd(demo: Path, run: Path) -> list[str]:
+    argv = [sys.executable, "-m", "tt_cli.main", "student", "train", "--model", "tcp", "--data", str(demo), "--out", str(run)]
+    for s in SETS:
+        argv += ["--set", s]
+    return argv
+
+
+def _saved_step(run: Path) -> int:
+    return int(torch.load(run / "state.pt", map_location="cpu", weights_only=False)["progress"]["step"])
+
+
+def test_sigterm_saves_the_state_and_prints_the_resume_command(demo, tmp_path):
+    run = tmp_path / "run"
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    p = subprocess.Popen(_cmd(demo, run), cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    log = run / "train_log.csv"
+    t0 = time.monotonic()
+    while not (log.is_file() and len(log.read_text().splitlines()) >= 3):  # header + 2 steps: training is under way
+        assert p.poll() is None and time.monotonic() - t0 < 180, p.communicate()[0] if p.poll() is not None else "no step in 180 s"
+        time.sleep(0.2)
+    p.send_signal(signal.SIGTERM)
+    out, _ = p.communicate(timeout=120)
+    assert p.returncode == 143, out
+    step = _saved_step(run)
+    assert step >= 2
+    line = next(x for x in out.splitlines() if x.startswith("stopped on SIGTERM"))
+    assert f"at step {step} " in line and str(run / "state.pt") in line
+    resume = line.split("continue with: ")[1]
+    assert resume == f"thinktwice student train --model tcp --data {demo} --out {run} --resume"
+
+    again = [sys.executable, "-m", "tt_cli.main", *resume.split()[1:], "--steps", "2"]  # the printed command
+    r = subprocess.run(again, cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert _saved_step(run) == step + 2
+    assert f"stopped after --steps 2 at step {step + 2} " in r.stdout and "--resume" in r.stdout
