@@ -65,11 +65,11 @@ def train_cmd(
 
 @student_app.command("curves")
 def curves_cmd(run: Path = typer.Argument(..., help="a student run folder"),
-               out: Path = typer.Option(Path("curves.png"), "--out", "-o")) -> None:
+               out: Optional[Path] = typer.Option(None, "--out", "-o", help="the PNG (default RUN/curves.png)")) -> None:
     """Loss curves (and closed-loop DS) of a run to a PNG."""
     from students.tools import curves  # torch, matplotlib
 
-    typer.echo(str(curves(run, out)))
+    typer.echo(f"wrote {curves(run, out).resolve()}")
 
 
 @student_app.command("ship")

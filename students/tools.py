@@ -33,8 +33,14 @@ def _rows(p: Path) -> list[dict[str, str]]:
     return list(csv.DictReader(p.open())) if p.is_file() else []
 
 
-def curves(run: str | Path, out: str | Path) -> Path:
-    """Train loss per logged step, train / val loss per epoch (and closed-loop DS) to a PNG."""
+def _empty(ax, why: str) -> None:
+    """Say on an empty panel why it is empty (a plot with one point draws no line)."""
+    ax.text(0.5, 0.5, why, ha="center", va="center", transform=ax.transAxes, color="0.4")
+
+
+def curves(run: str | Path, out: str | Path | None = None) -> Path:
+    """Train loss per logged step, train / val loss per epoch (and closed-loop DS) to a PNG: ``out``,
+    by default ``RUN/curves.png`` (a run's outputs stay in its folder)."""
     rf = RunFolder(run)
     log, met = _rows(rf.log), _rows(rf.metrics)
     if not log and not met:
@@ -43,21 +49,29 @@ def curves(run: str | Path, out: str | Path) -> Path:
     fig, axes = plt.subplots(1, 3 if has_cl else 2, figsize=(15 if has_cl else 10, 4))
     ax = axes[0]
     if log:
-        ax.plot([int(r["step"]) for r in log], [float(r["loss"]) for r in log], lw=0.8, label="train (logged steps)")
-    ax.set_xlabel("step"), ax.set_ylabel("loss"), ax.set_yscale("log"), ax.legend()
+        ax.plot([int(r["step"]) for r in log], [float(r["loss"]) for r in log], lw=0.8, marker="." if len(log) < 20 else None,
+                label="train (logged steps)")
+        ax.set_yscale("log"), ax.legend()
+    if len(log) < 2:
+        _empty(ax, f"{len(log)} logged step{'' if len(log) == 1 else 's'} (a row every train.log_every_steps)")
+    ax.set_xlabel("step"), ax.set_ylabel("loss")
     ax = axes[1]
     ep = [int(r["epoch"]) for r in met]
     for key in ("train_loss", "val_loss", "val_action", "val_waypoint"):
         if met and key in met[0]:
             ax.plot(ep, [float(r[key]) for r in met], marker="o", label=key)
-    ax.set_xlabel("epoch"), ax.set_yscale("log"), ax.legend()
+    if met:
+        ax.set_yscale("log"), ax.legend()
+    else:
+        _empty(ax, "no finished epoch yet")
+    ax.set_xlabel("epoch")
     if has_cl:
         pts = [(int(r["epoch"]), float(r["closed_loop_ds"])) for r in met if r.get("closed_loop_ds")]
         axes[2].plot(*zip(*pts), marker="o")
         axes[2].set_xlabel("epoch"), axes[2].set_ylabel("closed-loop DS")
     fig.suptitle(str(rf.root))
     fig.tight_layout()
-    out = Path(out)
+    out = Path(out) if out is not None else rf.root / "curves.png"
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)
     plt.close(fig)

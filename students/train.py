@@ -247,6 +247,19 @@ class _StopSignals:
         self._old = {}
 
 
+def split_line(train_set: Any, val_set: Any, val_fraction: float) -> str:
+    """The split a run trains on, in one line; it says so when ``val_fraction`` by episode is out of reach
+    (a collection of a few episodes puts far more, or no, frames into val)."""
+    ne_t, ne_v = (len(getattr(getattr(d, "base", None), "episodes", ())) for d in (train_set, val_set))
+    n = len(train_set) + len(val_set)
+    share = len(val_set) / max(n, 1)
+    line = (f"split: {ne_v} of {ne_t + ne_v} episodes are val ({len(val_set)} of {n} frames, {100 * share:.0f} %; "
+            f"train.val_fraction {val_fraction:g} by episode)")
+    if ne_t + ne_v and abs(ne_v / (ne_t + ne_v) - val_fraction) > max(0.05, val_fraction / 2):
+        line += f"; {100 * val_fraction:.0f} % is out of reach with {ne_t + ne_v} episodes"
+    return line
+
+
 def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, Any], rf: "RunFolder",
              data: Path, signals: _StopSignals) -> Iterator[Any]:
     """The loader's batches; a row that fails to decode saves the state (at the last finished step,
@@ -320,6 +333,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     torch.set_num_threads(threads)
     init = init_state(name, cfg, Path(t.init_from)) if t.init_from and not resume else None
     train_set, val_set, facts = frames_for(name, cfg, data)
+    say(split_line(train_set, val_set, t.val_fraction))
     teacher_ckpt = teacher_checkpoint_for(data, t.teacher_checkpoint) if t.teacher_init != "off" else None
     if teacher_ckpt is not None and not teacher_ckpt.is_file():
         raise FileNotFoundError(f"train.teacher_checkpoint: {teacher_ckpt} does not exist")

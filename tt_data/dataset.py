@@ -53,9 +53,13 @@ def _frac(name: str, seed: int) -> float:
 
 
 def split_episodes(files: Sequence[str], val_fraction: float, seed: int = 0) -> tuple[list[str], list[str]]:
-    """(train, val) file names: the ``ceil(val_fraction · n)`` files of lowest hash are val (none if 0)."""
+    """(train, val) file names: the ``ceil(val_fraction · n)`` files of lowest hash are val (none if 0),
+    at most all but one. One file cannot be split: with ``val_fraction > 0`` that is an error."""
     if not 0.0 <= val_fraction < 1.0:
         raise ValueError(f"val_fraction: must be in [0, 1), got {val_fraction}")
+    if val_fraction > 0 and len(files) == 1:
+        raise ValueError(f"val_fraction: {val_fraction} of 1 episode: a split by episode needs at least 2 "
+                         "(collect more, or set train.val_fraction=0 to train without a val split)")
     order = sorted(files, key=lambda f: _frac(f, seed))
     n_val = int(np.ceil(val_fraction * len(order))) if val_fraction > 0 else 0
     if len(order) > 1:

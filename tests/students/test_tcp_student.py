@@ -332,6 +332,8 @@ def test_cli_train_curves_and_bad_set_key(demo, tmp_path):
     assert (run / "best.pt").is_file() and (run / "metrics.csv").is_file()
     assert main(["student", "curves", str(run), "--out", str(tmp_path / "c.png")]) == 0
     assert (tmp_path / "c.png").stat().st_size > 1000
+    assert main(["student", "curves", str(run)]) == 0  # default: into the run folder, never the current one
+    assert (run / "curves.png").stat().st_size > 1000 and not (Path.cwd() / "curves.png").exists()
     assert main(["student", "train", "--data", str(demo), "--out", str(tmp_path / "x"), "--set", "train.nope=1"]) == 2
     assert not (tmp_path / "x").exists()
 

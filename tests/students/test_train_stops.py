@@ -56,3 +56,27 @@ def test_sigterm_saves_the_state_and_prints_the_resume_command(demo, tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert _saved_step(run) == step + 2
     assert f"stopped after --steps 2 at step {step + 2} " in r.stdout and "--resume" in r.stdout
+
+
+def test_the_split_line_says_when_ten_percent_is_out_of_reach():
+    import pytest
+
+    from students.train import split_line
+    from tt_data.dataset import split_episodes
+
+    class Frames:  # what split_line reads of a student's frame set: len and base.episodes
+        def __init__(self, episodes: int, frames: int) -> None:
+            self.base = type("B", (), {"episodes": [None] * episodes})()
+            self.n = frames
+
+        def __len__(self) -> int:
+            return self.n
+
+    two = split_line(Frames(1, 40), Frames(1, 38), 0.1)
+    assert two.startswith("split: 1 of 2 episodes are val (38 of 78 frames, 49 %") and "10 % is out of reach with 2 episodes" in two
+    many = split_line(Frames(90, 900), Frames(10, 100), 0.1)
+    assert "10 of 100 episodes" in many and "out of reach" not in many
+    assert split_episodes(["a", "b"], 0.1) == (["a"], ["b"]) or split_episodes(["a", "b"], 0.1) == (["b"], ["a"])
+    with pytest.raises(ValueError, match="1 episode: a split by episode needs at least 2"):
+        split_episodes(["a"], 0.1)
+    assert split_episodes(["a"], 0.0) == (["a"], [])
