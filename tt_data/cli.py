@@ -19,6 +19,7 @@ from tt_data.minari_export import export_minari
 from tt_data.schema import CollectConfig
 from tt_data.show import draw_frame
 from tt_data.stats import collection_stats, verify_collection
+from tt_envs.config import deep_update, parse_set_options
 
 __all__ = ["collect_cmd", "data_app"]
 
@@ -32,17 +33,22 @@ def collect_cmd(
     out: Path = typer.Option(..., "--out", help="collection folder (episode files + index.json)"),
     frames: int = typer.Option(..., "--frames", help="kept frames to collect (at least; whole episodes)"),
     workers: int = typer.Option(1, "--workers", help="parallel workers"),
-    driver: str = typer.Option("roach_eb", "--driver", help="privileged agent that drives (roach_eb, autopilot, module:Class)"),
-    seed: int = typer.Option(0, "--seed", help="seed of the episode plan"),
+    driver: str | None = typer.Option(None, "--driver", help="privileged agent that drives (roach_eb, autopilot, module:Class); "
+                                      "default: the config's, else roach_eb"),
+    seed: int | None = typer.Option(None, "--seed", help="seed of the episode plan; default: the config's, else 0"),
     resume: bool = typer.Option(False, "--resume", help="keep the finished episodes in --out and collect the rest"),
     backend: str = typer.Option("process", "--backend", help="process (a local pool) or ray"),
     ray_address: str | None = typer.Option(None, "--ray-address", help="Ray cluster address (default: ray.init() locally)"),
     towns: str | None = typer.Option(None, "--towns", help="comma-separated towns or ranges (gen:0-199); default: the training towns"),
     allow_heldout: bool = typer.Option(False, "--allow-heldout", help="allow the held-out evaluation town (town05)"),
     config: Path | None = typer.Option(None, "--config", help="JSON or YAML file of CollectConfig fields"),
-    set_: list[str] = typer.Option([], "--set", help="override a CollectConfig field, key=JSON value (repeatable)"),
+    set_: list[str] = typer.Option([], "--set", help="override a CollectConfig field: dotted key, YAML value, e.g. "
+                                   "--set driver_config.student=tcp (repeatable)"),
 ) -> None:
-    """Collect demonstration frames (teacher + emergency brake by default) into compact HDF5 episodes."""
+    """Collect demonstration frames (teacher + emergency brake by default) into compact HDF5 episodes.
+
+    Precedence: an option given on the command line, then ``--set``, then ``--config``, then the
+    CollectConfig defaults; an option not given never overrides a config value."""
 
     base: dict = {}
     if config is not None:
@@ -54,15 +60,9 @@ def collect_cmd(
             base = yaml.safe_load(text) or {}
         else:
             base = json.loads(text)
-    for item in set_:
-        k, sep, v = item.partition("=")
-        if not sep:
-            raise ValueError(f"--set: expected key=value, got {item!r}")
-        try:
-            base[k] = json.loads(v)
-        except json.JSONDecodeError:
-            base[k] = v
-    base.update(frames=frames, driver=driver, seed=seed, allow_heldout=allow_heldout or base.get("allow_heldout", False))
+    base = deep_update(base, parse_set_options(set_))
+    given = {"frames": frames, "driver": driver, "seed": seed, "allow_heldout": allow_heldout or None}
+    base.update({k: v for k, v in given.items() if v is not None})
     if towns:
         base["towns"] = [t.strip() for t in towns.split(",") if t.strip()]
     cfg = CollectConfig.from_dict(base)

@@ -408,3 +408,27 @@ def test_the_plan_never_drives_a_validation_route_and_moves_no_other_episode():
             moved += 1
             assert p.route == "random" and q.route.split("/")[1] in {"48", "49"} and p == type(p)(**{**q.__dict__, "route": "random"})
     assert 0 < moved < 30
+
+
+def test_collect_options_not_given_never_override_the_config(tmp_path, monkeypatch, capsys):
+    """``--config`` values survive options left out; ``--set`` takes dotted keys and YAML values;
+    an option given wins over both."""
+    import tt_data.cli as data_cli
+    from tt_cli.main import main
+
+    seen: list[CollectConfig] = []
+
+    def fake_collect(cfg, out, **kw):
+        seen.append(cfg)
+        return {"frames": 0, "episodes": [], "bytes_per_frame": 0}
+
+    monkeypatch.setattr(data_cli, "collect", fake_collect)
+    conf = tmp_path / "collect.yaml"
+    conf.write_text("driver: autopilot\nseed: 5\ncamera_width: 128\ndriver_config: {steer_noise_std: 0.0}\n")
+    argv = ["collect", "--out", str(tmp_path / "c"), "--frames", "10", "--config", str(conf)]
+    assert main(argv) == 0, capsys.readouterr().err
+    assert (seen[-1].driver, seen[-1].seed, seen[-1].camera_width) == ("autopilot", 5, 128)
+    assert main(argv + ["--set", "driver_config.seed=3", "--set", "traffic_scale=[0.2, 0.3]"]) == 0
+    assert seen[-1].driver_config == {"steer_noise_std": 0.0, "seed": 3} and seen[-1].traffic_scale == (0.2, 0.3)
+    assert main(argv + ["--seed", "9", "--driver", "roach_eb"]) == 0
+    assert (seen[-1].driver, seen[-1].seed) == ("roach_eb", 9)
