@@ -28,7 +28,7 @@ DEPTHS = {18: (2, 2, 2, 2), 34: (3, 4, 6, 3)}
 Norm = Literal["batch", "group"]
 
 
-def _norm(kind: Norm, c: int) -> nn.Module:
+def norm_layer(kind: Norm, c: int) -> nn.Module:
     if kind == "batch":
         return nn.BatchNorm2d(c)
     if kind == "group":
@@ -42,13 +42,13 @@ class BasicBlock(nn.Module):
     def __init__(self, cin: int, cout: int, stride: int, norm: Norm) -> None:
         super().__init__()
         self.conv1 = nn.Conv2d(cin, cout, 3, stride, 1, bias=False)
-        self.bn1 = _norm(norm, cout)
+        self.bn1 = norm_layer(norm, cout)
         self.relu = nn.ReLU(inplace=True)
         self.conv2 = nn.Conv2d(cout, cout, 3, 1, 1, bias=False)
-        self.bn2 = _norm(norm, cout)
+        self.bn2 = norm_layer(norm, cout)
         self.downsample = None
         if stride != 1 or cin != cout:
-            self.downsample = nn.Sequential(nn.Conv2d(cin, cout, 1, stride, bias=False), _norm(norm, cout))
+            self.downsample = nn.Sequential(nn.Conv2d(cin, cout, 1, stride, bias=False), norm_layer(norm, cout))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         idt = x if self.downsample is None else self.downsample(x)
@@ -67,7 +67,7 @@ class ResNet(nn.Module):
         if width < 8:
             raise ValueError(f"width: need >= 8, got {width}")
         self.conv1 = nn.Conv2d(in_channels, width, 7, 2, 3, bias=False)
-        self.bn1 = _norm(norm, width)
+        self.bn1 = norm_layer(norm, width)
         self.relu = nn.ReLU(inplace=True)
         self.maxpool = nn.MaxPool2d(3, 2, 1)
         c = width

@@ -7,6 +7,8 @@ from pathlib import Path
 from typing import Callable, Optional
 
 import typer
+from rich.console import Console
+from rich.progress import BarColumn, DownloadColumn, Progress, TextColumn, TimeRemainingColumn, TransferSpeedColumn
 
 from students.registry import config_for
 from tt_data.integrity import check_collection
@@ -18,9 +20,6 @@ student_app = typer.Typer(help="Train, plot, diagnose and ship the students (TCP
 def hash_progress() -> Callable[[int, int], None]:
     """A ``progress(bytes_done, bytes_total)`` for :mod:`tt_data.integrity`: a rich bar on stderr
     (bytes, rate, time left) that appears with the first hashed file and goes when the last is done."""
-    from rich.console import Console
-    from rich.progress import BarColumn, DownloadColumn, Progress, TextColumn, TimeRemainingColumn, TransferSpeedColumn
-
     bar = Progress(TextColumn("checking the data's sha256"), BarColumn(), DownloadColumn(), TransferSpeedColumn(),
                    TimeRemainingColumn(), console=Console(stderr=True), transient=True)
     task = bar.add_task("sha256", total=None)

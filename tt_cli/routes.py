@@ -18,7 +18,7 @@ from rich.console import Console
 from rich.table import Table
 
 from tt_envs.fileio import atomic_write_bytes
-from tt_envs.leaderboard.benchmarks import (_CHECKOUT_YAML, _PACKAGED_YAML, BenchmarkError, load_benchmarks,
+from tt_envs.leaderboard.benchmarks import (CHECKOUT_YAML, PACKAGED_YAML, BenchmarkError, load_benchmarks,
                                             packaged_yaml_text)
 from tt_envs.leaderboard.routes_io import (DATA_DIR, DEFAULT_SEED, SCENARIO_TYPES, SUITE_NAMES, TRAINING_RANGE_M,
                                            TRAINING_ROUTES, generate_routes, generate_suite, plan_route_def, save_routes,
@@ -107,12 +107,12 @@ def _write(table: Table, folder: Path, label: str, routes, scen, seed: int) -> N
 @routes_app.command("sync-yaml")
 def sync_yaml() -> None:
     """Rewrite the packaged copy of benchmarks.yaml from the checkout's top-level file."""
-    if not _CHECKOUT_YAML.is_file():
-        console.print(f"[red]no {_CHECKOUT_YAML}: run this from a source checkout[/red]")
+    if not CHECKOUT_YAML.is_file():
+        console.print(f"[red]no {CHECKOUT_YAML}: run this from a source checkout[/red]")
         raise typer.Exit(2)
-    atomic_write_bytes(_PACKAGED_YAML, packaged_yaml_text(_CHECKOUT_YAML.read_text()).encode())
-    load_benchmarks(_PACKAGED_YAML)  # must validate where it lies
-    console.print(f"wrote {_PACKAGED_YAML}")
+    atomic_write_bytes(PACKAGED_YAML, packaged_yaml_text(CHECKOUT_YAML.read_text()).encode())
+    load_benchmarks(PACKAGED_YAML)  # must validate where it lies
+    console.print(f"wrote {PACKAGED_YAML}")
 
 
 def render_route(cmap, dense, scenarios=(), title: str = "", pixels_per_meter: float | None = None) -> np.ndarray:

@@ -21,6 +21,7 @@ import os
 from pathlib import Path
 from typing import Callable, Iterable
 
+from tt_data.index import read_index
 from tt_envs.fileio import sha256_file
 
 __all__ = ["IntegrityError", "check_episodes", "check_collection", "trust", "forget"]
@@ -40,8 +41,6 @@ def _key(path: Path, sha: str) -> tuple[str, int, int, str]:
 
 
 def _entries(root: Path, files: Iterable[str] | None) -> list[dict]:
-    from tt_data.index import read_index
-
     doc = read_index(root)
     if doc is None:
         raise FileNotFoundError(f"{root}: no index.json (not a collection folder, or nothing collected yet)")

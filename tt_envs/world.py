@@ -87,7 +87,7 @@ class WorldConfig(ConfigModel):
 
 
 @lru_cache(maxsize=None)
-def _default_density(town: str) -> tuple[int, int]:
+def default_density(town: str) -> tuple[int, int]:
     ref = get_town("town05").lane_length[~get_town("town05").lane_is_connector].sum()
     m = get_town(town)
     share = m.lane_length[~m.lane_is_connector].sum() / ref
@@ -137,7 +137,7 @@ class World:
         self.signals = SignalController(self.cmap)
         self.fleet = VehicleFleet(self.cmap)
         if self.config.vehicles is None or self.config.pedestrians is None:
-            dv, dp = _default_density(self.cmap.name) if _is_town_name(self.cmap.name) else (20, 0)
+            dv, dp = default_density(self.cmap.name) if _is_town_name(self.cmap.name) else (20, 0)
         self.n_vehicles = self.config.vehicles if self.config.vehicles is not None else dv
         self._capped_warned: set[int] = set()
         self.n_pedestrians = self.config.pedestrians if self.config.pedestrians is not None else dp

@@ -23,7 +23,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from students.backbone import ResNet, _norm
+from students.backbone import ResNet, norm_layer
 from students.config import ThinkTwiceModelConfig
 from students.thinktwice import geometry as G
 from students.common import image_stats, normalise_image
@@ -57,7 +57,7 @@ class ImageEncoder(nn.Module):
         self.first = self.outputs[0]
         self.lateral = nn.ModuleList(nn.Conv2d(w * 2**i, E, 1) for i in range(self.first, 4))
         self.smooth = nn.ModuleDict({str(i): nn.Conv2d(E, E, 3, padding=1) for i in self.outputs})
-        self.head = nn.Sequential(nn.Conv2d(E, E, 3, padding=1), _norm(c.norm, E), nn.ReLU(inplace=True),
+        self.head = nn.Sequential(nn.Conv2d(E, E, 3, padding=1), norm_layer(c.norm, E), nn.ReLU(inplace=True),
                                   nn.Conv2d(E, c.depth_bins + c.context_channels + N_SEMANTIC, 1))
         self.D, self.Fc = c.depth_bins, c.context_channels
         mean, std = image_stats()

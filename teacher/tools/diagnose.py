@@ -39,8 +39,8 @@ from tt_agents.base import Agent, Control
 from tt_agents.registry import load_agent
 from tt_envs.geometry import world_to_ego
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.leaderboard.runner import _world_for, drive_record, suite_jobs
-from tt_envs.leaderboard.scoring import _KIND_KEY, FAIL_BLOCKED
+from tt_envs.leaderboard.runner import world_for, drive_record, suite_jobs
+from tt_envs.leaderboard.scoring import KIND_KEY, FAIL_BLOCKED
 
 __all__ = ["ShadowedAgent", "diagnose_route", "diagnose_suite", "brake_lead_s", "stall_reports", "summarize",
            "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S", "MIN_GO_S", "MIN_GO_SPEED_MS"]
@@ -205,7 +205,7 @@ def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config
     """One (route, repetition): the LB record's scores, a report per collided actor and per stall."""
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
-    world = _world_for(suite, route.town)
+    world = world_for(suite, route.town)
     reports: list[dict] = []
     seen: set[tuple[str, int]] = set()
     holder: dict[str, ShadowedAgent] = {}
@@ -229,7 +229,7 @@ def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config
         # the leaderboard counts a contact once (CollisionTest's filters): was this first contact one it counted?
         r.update(route=route.id, repetition=job.repetition, counted=any(
             abs(p[2] - r["t"]) < 1e-6 and abs(p[3] - r["xy"][0]) < 1e-6 and abs(p[4] - r["xy"][1]) < 1e-6
-            for p in counted.get(_KIND_KEY[r["kind"]], [])))
+            for p in counted.get(KIND_KEY[r["kind"]], [])))
     stalls = stall_reports(holder["a"].ticks, float(world.dt), stall_s, rules.blocked_speed_ms)
     for st in stalls:
         st.update(route=route.id, repetition=job.repetition)

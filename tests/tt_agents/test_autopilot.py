@@ -239,13 +239,13 @@ def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridloc
     Yielding until the turner's forecast has left the corridor gets through the junction by 380 s."""
     from teacher.tools.diagnose import recipe_expert
     from tt_envs.leaderboard.benchmarks import load_benchmarks
-    from tt_envs.leaderboard.runner import _scenario_kwargs, _world_for, suite_jobs
+    from tt_envs.leaderboard.runner import _scenario_kwargs, world_for, suite_jobs
 
     bench = repo_root / "teacher" / "configs" / "benchmarks_teacher.yaml"
     suite = load_benchmarks(bench).suite("teacher_val_long")
     job = next(j for j in suite_jobs(suite, 1) if j.route_id == "7")
     route = suite.route("7")
-    w = _world_for(suite, route.town)
+    w = world_for(suite, route.town)
     w.reset(job.seed, route_keypoints=route.keypoints,
             **_scenario_kwargs(w, [s.as_json() for s in suite.scenario_defs.get(route.id, [])]))
     agent = load_agent("autopilot", {**recipe_expert(), "yield_until_clear": until_clear})

@@ -60,7 +60,7 @@ from tt_envs.config import ConfigModel, deep_update
 from tt_envs.fileio import sha256_file
 from tt_envs.leaderboard.rules import Penalties, Rules
 from tt_envs.towns import expand_towns, heldout_of, town_names
-from tt_envs.world import _default_density
+from tt_envs.world import default_density
 
 __all__ = [
     "BENCHMARKS_FILENAME",
@@ -76,8 +76,8 @@ __all__ = [
 
 BENCHMARKS_FILENAME = "benchmarks.yaml"
 _REPO_ROOT = Path(__file__).resolve().parents[2]
-_CHECKOUT_YAML = _REPO_ROOT / BENCHMARKS_FILENAME
-_PACKAGED_YAML = DATA_DIR / BENCHMARKS_FILENAME
+CHECKOUT_YAML = _REPO_ROOT / BENCHMARKS_FILENAME
+PACKAGED_YAML = DATA_DIR / BENCHMARKS_FILENAME
 SCHEMA_VERSION = 1
 
 
@@ -91,9 +91,9 @@ class BenchmarkError(ValueError):
 
 def default_benchmarks_path() -> Path:
     """``benchmarks.yaml`` at the top of a source checkout, else the copy packaged in ``data/``."""
-    if _CHECKOUT_YAML.is_file() and (_REPO_ROOT / "pyproject.toml").is_file():
-        return _CHECKOUT_YAML
-    return _PACKAGED_YAML
+    if CHECKOUT_YAML.is_file() and (_REPO_ROOT / "pyproject.toml").is_file():
+        return CHECKOUT_YAML
+    return PACKAGED_YAML
 
 
 # --------------------------------------------------------------------------------------------------
@@ -151,7 +151,7 @@ class Traffic(_Model):
 
     def resolve(self, town: str) -> tuple[int, int]:
         """``(vehicles, pedestrians)`` for ``town``."""
-        dv, dp = _default_density(town)
+        dv, dp = default_density(town)
         v = int(round(dv * self.density)) if self.vehicles == "default" else int(self.vehicles)
         p = int(round(dp * self.density)) if self.pedestrians == "default" else int(self.pedestrians)
         return v, p

@@ -106,7 +106,7 @@ def suite_jobs(suite: Suite, repetitions: int | None = None) -> list[Job]:
 _WORLDS: dict[tuple, Any] = {}
 
 
-def _world_for(suite: Suite, town: str):
+def world_for(suite: Suite, town: str):
     """A World per (town, traffic, rules) in this process (towns compile once per process); the world
     measures its events under the suite's rules and ticks at their ``tick_hz``."""
     rules = suite.rules_for()
@@ -214,7 +214,7 @@ def evaluate_route(agent: AgentFactory, suite: Suite, job: Job, on_tick: Callabl
     """
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
-    world = _world_for(suite, route.town)
+    world = world_for(suite, route.town)
     weather = suite.weather_for(route, job.repetition)
     rec = drive_record(world, agent, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick, weather)
     rec["meta"].update(_provenance(suite, job, agent), traffic=dict(world.spawned), weather="".join(weather))

@@ -94,7 +94,7 @@ _SG_WINDOW, _SG_ORDER = 7, 2
 
 #: CARLA's type_id prefixes, so the messages classify like CARLA's (``static`` / ``vehicle`` / ``walker``).
 _CARLA_TYPE = {"vehicle": "vehicle", "pedestrian": "walker.pedestrian", "layout": "static.layout"}
-_KIND_KEY = {"vehicle": "collisions_vehicle", "pedestrian": "collisions_pedestrian", "layout": "collisions_layout"}
+KIND_KEY = {"vehicle": "collisions_vehicle", "pedestrian": "collisions_pedestrian", "layout": "collisions_layout"}
 
 #: Float tolerance of the time comparisons (sim time is a sum of float ticks).
 _TIME_EPS = 1e-6
@@ -256,7 +256,7 @@ class RouteScorer:
                 continue
             if any(math.hypot(x - lx, y - ly) <= r.collision_location_m for lx, ly in self._registered):
                 continue
-            k = _KIND_KEY.get(c.kind)
+            k = KIND_KEY.get(c.kind)
             if k is None:  # CARLA ignores actors of any other type
                 continue
             self.penalty *= {

@@ -118,10 +118,10 @@ class Scenario:
     def bind(self, world, rng: np.random.Generator) -> None:
         """Attach to a freshly reset world: resolve the trigger on its route, then :meth:`setup`."""
         self.rng = rng
-        self.trigger_index = self._resolve_trigger(world.route)
+        self.trigger_index = self.resolve_trigger(world.route)
         self.setup(world)
 
-    def _resolve_trigger(self, route) -> int:
+    def resolve_trigger(self, route) -> int:
         n = len(route.xy)
         i = self.route_index
         if i < n and np.linalg.norm(route.xy[i] - self.trigger_xy) < MAX_TRIGGER_OFFSET_M:

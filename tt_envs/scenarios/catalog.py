@@ -44,6 +44,6 @@ def scenario_feasible(cmap, route, entry: Mapping[str, Any] | Any) -> tuple[bool
     7, 9, 10 — T junctions often lack it), and why not. Other types: always True here."""
     sc = make_scenario(entry)
     if isinstance(sc, JunctionScenario):
-        idx = sc._resolve_trigger(route)
+        idx = sc.resolve_trigger(route)
         return type(sc).feasible_on(cmap, route, idx, sc.params)
     return True, ""

@@ -232,7 +232,7 @@ class JunctionScenario(Scenario):
             hit = np.flatnonzero(f.path[i] == plan.connector)
             if not len(hit):
                 continue
-            to_line = float(f._path_offsets()[i, hit[0]])
+            to_line = float(f.path_offsets()[i, hit[0]])
             if to_line < SYNC_FREEZE_M or es >= plan.ego_s:
                 continue  # keep the current speed through the junction
             v_a = self._actor_speed(world, plan)

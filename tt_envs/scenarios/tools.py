@@ -186,7 +186,7 @@ def lane_s(cmap, lane: int, xy) -> float:
 
 def path_distance(fleet, i: int, lane: int, s: float) -> float:
     """Distance along vehicle ``i``'s lane path from its centre to (lane, s); inf if not on it ahead."""
-    off = fleet._path_offsets()[i]
+    off = fleet.path_offsets()[i]
     hit = np.flatnonzero(fleet.path[i] == lane)
     if not len(hit):
         return math.inf
@@ -230,7 +230,7 @@ def spawn_clear(world, lane: int, s: float, kind: int, v: float, path: list[int]
             break
     # behind it: vehicles whose path reaches (lane, s)
     if f.n:
-        offs = f._path_offsets()
+        offs = f.path_offsets()
         d = np.where(f.path == lane, offs + s, np.inf)
         d = np.where(d >= 0.0, d, np.inf).min(axis=1)
         behind = np.isfinite(d)

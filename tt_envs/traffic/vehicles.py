@@ -279,7 +279,7 @@ class VehicleFleet:
     def velocity(self) -> np.ndarray:
         return self.v[:, None] * np.column_stack([np.cos(self.yaw), np.sin(self.yaw)])
 
-    def _path_offsets(self) -> np.ndarray:
+    def path_offsets(self) -> np.ndarray:
         """off[i, k]: path distance from vehicle i to the start of path[i, k]."""
         lens = self.cmap.lane_length[self.path]
         off = np.zeros_like(lens)
@@ -310,7 +310,7 @@ class VehicleFleet:
         cm = self.cmap
         n = self.n
         path = self.path
-        off = self._path_offsets()
+        off = self.path_offsets()
         half = self.length / 2.0
         v = self.v
 

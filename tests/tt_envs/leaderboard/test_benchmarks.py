@@ -45,7 +45,7 @@ from tt_envs.leaderboard.routes_io import (
     suite_filenames,
 )
 from tt_envs.leaderboard.rules import Rules
-from tt_envs.leaderboard.runner import _world_for
+from tt_envs.leaderboard.runner import world_for
 from tt_envs.towns import get_town
 
 REPO = Path(__file__).resolve().parents[3]
@@ -457,8 +457,8 @@ def test_runner_world_measures_under_the_suite_rules(mini):
     s0 = load_benchmarks(write()).suite("smoke")
     doc["suites"]["smoke"]["rules"] = {"stop_lookahead_m": 12.0, "tick_hz": 20.0}
     s1 = load_benchmarks(write()).suite("smoke")
-    w0, w1 = _world_for(s0, "town01"), _world_for(s1, "town01")
+    w0, w1 = world_for(s0, "town01"), world_for(s1, "town01")
     assert w0.config.rules == Rules() and w0.dt == pytest.approx(0.1)
     assert w1 is not w0 and w1.config.rules == s1.rules_for() and w1.config.rules.stop_lookahead_m == 12.0
     assert w1.dt == pytest.approx(0.05)
-    assert _world_for(load_benchmarks(write()).suite("smoke"), "town01") is w1  # cached per rules
+    assert world_for(load_benchmarks(write()).suite("smoke"), "town01") is w1  # cached per rules
