@@ -13,6 +13,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
+from tt_data.schema import COLLECT_CAMERA_HEIGHT, COLLECT_CAMERA_WIDTH
 from tt_envs.config import ConfigModel
 
 __all__ = ["PACKAGED_DIR", "ConfigModel", "TrainConfig", "ImageConfig", "TCPModelConfig", "TCPLossConfig", "TCPControlConfig", "TCPConfig",
@@ -22,8 +23,8 @@ __all__ = ["PACKAGED_DIR", "ConfigModel", "TrainConfig", "ImageConfig", "TCPMode
 
 #: where shipped student checkpoints live (package data): ``<model>.pt`` + ``<model>.provenance.json``
 PACKAGED_DIR = Path(__file__).resolve().parent / "checkpoints"
-#: the front camera as ``thinktwice collect`` stores it by default (tt_data.schema)
-STORED_CAMERA_HW = (192, 384)
+#: the front camera as ``thinktwice collect`` stores it by default
+STORED_CAMERA_HW = (COLLECT_CAMERA_HEIGHT, COLLECT_CAMERA_WIDTH)
 
 
 class TrainConfig(ConfigModel):
@@ -70,7 +71,7 @@ class ImageConfig(ConfigModel):
     agent declares its camera at ``source_hw``, so it sees what the collection stored."""
 
     source_hw: tuple[int, int] = Field(STORED_CAMERA_HW, description="(height, width) of the collection's cameras")
-    crop: tuple[int, int, int, int] = Field((0, 0, 192, 384), description="(top, left, height, width) in the stored image")
+    crop: tuple[int, int, int, int] = Field((0, 0, *STORED_CAMERA_HW), description="(top, left, height, width) in the stored image")
     scale: float = Field(1.0, gt=0.0, le=1.0, description="downscale factor after the crop (cv2 INTER_AREA)")
 
     @model_validator(mode="after")

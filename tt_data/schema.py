@@ -41,7 +41,9 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
+from tt_envs import constants as C
 from tt_envs.config import ConfigModel
+from tt_envs.sensors.camera import DEFAULT_FOV
 from tt_envs.sensors.weather import DAYLIGHTS, WEATHERS
 from tt_envs.towns import HELDOUT_TOWNS, TRAINING_TOWNS, expand_towns, heldout_of, town_names
 
@@ -69,7 +71,12 @@ MAP_LEVELS = (2, 3, 4, 5)
 FUTURE_STEPS = 4
 
 
-def pedestrian_height_px(width: int, fov_deg: float = 150.0, height_m: float = 1.8, distance_m: float = 20.0) -> float:
+#: The cameras a collection stores by default (see the module docstring for why 384 x 192).
+COLLECT_CAMERA_WIDTH = 384
+COLLECT_CAMERA_HEIGHT = 192
+
+
+def pedestrian_height_px(width: int, fov_deg: float = DEFAULT_FOV, height_m: float = 1.8, distance_m: float = 20.0) -> float:
     """Image height (px) of a ``height_m`` tall pedestrian ``distance_m`` ahead, square pixels."""
     f = (width / 2.0) / math.tan(math.radians(fov_deg) / 2.0)
     return f * height_m / distance_m
@@ -86,14 +93,14 @@ class CollectConfig(ConfigModel):
     driver_config: dict | None = None
     checkpoint: str | None = Field(None, description="teacher checkpoint for the labels (None: the shipped roach.zip)")
     # sensors
-    camera_width: int = Field(384, ge=16, le=4096)
-    camera_height: int = Field(192, ge=8, le=4096)
-    camera_fov: float = Field(150.0, gt=0.0, lt=180.0)
+    camera_width: int = Field(COLLECT_CAMERA_WIDTH, ge=16, le=4096)
+    camera_height: int = Field(COLLECT_CAMERA_HEIGHT, ge=8, le=4096)
+    camera_fov: float = Field(DEFAULT_FOV, gt=0.0, lt=180.0)
     label_stride: int = Field(8, ge=1, le=64)
     lidar_channels: int = Field(32, ge=1, le=128)
     lidar_horizontal_resolution: int = Field(1024, ge=8, le=8192)
     # time
-    tick_hz: float = Field(10.0, ge=1.0, le=100.0)
+    tick_hz: float = Field(C.DEFAULT_TICK_HZ, ge=1.0, le=100.0)
     frame_every: int = Field(5, ge=1, description="ticks per saved frame (10 Hz / 5 = 2 Hz)")
     episode_frames: int = Field(240, ge=8, description="saved frames per episode at most (240 = 120 s)")
     # episode draw

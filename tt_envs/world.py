@@ -30,7 +30,7 @@ from tt_envs.sensors.bev import BevConfig, BevRenderer, StaticLayers, rasterize_
 from tt_envs.sensors.measurements import imu_reading, location_to_gnss
 from tt_envs.scenarios import ScenarioManager
 from tt_envs.towns import CompiledMap, check_town_name, get_town
-from tt_envs.traffic.pedestrians import PedestrianCrowd
+from tt_envs.traffic.pedestrians import JAYWALK_SHARE, PedestrianCrowd
 from tt_envs.traffic.signals import GREEN, RED, YELLOW, SignalController
 from tt_envs.traffic.vehicles import VehicleFleet
 
@@ -68,7 +68,7 @@ class WorldConfig(ConfigModel):
     bev_size: int = Field(default=C.BEV_SIZE_PX, ge=32, le=1024)
     bev_pixels_per_meter: float = Field(default=C.BEV_PIXELS_PER_METER, ge=0.5, le=20.0)
     route_length: tuple[float, float] = (400.0, 1200.0)
-    jaywalk_share: float = Field(default=0.05, ge=0.0, le=1.0)
+    jaywalk_share: float = Field(default=JAYWALK_SHARE, ge=0.0, le=1.0)
     rules: Rules = Field(default_factory=Rules)
 
     @field_validator("route_length")

@@ -42,6 +42,8 @@ JAYWALK_SPEED_FACTOR = 1.3
 #: Gap acceptance horizons (s): crosswalks and mid-block crossings.
 GAP_S = 3.0
 JAYWALK_GAP_S = 4.0
+#: Share of the crowd that jaywalks (crosses away from crosswalks), the world's default.
+JAYWALK_SHARE = 0.05
 #: Speed assumed for vehicles when the caller gives none (m/s): conservative.
 DEFAULT_VEHICLE_SPEED_MS = 8.0
 #: Half width of the walking corridor used for gap acceptance (m): body plus a margin.
@@ -114,7 +116,7 @@ class PedestrianCrowd:
         cmap,
         n: int,
         rng: np.random.Generator,
-        jaywalk_share: float = 0.05,
+        jaywalk_share: float = JAYWALK_SHARE,
         speed_range: tuple[float, float] = (0.9, 1.7),
         jaywalk_rate: float = 0.02,
         gap_s: float = GAP_S,
