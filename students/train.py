@@ -91,14 +91,21 @@ def epoch_pool(train_set, t) -> np.ndarray:
     return pool
 
 
+#: ``model`` keys an ``init_from`` checkpoint may differ in: they change what a layer is fed, not its
+#: shape (``speed_input: false`` zeroes the speed slot of the measurement vector), so the weights load
+#: one to one and training adapts them (a copycat fine-tune of a student trained with its speed)
+INIT_FROM_MAY_DIFFER = ("speed_input",)
+
+
 def init_state(name: str, cfg: ConfigModel, path: Path) -> dict[str, torch.Tensor]:
     """The weights of student checkpoint ``path`` (``train.init_from``), checked before the run folder
-    is written: it must hold the same model with the same ``model`` config (the differing keys are named)."""
+    is written: it must hold the same model with the same ``model`` config, but for
+    :data:`INIT_FROM_MAY_DIFFER` (the differing keys are named)."""
     if not path.is_file():
         raise FileNotFoundError(f"train.init_from: {path} does not exist")
     _, theirs, net, _ = load_model(path, expect=name)  # its format and model name checked there
     mine, theirs = cfg.as_dict()["model"], theirs.as_dict()["model"]
-    diff = sorted(k for k in set(mine) | set(theirs) if mine.get(k) != theirs.get(k))
+    diff = sorted(k for k in set(mine) | set(theirs) if mine.get(k) != theirs.get(k) and k not in INIT_FROM_MAY_DIFFER)
     if diff:
         raise ValueError(f"train.init_from: {path} was trained with another model config; differing keys: model.{', model.'.join(diff)}")
     return net.state_dict()

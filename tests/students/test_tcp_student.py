@@ -263,6 +263,12 @@ def test_init_from_starts_at_the_checkpoints_weights_and_refuses_another_model_c
     with pytest.raises(ValueError, match="differing keys: model.dropout"):
         train("tcp", other, demo, tmp_path / "d", log=lambda m: None)
     assert not (tmp_path / "d").exists()  # refused before the run folder is written
+    # the copycat switch feeds the same layer a zero speed: a fine-tune from a speed-fed student loads
+    copycat = tiny_cfg(epochs=1, lr=1e-30, weight_decay=0.0, init_from=str(start))
+    copycat = copycat.replace(model=copycat.model.replace(speed_input=False))
+    train("tcp", copycat, demo, tmp_path / "f", log=lambda m: None)
+    f = torch.load(tmp_path / "f" / "last.pt", weights_only=True)["state_dict"]
+    assert all(torch.equal(a[k], f[k]) for k in params)
     with pytest.raises(FileNotFoundError, match="train.init_from"):
         train("tcp", tiny_cfg(init_from=str(tmp_path / "none.pt")), demo, tmp_path / "e", log=lambda m: None)
 
