@@ -6,6 +6,8 @@ passes, and is hashed once per process."""
 
 from __future__ import annotations
 
+import importlib.util
+import json
 import shutil
 import time
 from pathlib import Path
@@ -16,12 +18,10 @@ import pytest
 from students.registry import config_for
 from students.train import RunFolder, train
 from tt_data import integrity
-from tt_data.collect import collect
 from tt_data.dataset import DemoDataset, split_episodes
 from tt_data.episode import ShardError
 from tt_data.index import read_index
 from tt_data.integrity import IntegrityError
-from tt_data.schema import CollectConfig
 from tt_envs.fileio import sha256_file
 
 #: the tiny TCP of test_tcp_student (its 128 x 64 cameras are the demo collection's)
@@ -115,16 +115,16 @@ def test_every_reader_refuses_a_changed_file_naming_it_and_both_hashes(bad, demo
     assert not (tmp_path / "run" / "state.pt").exists()
     assert not (tmp_path / "agg").exists() or not any((tmp_path / "agg").iterdir())
 
-    pytest.importorskip("minari")
-    from tt_data.minari_export import export_minari
-
-    with pytest.raises(IntegrityError, match=want):
-        export_minari(root, "thinktwice/bad-v0", root=tmp_path / "minari")
-
-    cfg = CollectConfig.from_dict(read_index(root)["config"])
-    with pytest.raises(IntegrityError, match=want):
-        collect(cfg, root, resume=True)
-    assert f.is_file()  # refused, not silently re-collected or deleted
+    conf = tmp_path / "collect.json"  # the collection's own config: a resume of the same plan
+    conf.write_text(json.dumps(read_index(root)["config"]))
+    frames = str(read_index(root)["frames"])
+    more = {"collect --resume": ["collect", "--out", str(root), "--frames", frames, "--config", str(conf), "--resume"]}
+    if importlib.util.find_spec("minari") is not None:
+        more["data export-minari"] = ["data", "export-minari", str(root), "thinktwice/bad-v0", "--minari-root", str(tmp_path / "m")]
+    for what, argv in more.items():
+        code, out = _cli(argv, capsys)
+        assert code == 2 and want in out and got in out, (what, out)
+    assert f.is_file() and sha256_file(f) == got  # refused, not silently re-collected or deleted
 
 
 def test_trust_data_skips_the_check(demo, tmp_path, capsys):
