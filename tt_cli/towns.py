@@ -30,7 +30,7 @@ CONTROL_COLOUR = {"signal": (40, 200, 40), "stop": (30, 30, 220), "none": (200, 
 def _default(ctx: typer.Context) -> None:
     """List the preset towns (``thinktwice towns list --towns gen:0-9`` lists generated ones)."""
     if ctx.invoked_subcommand is None:
-        list_towns()
+        list_towns(towns="")  # called as a function: its option defaults are typer OptionInfo objects
 
 
 @towns_app.command("list")
