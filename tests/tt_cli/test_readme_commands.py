@@ -6,11 +6,13 @@ from __future__ import annotations
 
 import re
 import shlex
+from pathlib import Path
 
 import typer
 
 from tt_cli.main import app, main
-from tests.conftest import REPO_ROOT
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 def _readme_commands() -> list[str]:
