@@ -23,6 +23,7 @@ from students.config import PACKAGED_DIR
 from students.train import RunFolder
 from teacher.tools.ship import scored_results
 from tt_envs.fileio import atomic_write_bytes, sha256_file
+from tt_envs.provenance import session_machines
 
 __all__ = ["curves", "ship", "MAX_SHIPPED_BYTES"]
 
@@ -106,7 +107,7 @@ def ship(run: str | Path, evals: list[str | Path], *, checkpoint: str | Path | N
                  "train_frames": doc.get("train_frames"), "val_frames": doc.get("val_frames")},
         "training": {"commands": [s.get("command") for s in sessions], "commits": [s.get("commit") for s in sessions],
                      "seed": doc["config"]["train"]["seed"], "wall_time_s": round(state_wall, 1),
-                     "machine": "2-core CPU (the project's dev machine), no GPU", "metrics": _rows(rf.metrics)},
+                     "machines": session_machines(sessions), "metrics": _rows(rf.metrics)},
         "evaluation": results, "config": doc["config"], "note": note,
     }
     atomic_write_bytes(dest, src.read_bytes())

@@ -28,7 +28,6 @@ import json
 import math
 import resource
 import signal
-import subprocess
 import sys
 import threading
 import time
@@ -52,6 +51,7 @@ from tt_data.episode import ShardError
 from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json, sha256_file
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.runner import run_suite
+from tt_envs.provenance import git_commit, machine
 
 __all__ = ["train", "RunFolder", "EpochSampler", "frames_for", "loss_for", "lr_at", "ResumeError"]
 
@@ -159,14 +159,6 @@ def lr_at(step: int, steps_per_epoch: int, t) -> float:
         total = max(1, t.epochs * steps_per_epoch)
         return t.lr * 0.5 * (1.0 + math.cos(math.pi * min(step, total) / total))
     return t.lr * t.step_gamma ** ((step // max(1, steps_per_epoch)) // t.step_epochs)
-
-
-def _commit() -> str | None:
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True,
-                              cwd=Path(__file__).resolve().parent).stdout.strip()
-    except Exception:  # noqa: BLE001 - not a checkout
-        return None
 
 
 def _autocast(amp: str, device: str):
@@ -395,7 +387,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
 
         writer = SummaryWriter(str(rf.tb), purge_step=st["step"] + 1 if resume else None)
     sessions = json.loads(rf.sessions.read_text()) if rf.sessions.is_file() else {"sessions": []}
-    session = {"command": command or " ".join(sys.argv), "commit": _commit(), "started": time.strftime("%Y-%m-%d %H:%M:%S"),
+    session = {"command": command or " ".join(sys.argv), "commit": git_commit(), "machine": machine(), "started": time.strftime("%Y-%m-%d %H:%M:%S"),
                "from_step": st["step"], "world_size": info.world, "device": info.device, "threads": threads}
     t0 = time.perf_counter()
     elapsed0 = float(st["elapsed_s"])

@@ -16,7 +16,6 @@ from the newest PPO checkpoint or the last finished DAgger iteration, with the r
 
 from __future__ import annotations
 
-import subprocess
 import sys
 import time
 from collections.abc import Callable, Mapping
@@ -36,6 +35,7 @@ from tt_agents.registry import agent_factory
 from tt_envs.config import ConfigError, deep_update
 from tt_envs.fileio import append_csv_row, atomic_write_bytes
 from tt_envs.leaderboard.runner import run_suite
+from tt_envs.provenance import git_commit, machine
 
 __all__ = ["REPO_ROOT", "train", "evaluate_checkpoint", "WallClock", "EvalBook"]
 
@@ -61,24 +61,12 @@ def evaluate_checkpoint(path: str | Path, cfg: TeacherConfig, out_dir: str | Pat
     }
 
 
-def _git_commit() -> str | None:
-    try:
-        r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO_ROOT, capture_output=True, text=True, timeout=10)
-        if r.returncode != 0:
-            return None
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPO_ROOT,
-                               capture_output=True, text=True, timeout=10).stdout.strip()
-        return r.stdout.strip() + ("-dirty" if dirty else "")
-    except (OSError, subprocess.SubprocessError):
-        return None
-
-
 def _note_session(run: RunDir, seed: int) -> None:
-    """Append this session (command line, commit, start time, seed) to ``run.json`` (provenance)."""
+    """Append this session (command line, commit, machine, start time, seed) to ``run.json`` (provenance)."""
     doc = run.read_json(run.sessions) or {"sessions": []}
     doc["sessions"].append({"command": " ".join([Path(sys.argv[0]).name, *sys.argv[1:]]),
-                            "commit": _git_commit(), "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
-                            "seed": int(seed)})
+                            "commit": git_commit(), "machine": machine(),
+                            "started": time.strftime("%Y-%m-%d %H:%M:%S %Z"), "seed": int(seed)})
     run.write_json(run.sessions, doc)
 
 

@@ -40,10 +40,9 @@ the corridor that needs more than ``hazard_decel`` is an emergency brake (thrott
 Roach's expert's hazard rule (SPEC §7) adapted: ``self.debug["hazard"]`` says when, and
 ``self.debug`` also names the binding constraint (``reason``, ``actor``) for data collection.
 
-Measured (``thinktwice eval --agent autopilot --suite town05_long``, 3 repetitions): RC 100 on all 30
-records, no collision, no red light, no outside-lane; the only infractions are the stop-sign
-passes the simulation core reports without the ego ever entering the sign's area (its 20 m
-look-ahead is one point, not CARLA's every point of the 20 m).
+Known limit: the stop-sign rule looks 20 m ahead at one point, not at CARLA's every point of the
+20 m, so a stop sign whose area the ego never enters can still be reported as passed. Its scores are
+in the README's results.
 
 Everything per tick is whole-array numpy over the actors near the ego (no per-actor Python loops).
 """

@@ -17,7 +17,6 @@ refused, naming the differing keys.
 
 from __future__ import annotations
 
-import json
 import multiprocessing as mp
 import os
 import resource
@@ -294,6 +293,3 @@ def _fields_doc(cfg: CollectConfig) -> list[dict]:
     return [{"name": f.name, "dtype": f.dtype, "shape": list(f.shape), "codec": f.codec, "doc": f.doc}
             for f in frame_fields(cfg, tio.bev_shape, tio.map_shapes())]
 
-
-def config_from_json(path: str | Path) -> dict:
-    return json.loads(Path(path).read_text())

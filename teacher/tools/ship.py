@@ -21,6 +21,7 @@ from typing import Any
 from teacher.checkpoint import PACKAGED_CHECKPOINT
 from teacher.run_dir import RunDir
 from tt_envs.fileio import atomic_write_bytes, sha256_file
+from tt_envs.provenance import session_machines
 
 __all__ = ["PACKAGED_PROVENANCE", "MAX_SHIPPED_BYTES", "suite_result", "scored_results", "ship"]
 
@@ -106,7 +107,7 @@ def ship(run: str | Path | RunDir, evals: list[str | Path], *, checkpoint: str |
             "commits": [s.get("commit") for s in sessions],
             "seed": seed,
             "wall_time_s": (rd.read_json(rd.wall) or {}).get("elapsed_s"),
-            "machine": "2-core CPU (the project's dev machine), no GPU",
+            "machines": session_machines(sessions),
             "validation_curve": [{"tag": r["tag"], "timesteps": int(r["timesteps"] or 0),
                                   **{k: float(r[k]) for k in ("ds", "rc", "is")}} for r in curve],
         },

@@ -30,13 +30,19 @@ def test_ship_writes_the_checkpoint_and_its_provenance(tiny_model, tmp_path):
     run.mkdir()
     shutil.copyfile(path, run / "best.zip")
     (run / "wall.json").write_text(json.dumps({"elapsed_s": 123.4}))
-    (run / "run.json").write_text(json.dumps({"sessions": [{"command": "thinktwice teacher train", "commit": "abc", "seed": 0}]}))
+    box = {"cpu": "Some CPU", "cores": 16, "gpu": None}
+    (run / "run.json").write_text(json.dumps({"sessions": [
+        {"command": "thinktwice teacher train", "commit": "abc", "seed": 0},
+        {"command": "thinktwice teacher train --resume", "commit": "def", "seed": 0, "machine": box},
+        {"command": "thinktwice teacher train --resume", "commit": "def", "seed": 0, "machine": box}]}))
     ev = _fake_eval(tmp_path / "ev", run / "best.zip")
     dest = tmp_path / "pkg" / "roach.zip"
     prov = ship(run, [ev], dest=dest)
     assert dest.is_file() and sha256_file(dest) == prov["sha256"] == sha256_file(path)
     saved = json.loads((tmp_path / "pkg" / "roach.provenance.json").read_text())
-    assert saved["training"]["wall_time_s"] == 123.4 and saved["training"]["commits"] == ["abc"]
+    assert saved["training"]["wall_time_s"] == 123.4 and saved["training"]["commits"] == ["abc", "def", "def"]
+    # the machines the sessions recorded, once each; the session from before machines were recorded says so
+    assert saved["training"]["machines"] == [{"recorded": False}, box]
     assert saved["evaluation"][0]["suite"] == "town05_long" and saved["evaluation"][0]["ds"] == 80.0
     # results of another checkpoint are refused
     other = tmp_path / "other.zip"

@@ -25,9 +25,8 @@ than ``DENSE_ROUTE_SPACING_M`` (1 m) apart. Labels: connector points carry the c
 (LEFT / RIGHT / STRAIGHT; LANEFOLLOW on bends), lane-change points CHANGELANELEFT / CHANGELANERIGHT,
 all others LANEFOLLOW. During a change a point's lane is the lane it is nearer to.
 
-Performance (2-core Xeon, measured): the graph build takes ~4 ms once per map; after it, a 2.3 km
-route through 3 keypoints in ``town05`` plans in ~2 ms and a 2 km route through its ~35
-:func:`route_keypoints` in ~3-7 ms, well under the 50 ms budget; ``random_route`` takes ~2 ms.
+The lane graph is built once per map and cached, so planning a route is a shortest-path search plus a
+resampling; ``perf/bench_route.py`` times both.
 """
 
 from __future__ import annotations
@@ -531,7 +530,7 @@ def plan_route(
     within 90° of it); consecutive keypoints are joined by the cheapest lane path (lane changes
     allowed at ``lane_change_cost`` m each) and the result is sampled every ``spacing`` m (at most).
     Raises ``ValueError`` naming the keypoint that cannot be reached from the previous one.
-    After the first call on a map (graph build), a 2 km route in town05 plans in a few ms.
+    The first call on a map also builds its lane graph (``perf/bench_route.py`` times both).
     """
     kp = np.atleast_2d(np.asarray(keypoints, dtype=np.float64))
     if kp.ndim != 2 or kp.shape[1] != 2 or len(kp) == 0:

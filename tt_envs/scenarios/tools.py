@@ -184,17 +184,6 @@ def lane_s(cmap, lane: int, xy) -> float:
     return best_s
 
 
-def path_distance(fleet, i: int, lane: int, s: float) -> float:
-    """Distance along vehicle ``i``'s lane path from its centre to (lane, s); inf if not on it ahead."""
-    off = fleet.path_offsets()[i]
-    hit = np.flatnonzero(fleet.path[i] == lane)
-    if not len(hit):
-        return math.inf
-    d = off[hit] + s
-    d = d[d >= 0.0]
-    return float(d.min()) if len(d) else math.inf
-
-
 def spawn_clear(world, lane: int, s: float, kind: int, v: float, path: list[int]) -> bool:
     """Whether a vehicle of ``kind`` can appear at (lane, s) driving ``v`` along ``[lane] + path``
     without touching anyone, and with room to brake for whoever is ahead of or behind it."""

@@ -46,10 +46,8 @@ column is a vertical plane through the camera, which gives an exact, vectorized 
    to pixels and z-tested against the runs, which also gives their bottom faces.
 
 All cameras of one size are rendered side by side as one wide image, so every per-pixel pass is a
-single call. Cost (``perf/bench_camera.py``, town05 with 120 vehicles and 60 pedestrians, the default
-rig, RGB + depth + semantic, one core, on a shared 2-core dev VM): about 5–7 ms per tick for the four
-cameras in ClearNoon (≈ 1.5 ms per camera), +1.5 ms for the other weathers (fog / wet sheen folded into
-one material × depth-bin colour table).
+single call; the weathers other than ClearNoon fold fog and wet sheen into one material × depth-bin
+colour table, so they cost one more look-up per pixel. ``perf/bench_camera.py`` times the rig.
 
 Tilted cameras (pitch or roll ≠ 0) are rendered as a level virtual camera at the same place and yaw
 covering their field of view, then warped with nearest-neighbour sampling (a pure rotation is a

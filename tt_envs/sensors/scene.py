@@ -438,16 +438,6 @@ class StaticScene:
         solids, elevated = _static_prisms(cmap)
         return cls(cmap.name, ground, origin, ppm, solids, elevated, int(len(cmap.approach_control)))
 
-    def ground_at(self, xy: ArrayLike) -> np.ndarray:
-        """Ground material under world points ``(..., 2)`` (grass outside the raster)."""
-        p = np.asarray(xy, np.float64)
-        col = np.floor((p[..., 0] - self.origin_xy[0]) * self.pixels_per_meter).astype(np.int64)
-        row = np.floor((p[..., 1] - self.origin_xy[1]) * self.pixels_per_meter).astype(np.int64)
-        h, w = self.ground.shape
-        ok = (col >= 0) & (col < w) & (row >= 0) & (row < h)
-        out = np.full(p.shape[:-1], M_GRASS, np.uint8)
-        out[ok] = self.ground[row[ok], col[ok]]
-        return out
 
 
 def _rasterize_ground(cmap, ppm: float) -> tuple[np.ndarray, tuple[float, float]]:

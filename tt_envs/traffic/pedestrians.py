@@ -407,10 +407,6 @@ class PedestrianCrowd:
         """(n,) on the carriageway: crossing at a crosswalk or jaywalking (vehicles must watch them)."""
         return (self.edge_is_crosswalk[self.edge] & ~self.waiting) | self.jaywalking
 
-    def kerb_mask(self) -> np.ndarray:
-        """(n,) standing at a kerb waiting to cross."""
-        return self.waiting.copy()
-
     # --- tick ----------------------------------------------------------------------------------
     def step(
         self,

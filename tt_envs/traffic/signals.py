@@ -202,12 +202,3 @@ class SignalController:
         own_local = np.mod(t + self._cw_own_shift, self.cycle)
         ok = (other_local < self.walk_window) & (own_local >= self.green + self.yellow)
         return ok | ~self.crosswalk_signal
-
-    def walk_time_left(self, t: float) -> np.ndarray:
-        """(C,) seconds left in the walk window (0 when closed; inf for unsignalized crosswalks)."""
-        if self.num_crosswalks == 0:
-            return np.zeros(0)
-        other_local = np.mod(t + self._cw_other_shift, self.cycle)
-        out = np.maximum(self.walk_window - other_local, 0.0)
-        out[~self.crosswalk_signal] = np.inf
-        return out
