@@ -17,9 +17,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from tt_envs.fileio import atomic_write_bytes
-from tt_envs.leaderboard.benchmarks import (CHECKOUT_YAML, PACKAGED_YAML, BenchmarkError, load_benchmarks,
-                                            packaged_yaml_text)
+from tt_envs.leaderboard.benchmarks import BenchmarkError, load_benchmarks
 from tt_envs.leaderboard.routes_io import (DATA_DIR, DEFAULT_SEED, SCENARIO_TYPES, SUITE_NAMES, TRAINING_RANGE_M,
                                            TRAINING_ROUTES, generate_routes, generate_suite, plan_route_def, save_routes,
                                            save_scenarios, suite_filenames)
@@ -102,17 +100,6 @@ def _write(table: Table, folder: Path, label: str, routes, scen, seed: int) -> N
     lengths = np.array([r.length for r in routes])
     table.add_row(label, str(len(routes)), f"{lengths.min():.0f}", f"{lengths.mean():.0f}", f"{lengths.max():.0f}",
                   str(sum(len(v) for v in scen.values())), f"{xml_name}, {json_name}")
-
-
-@routes_app.command("sync-yaml")
-def sync_yaml() -> None:
-    """Rewrite the packaged copy of benchmarks.yaml from the checkout's top-level file."""
-    if not CHECKOUT_YAML.is_file():
-        console.print(f"[red]no {CHECKOUT_YAML}: run this from a source checkout[/red]")
-        raise typer.Exit(2)
-    atomic_write_bytes(PACKAGED_YAML, packaged_yaml_text(CHECKOUT_YAML.read_text()).encode())
-    load_benchmarks(PACKAGED_YAML)  # must validate where it lies
-    console.print(f"wrote {PACKAGED_YAML}")
 
 
 def render_route(cmap, dense, scenarios=(), title: str = "", pixels_per_meter: float | None = None) -> np.ndarray:

@@ -70,7 +70,6 @@ __all__ = [
     "Traffic",
     "default_benchmarks_path",
     "load_benchmarks",
-    "packaged_yaml_text",
     "suite_digest",
 ]
 
@@ -90,7 +89,8 @@ class BenchmarkError(ValueError):
 
 
 def default_benchmarks_path() -> Path:
-    """``benchmarks.yaml`` at the top of a source checkout, else the copy packaged in ``data/``."""
+    """``benchmarks.yaml`` at the top of a source checkout (a link to the packaged file, so results
+    name the path a user sees), else the packaged file in ``data/``."""
     if CHECKOUT_YAML.is_file() and (_REPO_ROOT / "pyproject.toml").is_file():
         return CHECKOUT_YAML
     return PACKAGED_YAML
@@ -484,15 +484,6 @@ def load_benchmarks(path: str | Path | None = None) -> Benchmarks:
     if errors:
         raise BenchmarkError(errors)
     return bm
-
-
-_DATA_PREFIX = "tt_envs/leaderboard/data/"
-
-
-def packaged_yaml_text(text: str) -> str:
-    """The packaged copy of a checkout's ``benchmarks.yaml``: the data folder prefix dropped from the
-    ``routes:`` / ``scenarios:`` paths (the copy lives in that folder); everything else unchanged."""
-    return re.sub(r"^(\s*(?:routes|scenarios):\s*)" + re.escape(_DATA_PREFIX), r"\1", text, flags=re.M)
 
 
 def suite_digest(suite: Suite) -> str:

@@ -90,7 +90,7 @@ __all__ = [
     "write_suite",
 ]
 
-#: The packaged route/scenario files (and the packaged copy of ``benchmarks.yaml``).
+#: The packaged route/scenario files and ``benchmarks.yaml`` (a checkout's top-level one links to it).
 DATA_DIR = Path(__file__).resolve().parent / "data"
 
 #: Longest6's six weathers and six daylights (SPEC §5); "Clear" is the default (Town05 Long).

@@ -19,7 +19,6 @@ from tt_envs.leaderboard.benchmarks import (
     Benchmarks,
     default_benchmarks_path,
     load_benchmarks,
-    packaged_yaml_text,
     suite_digest,
 )
 from tt_cli.routes import routes_app
@@ -86,15 +85,19 @@ def test_packaged_benchmarks_load(bm):
             assert "town05" not in s.towns and all(r.town != "town05" for r in s.route_defs)
 
 
-def test_packaged_copy_matches_checkout(bm):
-    packaged = DATA_DIR / "benchmarks.yaml"
-    assert packaged.read_text() == packaged_yaml_text((REPO / "benchmarks.yaml").read_text()), (
-        "tt_envs/leaderboard/data/benchmarks.yaml is stale: run `thinktwice routes sync-yaml`"
-    )
+def test_one_benchmarks_file_the_checkout_links_to_the_packaged_one(bm):
+    """There is one benchmarks.yaml: the packaged one; a checkout's top-level file is a link to it, so
+    both load the same suites (same digests) and a result names the path the user ran with."""
+    from tt_envs.leaderboard.benchmarks import default_benchmarks_path
+
+    top, packaged = REPO / "benchmarks.yaml", DATA_DIR / "benchmarks.yaml"
+    assert top.is_symlink() and top.resolve() == packaged.resolve()
+    assert default_benchmarks_path() == top
     pk = load_benchmarks(packaged)
     assert pk.names() == bm.names()
     for name in bm.names():
         assert suite_digest(pk.suite(name)) == suite_digest(bm.suite(name))
+        assert bm.suite(name).routes_path.parent == DATA_DIR.resolve()
 
 
 # --- schema errors ------------------------------------------------------------------------------

@@ -1,12 +1,12 @@
 # thinktwice-gym leaderboard: every suite and every rule number that scores are measured under.
 #
-# Schema: tt_envs/leaderboard/benchmarks.py (unknown keys are errors). Route / scenario paths are
-# relative to this file. Effective rules of a suite = code defaults (tt_envs/leaderboard/rules.py)
+# Schema: tt_envs/leaderboard/benchmarks.py (unknown keys are errors). This file lives in
+# tt_envs/leaderboard/data/ next to the route and scenario files (so an installed package has it);
+# the top-level benchmarks.yaml of a checkout is a link to it. Route / scenario paths are relative
+# to this folder. Effective rules of a suite = code defaults (tt_envs/leaderboard/rules.py)
 # <- top-level `rules` <- the suite's `rules`; every result records suite_digest() =
 # hash(effective rules, route file bytes, scenario file bytes). The route/scenario files are generated deterministically by
-# `thinktwice routes generate --suite all` (seed 2023). The copy in
-# tt_envs/leaderboard/data/benchmarks.yaml is this file with the data folder prefix removed from
-# the paths (`thinktwice routes sync-yaml` rewrites it); a test keeps the two identical.
+# `thinktwice routes generate --suite all` (seed 2023).
 version: 1
 description: CARLA Leaderboard 1.0 rules (SPEC 3) and the Town05 Long / Longest6 suites (SPEC 5) on our towns.
 
