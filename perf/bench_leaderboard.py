@@ -13,7 +13,7 @@ import tempfile
 import time
 
 from tt_agents.registry import agent_factory
-from tt_envs.leaderboard.runner import run_suite
+from tt_leaderboard.runner import run_suite
 
 
 def main() -> None:

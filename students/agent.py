@@ -15,11 +15,11 @@ from typing import Any
 import numpy as np
 
 from students.config import PACKAGED_DIR
-from tt_agents.base import Agent
 from tt_envs import constants as C
 from tt_envs.config import ConfigModel
 from tt_envs.route.planning import RoutePlanner, ego_frame_target
 from tt_envs.sensors.measurements import gnss_to_local, yaw_from_compass
+from tt_leaderboard.agent import Agent
 
 __all__ = ["StudentAgent", "StudentAgentConfig", "Localised"]
 

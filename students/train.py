@@ -50,7 +50,7 @@ from tt_data import integrity
 from tt_data.episode import ShardError
 from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json, sha256_file
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.leaderboard.runner import run_suite
+from tt_leaderboard.runner import run_suite
 from tt_envs.provenance import git_commit, machine
 
 __all__ = ["train", "RunFolder", "EpochSampler", "frames_for", "loss_for", "lr_at", "ResumeError"]
@@ -284,6 +284,207 @@ def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, A
         yield batch
 
 
+def open_run(name: str, cfg: ConfigModel, rf: RunFolder, data: Path, index_sha: str | None, resume: bool,
+             resume_overrides: dict[str, Any] | None) -> ConfigModel:
+    """The config this session trains with: ``cfg`` for a new run (refused where ``rf`` already holds
+    one); on ``resume`` the run's stored config with ``resume_overrides`` of :data:`RESUMABLE_KEYS`
+    applied (refused for another model, another data index, or a key outside that list)."""
+    if not resume:
+        if rf.state.is_file() or rf.config.is_file():
+            raise ResumeError(f"--out: {rf.root} already holds a run; pass --resume to continue it or choose another folder")
+        return cfg
+    if not rf.state.is_file():
+        raise ResumeError(f"--resume: {rf.state} does not exist (nothing to resume in {rf.root})")
+    doc = json.loads(rf.config.read_text())
+    if doc["model"] != name:
+        raise ResumeError(f"--resume: {rf.root} trains {doc['model']!r}, not {name!r}")
+    stored = student(name).config.from_dict(doc["config"])
+    if resume_overrides:
+        bad = sorted(set(resume_overrides) - set(RESUMABLE_KEYS))
+        if bad:
+            raise ResumeError(f"--resume: train.{bad[0]} cannot change on resume (only train.{', train.'.join(RESUMABLE_KEYS)})")
+        stored = stored.replace(train=stored.train.replace(**resume_overrides))  # type: ignore[attr-defined]
+    if index_sha != doc.get("data_index_sha256"):
+        raise ResumeError(f"--resume: the index of {data} differs from the run's ({doc.get('data')})")
+    return stored
+
+
+def write_run_config(rf: RunFolder, name: str, cfg: ConfigModel, data: Path, index_sha: str | None, train_set: Any,
+                     val_set: Any, pool: np.ndarray, facts: dict, teacher_ckpt: Path | None) -> None:
+    """``config.json``: the model, the resolved config, the data and the sha256 of every file the run
+    starts from (the data index, ``init_from``, the teacher, ``backbone_from``)."""
+    t = cfg.train  # type: ignore[attr-defined]
+    rf.root.mkdir(parents=True, exist_ok=True)
+    atomic_write_json(rf.config, {"model": name, "config": cfg.as_dict(), "data": str(data.resolve()),
+                                  "data_index_sha256": index_sha,
+                                  "train_frames": len(train_set), "val_frames": len(val_set),
+                                  "epoch_items": len(pool), **facts,
+                                  **({"init_from_sha256": sha256_file(Path(t.init_from))} if t.init_from else {}),
+                                  **({"teacher_checkpoint": str(teacher_ckpt), "teacher_sha256": sha256_file(teacher_ckpt)}
+                                     if teacher_ckpt is not None else {}),
+                                  **({"backbone_from_sha256": sha256_file(Path(t.backbone_from))} if t.backbone_from else {})})
+
+
+def build_student(name: str, cfg: ConfigModel, device: str, init: dict[str, torch.Tensor] | None, fresh: bool,
+                  teacher_ckpt: Path | None, facts: dict, say: Callable[[str], None]) -> torch.nn.Module:
+    """The student network, seeded with ``train.seed``: ``init_from``'s weights, or on a ``fresh`` run
+    the perception backbone (``backbone_from``) and the teacher's layers (``teacher_init``) loaded in."""
+    t = cfg.train  # type: ignore[attr-defined]
+    torch.manual_seed(t.seed)
+    net = build_model(name, cfg).to(device)
+    if init is not None:
+        net.load_state_dict(init)
+    elif fresh:
+        if t.backbone_from:
+            say(f"backbone_from: {load_backbone(net, t.backbone_from)} tensors from {t.backbone_from}")
+        if teacher_ckpt is not None:
+            loaded = load_teacher_layers(net, teacher_ckpt, target_scales(facts))
+            say(f"teacher_init ({t.teacher_init}): {len(loaded)} tensors from {teacher_ckpt}")
+    return net
+
+
+class _Session:
+    """One session of a run: the network, optimizer and progress ``st`` of :func:`train`'s loop, and
+    what each optimizer step, epoch end and state save does with them.
+
+    ``st`` holds the epoch, the batch within it, the step, the time spent, the best val loss and the
+    current epoch's running loss sums, so a resumed epoch reports the same means."""
+
+    def __init__(self, name: str, cfg: ConfigModel, rf: RunFolder, info: DistInfo, net: torch.nn.Module,
+                 resume: bool, command: str | None, threads: int, say: Callable[[str], None]) -> None:
+        self.name, self.cfg, self.rf, self.info, self.net, self.say = name, cfg, rf, info, net, say
+        t = self.t = cfg.train  # type: ignore[attr-defined]
+        self.opt = torch.optim.AdamW(net.parameters(), lr=t.lr, weight_decay=t.weight_decay)
+        self.st: dict[str, Any] = {"epoch": 0, "batch": 0, "step": 0, "elapsed_s": 0.0, "best_val": None, "sums": {}}
+        if resume:
+            s = torch.load(rf.state, map_location=info.device, weights_only=False)
+            net.load_state_dict(s["model"])
+            self.opt.load_state_dict(s["optimizer"])
+            torch.set_rng_state(s["rng"])
+            self.st = {"sums": {}, **s["progress"]}
+            _truncate_csv(rf.log, "step", self.st["step"])
+            _truncate_csv(rf.metrics, "step", self.st["step"])
+        self.ddp = torch.nn.parallel.DistributedDataParallel(net) if info.world > 1 else net
+        self.loss_fn = loss_for(name)
+        self.forward = student(name).forward_fn()
+        self.autocast, self.scaler = _autocast(t.amp, info.device)
+        self.held = teacher_parameters(net) if t.teacher_init in ("frozen", "warmup") else []
+        self.writer = None
+        if info.main:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self.writer = SummaryWriter(str(rf.tb), purge_step=self.st["step"] + 1 if resume else None)
+        self.sessions = json.loads(rf.sessions.read_text()) if rf.sessions.is_file() else {"sessions": []}
+        self.session = {"command": command or " ".join(sys.argv), "commit": git_commit(), "machine": machine(),
+                        "started": time.strftime("%Y-%m-%d %H:%M:%S"), "from_step": self.st["step"],
+                        "world_size": info.world, "device": info.device, "threads": threads}
+        self.t0 = time.perf_counter()
+        self.elapsed0 = float(self.st["elapsed_s"])
+
+    def elapsed(self) -> float:
+        """Training time of the run so far, all sessions."""
+        return self.elapsed0 + time.perf_counter() - self.t0
+
+    def save_state(self) -> None:
+        """``state.pt`` (weights, optimizer, RNG, progress) and this session's line in ``sessions.json``."""
+        st = self.st
+        st["elapsed_s"] = self.elapsed()
+        if self.info.main:
+            buf = io.BytesIO()
+            torch.save({"model": self.net.state_dict(), "optimizer": self.opt.state_dict(), "rng": torch.get_rng_state(),
+                        "progress": dict(st)}, buf)
+            atomic_write_bytes(self.rf.state, buf.getvalue())
+            self.session["wall_s"] = round(time.perf_counter() - self.t0, 1)
+            self.session["to_step"] = st["step"]
+            atomic_write_json(self.rf.sessions, {"sessions": self.sessions["sessions"] + [self.session]})
+        barrier(self.info)
+
+    def budget_spent(self) -> bool:
+        return self.t.wall_budget_s is not None and self.elapsed() >= self.t.wall_budget_s
+
+    def step(self, batch: dict[str, torch.Tensor], lr: float) -> tuple[float, dict[str, float]]:
+        """One optimizer step on ``batch`` at learning rate ``lr``: (loss, its terms). The teacher's layers
+        get no gradient while ``teacher_init`` holds them."""
+        t, opt, scaler = self.t, self.opt, self.scaler
+        for g in opt.param_groups:
+            g["lr"] = lr
+        batch = _to(batch, self.info.device)
+        with self.autocast:
+            total, parts = self.loss_fn(self.forward(self.ddp, batch), batch, self.cfg.loss)  # type: ignore[attr-defined]
+        opt.zero_grad(set_to_none=True)
+        if scaler is not None:
+            scaler.scale(total).backward()
+            scaler.unscale_(opt)
+        else:
+            total.backward()
+        if self.held and frozen_now(t.teacher_init, self.st["step"], t.teacher_init_warmup_steps):
+            for p in self.held:
+                p.grad = None  # AdamW skips them: no moment, no weight decay
+        if t.grad_clip:
+            torch.nn.utils.clip_grad_norm_(self.net.parameters(), t.grad_clip)
+        if scaler is not None:
+            scaler.step(opt)
+            scaler.update()
+        else:
+            opt.step()
+        self.st["step"] += 1
+        self.st["batch"] += 1
+        return float(total.detach()), parts
+
+    def log_step(self, lr: float, loss_v: float, parts: dict[str, float], sps: float) -> None:
+        """A ``train_log.csv`` row, the TensorBoard scalars and the console line of one logged step."""
+        st, writer = self.st, self.writer
+        rec = {"step": st["step"], "epoch": st["epoch"], "lr": lr, "loss": loss_v, **parts,
+               "samples_per_s": round(sps, 2), "elapsed_s": round(self.elapsed(), 1)}
+        append_csv_row(self.rf.log, rec)
+        for k in ("loss", *parts):
+            writer.add_scalar(f"train/{k}", rec[k], st["step"])  # type: ignore[union-attr]
+        writer.add_scalar("train/lr", lr, st["step"])  # type: ignore[union-attr]
+        writer.add_scalar("train/samples_per_s", sps, st["step"])  # type: ignore[union-attr]
+        self.say(f"epoch {st['epoch']:3d} step {st['step']:6d}  loss {loss_v:.4f}  lr {lr:.2e}  {sps:6.1f} samples/s")
+
+    def end_epoch(self, val_set: Any, spe: int, seen: int, ep_wall: float) -> dict[str, Any]:
+        """Close the epoch: val loss, ``last.pt`` (and ``best.pt`` on a new lowest val loss), the state,
+        the optional closed loop, and the ``metrics.csv`` row (returned)."""
+        st, t, info, rf, name = self.st, self.t, self.info, self.rf, self.name
+        train_means = {k: v / max(1, st["batch"]) for k, v in st["sums"].items()}
+        st["epoch"] += 1
+        st["batch"] = 0
+        st["sums"] = {}
+        row: dict[str, Any] = {}
+        val: dict[str, float] = {}
+        if info.main:
+            vl = DataLoader(val_set, batch_size=t.batch_size // info.world, num_workers=t.num_workers,
+                            generator=torch.Generator().manual_seed(t.seed))
+            val = evaluate(self.net, vl, self.loss_fn, self.forward, self.cfg, info.device, t.max_val_batches) if len(val_set) else {}
+            meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
+            save_model(rf.last, name, self.cfg, self.net, meta)
+            if val and (st["best_val"] is None or val["loss"] < st["best_val"]):
+                st["best_val"] = val["loss"]
+                save_model(rf.best, name, self.cfg, self.net, meta)
+            elif not val and not rf.best.exists():
+                save_model(rf.best, name, self.cfg, self.net, meta)
+            row = {"epoch": st["epoch"], "step": st["step"], "lr": lr_at(st["step"], spe, t),
+                   **{f"train_{k}": round(v, 6) for k, v in train_means.items()},
+                   **{f"val_{k}": round(v, 6) for k, v in val.items()},
+                   "samples_per_s": round(seen / max(ep_wall, 1e-9), 2), "epoch_wall_s": round(ep_wall, 1),
+                   "elapsed_s": round(self.elapsed(), 1),
+                   "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
+                   "closed_loop_ds": "", "closed_loop_rc": "", "closed_loop_is": ""}  # every row, one CSV header
+        self.save_state()  # before the closed loop: an error there costs no training
+        if info.main:
+            if t.closed_loop_every and st["epoch"] % t.closed_loop_every == 0:
+                row.update({f"closed_loop_{k}": v for k, v in closed_loop(name, rf.last, t.closed_loop_suite, self.say).items()})
+            append_csv_row(rf.metrics, row)
+            for k, v in row.items():
+                if k.startswith(("val_", "closed_loop_")) and v != "":
+                    self.writer.add_scalar(k.replace("_", "/", 1), v, st["step"])  # type: ignore[union-attr]
+            self.say(f"epoch {st['epoch']:3d} done: train {train_means.get('loss', float('nan')):.4f}  "
+                     f"val {val.get('loss', float('nan')):.4f}  {row['samples_per_s']:.1f} samples/s")
+        barrier(info)
+        return row
+
+
 def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, resume: bool = False,
           resume_overrides: dict[str, Any] | None = None, session_steps: int | None = None, command: str | None = None,
           log: Callable[[str], None] = print, trust_data: bool = False,
@@ -304,24 +505,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     data = Path(data)
     index = data / "index.json"
     index_sha = sha256_file(index) if index.is_file() else None  # the run's identity of its data
-    if resume:
-        if not rf.state.is_file():
-            raise ResumeError(f"--resume: {rf.state} does not exist (nothing to resume in {rf.root})")
-        doc = json.loads(rf.config.read_text())
-        if doc["model"] != name:
-            raise ResumeError(f"--resume: {rf.root} trains {doc['model']!r}, not {name!r}")
-        stored = student(name).config.from_dict(doc["config"])
-        if resume_overrides:
-            bad = sorted(set(resume_overrides) - set(RESUMABLE_KEYS))
-            if bad:
-                raise ResumeError(f"--resume: train.{bad[0]} cannot change on resume (only train.{', train.'.join(RESUMABLE_KEYS)})")
-            stored = stored.replace(train=stored.train.replace(**resume_overrides))  # type: ignore[attr-defined]
-        cfg = stored
-        if index_sha != doc.get("data_index_sha256"):
-            raise ResumeError(f"--resume: the index of {data} differs from the run's ({doc.get('data')})")
-    else:
-        if rf.state.is_file() or rf.config.is_file():
-            raise ResumeError(f"--out: {rf.root} already holds a run; pass --resume to continue it or choose another folder")
+    cfg = open_run(name, cfg, rf, data, index_sha, resume, resume_overrides)
     if trust_data:
         integrity.trust(data)
     else:
@@ -342,71 +526,13 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     if len(train_set) < t.batch_size:
         raise ValueError(f"train.batch_size: {t.batch_size} exceeds the {len(train_set)} training frames of {data}")
     if info.main and not resume:
-        rf.root.mkdir(parents=True, exist_ok=True)
-        atomic_write_json(rf.config, {"model": name, "config": cfg.as_dict(), "data": str(data.resolve()),
-                                      "data_index_sha256": index_sha,
-                                      "train_frames": len(train_set), "val_frames": len(val_set),
-                                      "epoch_items": len(pool), **facts,
-                                      **({"init_from_sha256": sha256_file(Path(t.init_from))} if t.init_from else {}),
-                                      **({"teacher_checkpoint": str(teacher_ckpt), "teacher_sha256": sha256_file(teacher_ckpt)}
-                                         if teacher_ckpt is not None else {}),
-                                      **({"backbone_from_sha256": sha256_file(Path(t.backbone_from))} if t.backbone_from else {})})
+        write_run_config(rf, name, cfg, data, index_sha, train_set, val_set, pool, facts, teacher_ckpt)
     barrier(info)
 
-    torch.manual_seed(t.seed)
-    net = build_model(name, cfg).to(info.device)
-    if init is not None:
-        net.load_state_dict(init)
-    elif not resume:
-        if t.backbone_from:
-            say(f"backbone_from: {load_backbone(net, t.backbone_from)} tensors from {t.backbone_from}")
-        if teacher_ckpt is not None:
-            loaded = load_teacher_layers(net, teacher_ckpt, target_scales(facts))
-            say(f"teacher_init ({t.teacher_init}): {len(loaded)} tensors from {teacher_ckpt}")
-    held = teacher_parameters(net) if t.teacher_init in ("frozen", "warmup") else []
-    opt = torch.optim.AdamW(net.parameters(), lr=t.lr, weight_decay=t.weight_decay)
-    # progress; ``sums`` are the current epoch's running loss sums, so a resumed epoch reports the same means
-    st: dict[str, Any] = {"epoch": 0, "batch": 0, "step": 0, "elapsed_s": 0.0, "best_val": None, "sums": {}}
-    if resume:
-        s = torch.load(rf.state, map_location=info.device, weights_only=False)
-        net.load_state_dict(s["model"])
-        opt.load_state_dict(s["optimizer"])
-        torch.set_rng_state(s["rng"])
-        st = {"sums": {}, **s["progress"]}
-        _truncate_csv(rf.log, "step", st["step"])
-        _truncate_csv(rf.metrics, "step", st["step"])
-    ddp = torch.nn.parallel.DistributedDataParallel(net) if info.world > 1 else net
-    loss_fn = loss_for(name)
-    forward = student(name).forward_fn()
-    autocast, scaler = _autocast(t.amp, info.device)
+    net = build_student(name, cfg, info.device, init, not resume, teacher_ckpt, facts, say)
+    run = _Session(name, cfg, rf, info, net, resume, command, threads, say)
+    st = run.st
     spe = batches_per_epoch(len(pool), t.batch_size, t.max_train_batches)
-    per_rank = t.batch_size // info.world
-    writer = None
-    if info.main:
-        from torch.utils.tensorboard import SummaryWriter
-
-        writer = SummaryWriter(str(rf.tb), purge_step=st["step"] + 1 if resume else None)
-    sessions = json.loads(rf.sessions.read_text()) if rf.sessions.is_file() else {"sessions": []}
-    session = {"command": command or " ".join(sys.argv), "commit": git_commit(), "machine": machine(), "started": time.strftime("%Y-%m-%d %H:%M:%S"),
-               "from_step": st["step"], "world_size": info.world, "device": info.device, "threads": threads}
-    t0 = time.perf_counter()
-    elapsed0 = float(st["elapsed_s"])
-
-    def save_state() -> None:
-        st["elapsed_s"] = elapsed0 + time.perf_counter() - t0
-        if info.main:
-            buf = io.BytesIO()
-            torch.save({"model": net.state_dict(), "optimizer": opt.state_dict(), "rng": torch.get_rng_state(),
-                        "progress": dict(st)}, buf)
-            atomic_write_bytes(rf.state, buf.getvalue())
-            session["wall_s"] = round(time.perf_counter() - t0, 1)
-            session["to_step"] = st["step"]
-            atomic_write_json(rf.sessions, {"sessions": sessions["sessions"] + [session]})
-        barrier(info)
-
-    def budget_spent() -> bool:
-        return t.wall_budget_s is not None and elapsed0 + time.perf_counter() - t0 >= t.wall_budget_s
-
     session_start_step = st["step"]
     row: dict[str, Any] = {}
     stopped = False
@@ -421,57 +547,26 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                 set_epoch(st["epoch"])  # before the loader's workers fork
             # the loaders get their own generator: creating one must not draw from torch's global RNG
             # (dropout's), or a resumed session would diverge from the uninterrupted run
-            loader = DataLoader(train_set, batch_size=per_rank, sampler=sampler, num_workers=t.num_workers, drop_last=True,
-                                pin_memory=info.device.startswith("cuda"), generator=torch.Generator().manual_seed(t.seed))
-            sums: dict[str, float] = st["sums"]
+            loader = DataLoader(train_set, batch_size=t.batch_size // info.world, sampler=sampler, num_workers=t.num_workers,
+                                drop_last=True, pin_memory=info.device.startswith("cuda"),
+                                generator=torch.Generator().manual_seed(t.seed))
             seen, te = 0, time.perf_counter()
             tl = time.perf_counter()
-            for batch in _batches(loader, save_state, st, rf, data, signals):
+            for batch in _batches(loader, run.save_state, st, rf, data, signals):
                 lr = lr_at(st["step"], spe, t)
-                for g in opt.param_groups:
-                    g["lr"] = lr
-                batch = _to(batch, info.device)
-                with autocast:
-                    total, parts = loss_fn(forward(ddp, batch), batch, cfg.loss)
-                opt.zero_grad(set_to_none=True)
-                if scaler is not None:
-                    scaler.scale(total).backward()
-                    scaler.unscale_(opt)
-                else:
-                    total.backward()
-                if held and frozen_now(t.teacher_init, st["step"], t.teacher_init_warmup_steps):
-                    for p in held:
-                        p.grad = None  # AdamW skips them: no moment, no weight decay
-                if t.grad_clip:
-                    torch.nn.utils.clip_grad_norm_(net.parameters(), t.grad_clip)
-                if scaler is not None:
-                    scaler.step(opt)
-                    scaler.update()
-                else:
-                    opt.step()
-                st["step"] += 1
-                st["batch"] += 1
+                loss_v, parts = run.step(batch, lr)
                 seen += t.batch_size
-                loss_v = float(total.detach())
                 for k, v in {"loss": loss_v, **parts}.items():
-                    sums[k] = sums.get(k, 0.0) + v
+                    st["sums"][k] = st["sums"].get(k, 0.0) + v
                 if info.main and st["step"] % t.log_every_steps == 0:
                     now = time.perf_counter()
-                    sps = t.log_every_steps * t.batch_size / max(now - tl, 1e-9)
+                    run.log_step(lr, loss_v, parts, t.log_every_steps * t.batch_size / max(now - tl, 1e-9))
                     tl = now
-                    rec = {"step": st["step"], "epoch": st["epoch"], "lr": lr, "loss": loss_v, **parts,
-                           "samples_per_s": round(sps, 2), "elapsed_s": round(elapsed0 + now - t0, 1)}
-                    append_csv_row(rf.log, rec)
-                    for k in ("loss", *parts):
-                        writer.add_scalar(f"train/{k}", rec[k], st["step"])  # type: ignore[union-attr]
-                    writer.add_scalar("train/lr", lr, st["step"])  # type: ignore[union-attr]
-                    writer.add_scalar("train/samples_per_s", sps, st["step"])  # type: ignore[union-attr]
-                    say(f"epoch {st['epoch']:3d} step {st['step']:6d}  loss {loss_v:.4f}  lr {lr:.2e}  {sps:6.1f} samples/s")
                 if st["step"] % t.checkpoint_every_steps == 0:
-                    save_state()
+                    run.save_state()
                 if session_steps is not None and st["step"] - session_start_step >= session_steps:
                     stopped, why = True, f"after --steps {session_steps}"
-                elif budget_spent():
+                elif run.budget_spent():
                     stopped, why = True, f"at the wall budget (train.wall_budget_s = {t.wall_budget_s:g})"
                 elif signals.name:
                     stopped, why = True, f"on {signals.name}"
@@ -479,56 +574,22 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                     break
             if stopped and st["batch"] < spe:
                 break  # mid-epoch: the state is saved below; the epoch finishes on --resume
-            # --- end of epoch
-            train_means = {k: v / max(1, st["batch"]) for k, v in sums.items()}
-            ep_wall = time.perf_counter() - te
-            st["epoch"] += 1
-            st["batch"] = 0
-            st["sums"] = {}
-            if info.main:
-                vl = DataLoader(val_set, batch_size=per_rank, num_workers=t.num_workers, generator=torch.Generator().manual_seed(t.seed))
-                val = evaluate(net, vl, loss_fn, forward, cfg,
-                               info.device, t.max_val_batches) if len(val_set) else {}
-                meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
-                save_model(rf.last, name, cfg, net, meta)
-                if val and (st["best_val"] is None or val["loss"] < st["best_val"]):
-                    st["best_val"] = val["loss"]
-                    save_model(rf.best, name, cfg, net, meta)
-                elif not val and not rf.best.exists():
-                    save_model(rf.best, name, cfg, net, meta)
-                row = {"epoch": st["epoch"], "step": st["step"], "lr": lr_at(st["step"], spe, t),
-                       **{f"train_{k}": round(v, 6) for k, v in train_means.items()},
-                       **{f"val_{k}": round(v, 6) for k, v in val.items()},
-                       "samples_per_s": round(seen / max(ep_wall, 1e-9), 2), "epoch_wall_s": round(ep_wall, 1),
-                       "elapsed_s": round(elapsed0 + time.perf_counter() - t0, 1),
-                       "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
-                       "closed_loop_ds": "", "closed_loop_rc": "", "closed_loop_is": ""}  # every row, one CSV header
-            save_state()  # before the closed loop: an error there costs no training
-            if info.main:
-                if t.closed_loop_every and st["epoch"] % t.closed_loop_every == 0:
-                    row.update({f"closed_loop_{k}": v for k, v in closed_loop(name, rf.last, t.closed_loop_suite, say).items()})
-                append_csv_row(rf.metrics, row)
-                for k, v in row.items():
-                    if k.startswith(("val_", "closed_loop_")) and v != "":
-                        writer.add_scalar(k.replace("_", "/", 1), v, st["step"])  # type: ignore[union-attr]
-                say(f"epoch {st['epoch']:3d} done: train {train_means.get('loss', float('nan')):.4f}  val {val.get('loss', float('nan')):.4f}"
-                    f"  {row['samples_per_s']:.1f} samples/s")
-            barrier(info)
-            if budget_spent() and st["epoch"] < t.epochs:
+            row = run.end_epoch(val_set, spe, seen, time.perf_counter() - te)
+            if run.budget_spent() and st["epoch"] < t.epochs:
                 stopped, why = True, f"at the wall budget (train.wall_budget_s = {t.wall_budget_s:g})"
             elif signals.name and st["epoch"] < t.epochs:
                 stopped, why = True, f"on {signals.name}"
     finally:
         signals.restore()
     if stopped:
-        save_state()
+        run.save_state()
         say(f"stopped {why} at step {st['step']} (epoch {st['epoch'] + 1} of {t.epochs}, batch {st['batch']} of {spe}); "
             f"state saved in {rf.state}; continue with: thinktwice student train --model {name} --data {data} "
             f"--out {rf.root} --resume")
     else:
         say(f"done: {t.epochs} epochs, {st['step']} steps; {rf.best} (lowest val loss) and {rf.last}")
-    if writer is not None:
-        writer.close()
+    if run.writer is not None:
+        run.writer.close()
     shutdown(info)
     if stopped and signals.name == "SIGINT":
         raise KeyboardInterrupt

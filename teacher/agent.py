@@ -23,8 +23,8 @@ from typing import Any
 
 from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
 from teacher.env import acc_to_control
-from tt_agents.base import Agent, Control
 from tt_envs.config import ConfigModel
+from tt_leaderboard.agent import Agent, Control
 
 __all__ = ["RoachAgent", "RoachAgentConfig", "DEFAULT_CHECKPOINT"]
 

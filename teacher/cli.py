@@ -26,7 +26,7 @@ from tt_agents.registry import agent_factory
 from tt_envs.config import parse_set_options
 from tt_envs.fileio import atomic_write_bytes
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.leaderboard.runner import run_suite
+from tt_leaderboard.runner import run_suite
 
 teacher_app = typer.Typer(help="The Roach-like PPO teacher (privileged BEV expert).", no_args_is_help=True)
 

@@ -34,8 +34,8 @@ from teacher.tools.select import ANNEAL_TAG
 from tt_agents.registry import agent_factory
 from tt_envs.config import ConfigError, deep_update
 from tt_envs.fileio import append_csv_row, atomic_write_bytes
-from tt_envs.leaderboard.runner import run_suite
 from tt_envs.provenance import git_commit, machine
+from tt_leaderboard.runner import run_suite
 
 __all__ = ["REPO_ROOT", "train", "evaluate_checkpoint", "WallClock", "EvalBook"]
 

@@ -1,6 +1,8 @@
-"""Imports point one way: simulation core → envs → agent API → leaderboard → agents / teacher /
-students → the CLI. Checked on the source (every ``import`` statement, module-level or not), so a
-cycle cannot hide inside a function."""
+"""Imports point one way, and folders are layers: simulation and leaderboard data (tt_envs) →
+leaderboard (tt_leaderboard: runner and agent API) → agents (tt_agents) → teacher / data / students →
+the CLI. Checked on the source (every ``import`` statement, module-level or not), so a cycle cannot
+hide inside a function. The deprecated aliases at the old paths (:data:`SHIMS`) are the one exception:
+each may import its new home, and nothing else of ours."""
 
 from __future__ import annotations
 
@@ -10,22 +12,26 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("tt_envs", "tt_agents", "teacher", "tt_data", "students", "tt_cli")
+PACKAGES = ("tt_envs", "tt_leaderboard", "tt_agents", "teacher", "tt_data", "students", "tt_cli")
 
-#: (module prefix, layer), most specific first; a module's layer is that of its longest prefix.
-LAYERS: tuple[tuple[str, int], ...] = (
-    ("tt_cli", 5),
-    ("teacher", 4),
-    ("tt_data", 4),
-    ("students", 4),
-    ("tt_agents", 4),
-    ("tt_agents.base", 2),
-    ("tt_agents.sensor_interface", 2),
-    ("tt_envs.leaderboard", 3),
-    ("tt_envs.leaderboard.rules", 0),  # the pinned rules are plain data the world's event code reads
-    ("tt_envs.envs", 1),
-    ("tt_envs", 0),
-)
+#: The layer of every top-level package; a module's layer is its package's.
+LAYERS: dict[str, int] = {
+    "tt_envs": 0,
+    "tt_leaderboard": 1,
+    "tt_agents": 2,
+    "teacher": 3,
+    "tt_data": 3,
+    "students": 3,
+    "tt_cli": 4,
+}
+#: Deprecated aliases at the old paths of moved modules (old module -> its new home). A shim only
+#: re-exports its new home's names, so it may import its new home, even upward (tt_envs ->
+#: tt_leaderboard), and no other module of ours; and no module of ours may import a shim.
+SHIMS: dict[str, str] = {
+    "tt_agents.base": "tt_leaderboard.agent",
+    "tt_agents.sensor_interface": "tt_leaderboard.sensor_interface",
+    "tt_envs.leaderboard.runner": "tt_leaderboard",
+}
 #: Within the agents layer, these packages must not import each other in this direction.
 FORBIDDEN_SAME_LAYER = (("tt_agents", "teacher"), ("tt_agents", "students"), ("tt_data", "students"), ("teacher", "students"))
 #: Heavy packages that may be imported inside a function, so that importing a module stays cheap; a
@@ -34,8 +40,7 @@ LAZY_OK = ("torch", "stable_baselines3", "tensorboard", "h5py", "hdf5plugin", "r
 
 
 def _layer(module: str) -> int:
-    best = max((p for p, _ in LAYERS if module == p or module.startswith(p + ".")), key=len)
-    return dict(LAYERS)[best]
+    return LAYERS[module.split(".")[0]]
 
 
 def _modules() -> dict[str, Path]:
@@ -97,7 +102,12 @@ def _violations() -> tuple[list[str], list[str]]:
             top = name.split(".")[0]
             where = f"{path.relative_to(ROOT)}:{line}"
             if top in PACKAGES:
-                if _layer(name) > _layer(mod):
+                if mod in SHIMS:
+                    if name != SHIMS[mod]:
+                        upward.append(f"{where}: {mod} is a shim of {SHIMS[mod]} and imports {name}")
+                elif name in SHIMS:
+                    upward.append(f"{where}: {mod} imports the deprecated {name} (import {SHIMS[name]})")
+                elif _layer(name) > _layer(mod):
                     upward.append(f"{where}: {mod} (layer {_layer(mod)}) imports {name} (layer {_layer(name)})")
                 for a, b in FORBIDDEN_SAME_LAYER:
                     if mod.split(".")[0] == a and top == b:
@@ -118,11 +128,18 @@ def test_only_heavy_optional_packages_are_imported_lazily():
 
 
 @pytest.mark.parametrize(
-    "module, layer", [("tt_envs.world", 0), ("tt_envs.envs.route_env", 1), ("tt_agents.base", 2),
-                      ("tt_envs.leaderboard.runner", 3), ("tt_agents.autopilot", 4), ("teacher.policy", 4), ("tt_cli.main", 5)]
+    "module, layer", [("tt_envs.world", 0), ("tt_envs.envs.route_env", 0), ("tt_envs.leaderboard.scoring", 0),
+                      ("tt_leaderboard.agent", 1), ("tt_leaderboard.runner", 1), ("tt_agents.autopilot", 2),
+                      ("teacher.policy", 3), ("students.tcp.model", 3), ("tt_cli.main", 4)]
 )
 def test_layer_table(module, layer):
     assert _layer(module) == layer
+
+
+def test_every_package_has_a_layer_and_every_shim_exists():
+    assert set(LAYERS) == set(PACKAGES)
+    mods = _modules()
+    assert all(old in mods and new in mods for old, new in SHIMS.items())
 
 
 def test_the_checker_sees_a_hidden_upward_import(tmp_path):

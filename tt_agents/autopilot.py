@@ -50,12 +50,13 @@ Everything per tick is whole-array numpy over the actors near the ego (no per-ac
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from pydantic import Field
 
-from tt_agents.base import Agent, Control
+from tt_leaderboard.agent import Agent, Control
 from tt_envs.config import ConfigModel
 from tt_envs.geometry import boxes_overlap_cross, points_in_boxes
 from tt_envs.traffic.signals import GREEN, RED, YELLOW
@@ -125,6 +126,32 @@ class AutopilotConfig(ConfigModel):
     off_route_m: float = Field(1.0, gt=0.0, allow_inf_nan=False)
     off_route_merge_m: float = Field(10.0, gt=0.0, allow_inf_nan=False)
     off_route_merge_per_m: float = Field(4.3, gt=0.0, allow_inf_nan=False)
+
+@dataclass(frozen=True)
+class _Corridor:
+    """The route corridor ahead of the ego in one tick (``lo:hi`` of the route): points ``P`` (shifted
+    towards the ego when it is off the route), their tangents ``T`` and normals ``N``, ego-centre arcs
+    ``S`` and headings ``yawP``; the ego's half width along it ``W2v`` and half length ``half``; its go
+    plan (arc ``s_f`` reached at time ``t_f``); the forecast times ``taus``; the junction and lane-change
+    holds ahead."""
+
+    P: np.ndarray
+    T: np.ndarray
+    N: np.ndarray
+    S: np.ndarray
+    yawP: np.ndarray
+    W2v: np.ndarray
+    t_f: np.ndarray
+    s_f: np.ndarray
+    half: float
+    taus: np.ndarray
+    hold: tuple[float, float] | None
+    lc_hold: tuple[float, float] | None
+
+    def ego_arc(self, t: np.ndarray) -> np.ndarray:
+        """The go plan's ego-centre arc at times ``t`` (beyond the plan: its last point)."""
+        return np.interp(t, self.t_f, self.s_f)
+
 
 def _wrap(a):
     return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
@@ -226,24 +253,34 @@ class Autopilot(Agent):
         return self.control()
 
     def control(self) -> Control:
-        w = self.world
-        c = self.cfg
-        e = w.ego
-        p = e.params
-        r = self._route
-        n = len(r.xy)
-        ex, ey = e.x, e.y
-        v = float(e.speed)
-        # --- where we are on the route
+        """This tick's control: pure pursuit on the route for the steering; for the speed, the binding
+        one of the constraints (speed limits, route end, lights and stop signs, actors) through the
+        speed controller (the module docstring)."""
+        v = float(self.world.ego.speed)
+        idx, s_ego = self._locate()
+        steer = self._steer(s_ego, v)
+        cons = self._route_constraints(idx, s_ego)
+        static_stop = self._signal_constraints(idx, s_ego, v, cons)
+        cons.extend(self._actor_constraints(idx, s_ego, v, static_stop))
+        return self._speed_control(cons, v, s_ego, steer)
+
+    def _locate(self) -> tuple[int, float]:
+        """(index of the nearest route point, searched a few points behind to 40 ahead of the last one;
+        the ego centre's arc length along the route)."""
+        e, r = self.world.ego, self._route
         lo = max(self._idx - 3, 0)
-        hi = min(self._idx + 40, n)
-        d2 = (r.xy[lo:hi, 0] - ex) ** 2 + (r.xy[lo:hi, 1] - ey) ** 2
+        hi = min(self._idx + 40, len(r.xy))
+        d2 = (r.xy[lo:hi, 0] - e.x) ** 2 + (r.xy[lo:hi, 1] - e.y) ** 2
         idx = lo + int(np.argmin(d2))
         self._idx = idx
-        s_ego = float(r.s_along[idx] + (np.array([ex, ey]) - r.xy[idx]) @ self._t[idx])
+        return idx, float(r.s_along[idx] + (np.array([e.x, e.y]) - r.xy[idx]) @ self._t[idx])
 
-        # --- lateral: pure pursuit from the rear axle
-        rear = np.array([ex - p.rear_axle_offset * math.cos(e.yaw), ey - p.rear_axle_offset * math.sin(e.yaw)])
+    def _steer(self, s_ego: float, v: float) -> float:
+        """Pure pursuit from the rear axle to the route point a speed-dependent look-ahead ahead."""
+        c, e, r = self.cfg, self.world.ego, self._route
+        p = e.params
+        n = len(r.xy)
+        rear = np.array([e.x - p.rear_axle_offset * math.cos(e.yaw), e.y - p.rear_axle_offset * math.sin(e.yaw)])
         ld = min(c.lookahead_m + c.lookahead_s * v, c.lookahead_max_m)
         s_look = s_ego - p.rear_axle_offset + ld
         j = int(np.clip(np.searchsorted(r.s_along, s_look), 0, n - 1))
@@ -256,10 +293,15 @@ class Autopilot(Agent):
         dist = max(math.hypot(fx, fy), 1e-3)
         alpha = math.atan2(fy, fx)
         delta = math.atan(2.0 * p.wheelbase * math.sin(alpha) / dist)
-        steer = float(np.clip(delta / p.max_steer_angle, -1.0, 1.0))
+        return float(np.clip(delta / p.max_steer_angle, -1.0, 1.0))
 
-        # --- longitudinal constraints: (v_des, target speed at the constraint, name)
-        cons: list[tuple] = []  # (distance, target speed, v_des, name, actor / approach id)
+    def _route_constraints(self, idx: int, s_ego: float) -> list[tuple]:
+        """The speed limits ahead and the route end, each as a constraint ``(distance, target speed,
+        v_des, reason, actor / approach id)``."""
+        c, r = self.cfg, self._route
+        p = self.world.ego.params
+        n = len(r.xy)
+        cons: list[tuple] = []
         ahead = slice(idx, min(idx + int(c.path_ahead_m) + 1, n))
         s_pts = r.s_along[ahead] - s_ego
         vl = self._v_lim[ahead]
@@ -270,8 +312,14 @@ class Autopilot(Agent):
         # route end: stop a few metres past the last point
         d_end = r.length + 3.0 - s_ego
         cons.append((d_end, 0.0, math.sqrt(2.0 * c.comfort_decel * max(d_end, 0.0)), "route_end", -1))
+        return cons
 
-        # signals / stop signs → static stop points (ego-centre arc from s_ego) for the go plan too
+    def _signal_constraints(self, idx: int, s_ego: float, v: float, cons: list[tuple]) -> float:
+        """Append the stops for red / yellow lights and stop signs ahead to ``cons``; return the
+        nearest static stop point (ego-centre arc from ``s_ego``; inf if none) for the go plan."""
+        w, c, r = self.world, self.cfg, self._route
+        e = w.ego
+        p = e.params
         static_stop = math.inf
         states = w.signals.approach_states(w.time)
         ttc = None
@@ -334,7 +382,7 @@ class Autopilot(Agent):
                     self._stop_done.add(ks)  # passed without the rule firing (e.g. started inside)
                     continue
                 box = self._stop_boxes[a]
-                inside = bool(points_in_boxes(np.array([[ex, ey]]), box[None])[0, 0])
+                inside = bool(points_in_boxes(np.array([[e.x, e.y]]), box[None])[0, 0])
                 if inside and v < 0.05:
                     t0 = self._stop_since.setdefault(ks, w.time)
                     if w.time - t0 >= c.stop_sign_dwell_s:
@@ -345,14 +393,12 @@ class Autopilot(Agent):
                 d_stop = s_line - c.stop_sign_centre_m - s_ego
                 static_stop = min(static_stop, d_stop)
                 cons.append((max(d_stop, 0.0), 0.0, math.sqrt(2.0 * c.comfort_decel * max(d_stop, 0.0)), "stop_sign", a))
+        return static_stop
 
-        # --- actors: obstacles now and forecast conflicts
-        hazard = False
-        act = self._actor_constraints(idx, s_ego, v, static_stop)
-        for item in act:
-            cons.append(item)
-
-        # --- speed control
+    def _speed_control(self, cons: list[tuple], v: float, s_ego: float, steer: float) -> Control:
+        """The binding constraint (lowest ``v_des``) through ``a = a_ff + k_v (v_des - v)``, inverted to
+        throttle / brake; an emergency brake when a hazard needs more than ``hazard_decel``."""
+        c, w = self.cfg, self.world
         dmin, vt, vdes, why, who = min(cons, key=lambda x: x[2])
         if vdes < v:
             a_ff = c.comfort_decel * (vt - v) / max(vdes, 0.5)
@@ -361,8 +407,7 @@ class Autopilot(Agent):
             a_ff = 0.0
         a_des = a_ff + c.speed_gain * (vdes - v)
         need = (v * v - vt * vt) / (2.0 * max(dmin, 0.05)) if v > vt else 0.0
-        if why in HAZARD_REASONS and need > c.hazard_decel:
-            hazard = True
+        hazard = why in HAZARD_REASONS and need > c.hazard_decel
         a_des = min(a_des, c.accel)
         if hazard:
             throttle, brake = 0.0, 1.0
@@ -393,21 +438,32 @@ class Autopilot(Agent):
 
     # --- actors -----------------------------------------------------------------------------------
     def _actor_constraints(self, idx: int, s_ego: float, v: float, static_stop: float) -> list:
-        w = self.world
-        c = self.cfg
+        """The constraints from vehicles and pedestrians near the ego: obstacles in the corridor ahead
+        now, and the first predicted conflict with each actor whose forecast meets the ego's go plan."""
+        cor = self._corridor(idx, s_ego, v, static_stop)
+        if cor is None:
+            return []
+        out: list[tuple] = []
+        groups = self._actor_groups(cor.taus)
+        self.debug_conflicts = []
+        for kind, ids, taus_k, xy, yaw, length, width, speed in groups:
+            self._group_constraints(cor, v, kind, ids, taus_k, xy, yaw, length, width, speed, out)
+        return out
+
+    def _corridor(self, idx: int, s_ego: float, v: float, static_stop: float) -> "_Corridor | None":
+        """The route corridor ahead of the ego and its go plan (None when fewer than 2 points remain)."""
+        w, c, r = self.world, self.cfg, self._route
         e = w.ego
         p = e.params
-        r = self._route
         n = len(r.xy)
         lo = max(idx - 8, 0)
         hi = min(idx + int(c.path_ahead_m) + 1, n)
         P = r.xy[lo:hi]
-        T_ = self._t[lo:hi]
-        N_ = self._nrm[lo:hi]
         S = r.s_along[lo:hi] - s_ego  # ego-centre arc of each path point
         yawP = r.yaw[lo:hi]
         if len(P) < 2:
-            return []
+            return None
+        N_ = self._nrm[lo:hi]
         # off the route (a DAgger student left it, e.g. stayed in the wrong lane of a multi-lane road):
         # actors are searched in a corridor that starts at the ego and merges into the route ahead, the
         # way the lateral controller drives back (over about a planned lane change per lane width); on
@@ -433,14 +489,20 @@ class Autopilot(Agent):
         v_f = np.r_[v, v_f]
         dt_seg = 2.0 * np.diff(s_f) / np.maximum(v_f[1:] + v_f[:-1], 1e-3)
         t_f = np.r_[0.0, np.cumsum(dt_seg)]
-        ego_arc = lambda t: np.interp(t, t_f, s_f)  # noqa: E731  (beyond the plan: its last point)
         W2 = p.width / 2.0
         half = p.length / 2.0
-        out = []
-        ex, ey = e.x, e.y
+        hold, lc_hold = self._holds(s_ego, half)
+        # the ego's own footprint across the path where its heading differs from the path's
+        dpsi_e = np.abs(np.sin(e.yaw - yawP))
+        W2v = np.where(np.abs(S) < half + 3.0, np.maximum(W2, half * dpsi_e + W2 * np.sqrt(1 - dpsi_e**2)), W2)
+        return _Corridor(P, self._t[lo:hi], N_, S, yawP, W2v, t_f, s_f, half, taus, hold, lc_hold)
 
-        groups = []
-        # --- vehicles
+    def _actor_groups(self, taus: np.ndarray) -> list[tuple]:
+        """``(kind, ids, taus, xy, yaw, length, width, speed)`` forecasts of the vehicles and of the
+        pedestrians that can meet the ego."""
+        w, c, e = self.world, self.cfg, self.world.ego
+        ex, ey = e.x, e.y
+        groups: list[tuple] = []
         fl = w.fleet
         if fl.n:
             d = np.hypot(fl.xy[:, 0] - ex, fl.xy[:, 1] - ey)
@@ -465,8 +527,13 @@ class Autopilot(Agent):
                 road = cr.on_road_mask()[sel] | on
                 if road.any():
                     groups.append(("pedestrian", sel[road], taus_p) + tuple(x[road] for x in pf))
-        # the junction ahead whose entry line the front has not passed: conflicts inside it are
-        # waited out at its line, not inside it ("don't block the box")
+        return groups
+
+    def _holds(self, s_ego: float, half: float) -> tuple[tuple[float, float] | None, tuple[float, float] | None]:
+        """(the junction ahead whose entry line the front has not passed: conflicts inside it are
+        waited out at its line, not inside it, "don't block the box"; the lane change ahead that has
+        not started yet: a gap is waited for before it), each as ``(start, end)`` arcs from the ego."""
+        c = self.cfg
         hold = None
         if len(self._spans):
             rel = self._spans - s_ego
@@ -474,7 +541,6 @@ class Autopilot(Agent):
             if before.any():
                 k = int(np.argmax(before))
                 hold = (float(rel[k, 0]), float(rel[k, 1]))
-        # the lane change ahead that has not started yet: wait for a gap before it
         lc_hold = None
         if len(self._lane_changes):
             rel = self._lane_changes - s_ego
@@ -482,120 +548,123 @@ class Autopilot(Agent):
             if nxt.any():
                 k = int(np.argmax(nxt))
                 lc_hold = (float(rel[k, 0]), float(rel[k, 1]))
-        # the ego's own footprint across the path where its heading differs from the path's
-        dpsi_e = np.abs(np.sin(e.yaw - yawP))
-        W2v = np.where(np.abs(S) < half + 3.0, np.maximum(W2, half * dpsi_e + W2 * np.sqrt(1 - dpsi_e**2)), W2)
-        self.debug_conflicts = []
-        for kind, ids, taus_k, xy, yaw, length, width, speed in groups:
-            K, Tn = xy.shape[:2]
-            q = xy.reshape(-1, 2)
-            dd = ((q[:, None, :] - P[None, :, :]) ** 2).sum(-1)
-            nearest = np.argmin(dd, axis=1)
-            rel = q - P[nearest]
-            lon = (rel * T_[nearest]).sum(1)
-            lat = (rel * N_[nearest]).sum(1)
-            dpsi = yaw.reshape(-1) - yawP[nearest]
-            Lh = np.repeat(length, Tn) / 2.0
-            Wh = np.repeat(width, Tn) / 2.0
-            sd, cd = np.abs(np.sin(dpsi)), np.abs(np.cos(dpsi))
-            perp = Lh * sd + Wh * cd
-            along = Lh * cd + Wh * sd
-            if kind == "vehicle":
-                mlat, mlon, tb = c.vehicle_lat_margin_m, c.vehicle_lon_margin_m, c.vehicle_time_buffer_s
-            else:
-                mlat, mlon, tb = c.pedestrian_lat_margin_m, c.pedestrian_lon_margin_m, c.pedestrian_time_buffer_s
-            inside = (np.abs(lat) < W2v[nearest] + perp + mlat) & (np.abs(lon) < 2.0 + along)
-            sc = S[nearest] + lon
-            s_lo = (sc - along - half - mlon).reshape(K, Tn)
-            s_hi = (sc + along + half + mlon).reshape(K, Tn)
-            inside = inside.reshape(K, Tn)
-            cosd = np.cos(dpsi).reshape(K, Tn)
-            # obstacles now: in the corridor ahead of the ego
-            now = inside[:, 0] & (s_hi[:, 0] > 0.0)
-            same_dir = cosd[:, 0] > math.cos(math.radians(45.0))
-            follow = now & same_dir & (s_lo[:, 0] > -half)  # leads (and bodies beside us going our way)
-            # in front: its centre ahead of ours and its near edge not behind our front bumper by more than 1 m
-            ob = now & (s_lo[:, 0] + mlon > -1.0) & (sc.reshape(K, Tn)[:, 0] > 0.0)
-            if kind == "vehicle":
-                ob = self._release_standing(ob, ids, xy[:, 0], yaw[:, 0], length, width, speed,
-                                            P, yawP, S, s_hi[:, 0], out)
-            if ob.any():
-                gap_extra = max(c.gap_min_m - mlon, 0.0) if kind == "vehicle" else 0.5
-                lo0 = s_lo[ob, 0]
-                if kind == "pedestrian":
-                    # a pedestrian in our path: keep clear of where it walks next too (one walking
-                    # towards us along the corridor must not be met half-way)
-                    soon = inside[ob] & (taus_k[None, :] <= c.pedestrian_obstacle_s) & (s_lo[ob] + mlon > -1.0)
-                    lo0 = np.minimum(lo0, np.where(soon, s_lo[ob], np.inf).min(axis=1))
-                dist = lo0 - gap_extra - (c.headway_s * v if kind == "vehicle" else 0.0)
-                vt = np.maximum(speed[ob] * cosd[ob, 0], 0.0) if kind == "vehicle" else np.zeros(int(ob.sum()))
-                vd = np.sqrt(vt**2 + 2.0 * c.comfort_decel * np.maximum(dist, 0.0))
-                kk = int(np.argmin(vd))
-                # the hazard check uses the true remaining distance (without the headway)
-                out.append((float(max(lo0[kk] - gap_extra, 0.0)), float(vt[kk]), float(vd[kk]), f"obstacle_{kind}",
-                            int(ids[ob][kk])))
-            # forecast conflicts (not for bodies we already follow or that are beside / behind us)
-            cand = ~follow & ~(now & ~ob)
-            if kind == "vehicle" and self._stopped_time > c.deadlock_s:
-                cand &= speed > 0.3  # deadlock breaker: stopped actors stay where they are
-            fut = inside[:, 1:] & cand[:, None]
-            n_kind = w.fleet.n if kind == "vehicle" else w.crowd.n
-            flags = self._yield.get(kind)
-            if flags is None or len(flags) != n_kind:
-                flags = np.zeros(n_kind, bool)
-            held = flags[ids]
-            self._yield[kind] = new_flags = np.zeros(n_kind, bool)  # rebuilt every tick
-            if not fut.any():
-                continue
-            tbk = (tb + c.yield_hold_s * held)[:, None]
-            tt = taus_k[1:][None, :]
-            e_lo = ego_arc(tt + tbk)  # ego centre arc at tau +- buffer
-            e_hi = ego_arc(np.maximum(tt - tbk, 0.0))
-            hit = fut & (e_lo >= s_lo[:, 1:]) & (e_hi <= s_hi[:, 1:])
-            if c.yield_until_clear:
-                # an actor we already yield to is yielded to until its forecast leaves our corridor ahead
-                # (within horizon_s), whatever the timing: braking for it makes our go plan later, which
-                # alone would turn the conflict off, and the stop / go flicker that follows creeps the
-                # ego into its path (it then stops for our nose and both stand)
-                hit |= fut & held[:, None] & (s_hi[:, 1:] > 0.0) & (tt <= c.horizon_s)
-            anyhit = hit.any(axis=1)
-            rows = np.nonzero(anyhit)[0]
-            if len(rows) == 0:
-                continue
-            # the first predicted collision point of each conflicting actor, and where to stop for it:
-            hs = np.where(hit[rows], s_lo[rows, 1:], np.inf)
-            first = hs.min(axis=1)
-            ins = np.concatenate([inside[rows, :1], fut[rows]], axis=1)
-            lo_all = np.where(ins, s_lo[rows], np.inf).min(axis=1)
-            ahead_lo = np.where(ins & (s_lo[rows] + mlon >= 0.0), s_lo[rows], np.inf).min(axis=1)
-            # stop before all of its swept corridor when we still can (an actor walking towards us),
-            # else before the part still ahead of our front bumper
-            stop_at = np.where(lo_all >= 0.5, lo_all, np.minimum(first, ahead_lo)) - 0.5
-            # committed: the front bumper is already past the near edge of the predicted collision zone
-            committed = first + mlon < (0.0 if kind == "vehicle" else -1.0)
-            if hold is not None:
-                in_box = (first >= hold[0] - half - 3.0) & (first <= hold[1] + 3.0)
-                line_stop = hold[0] - c.stop_line_margin_m - half
-                stop_at = np.where(in_box, np.minimum(stop_at, line_stop), stop_at)
-                committed &= ~in_box
-            if lc_hold is not None:
-                in_lc = (first >= lc_hold[0] - half - 3.0) & (first <= lc_hold[1] + 10.0)
-                stop_at = np.where(in_lc, np.minimum(stop_at, lc_hold[0] - 1.0), stop_at)
-                committed &= ~in_lc
-            ok = ~committed
-            new_flags[ids[rows[ok]]] = True
-            new_flags[ids[rows[~ok]][held[rows[~ok]]]] = True  # committed: keep the hysteresis
-            if c.debug:
-                self.debug_conflicts.append({"kind": kind, "ids": ids[rows], "first": first, "stop_at": stop_at,
-                                             "committed": committed, "hit": hit[rows], "s_lo": s_lo[rows], "s_hi": s_hi[rows],
-                                             "inside": inside[rows], "hold": hold, "lc_hold": lc_hold})
-            if not ok.any():
-                continue
-            dist = np.maximum(stop_at[ok], 0.0)
-            vd = np.sqrt(2.0 * c.comfort_decel * dist)
+        return hold, lc_hold
+
+    def _group_constraints(self, cor: "_Corridor", v: float, kind: str, ids, taus_k, xy, yaw, length, width, speed,
+                           out: list[tuple]) -> None:
+        """Append one group's (vehicles' or pedestrians') obstacle and conflict constraints to ``out``
+        and rebuild its yield flags (the hysteresis of :attr:`AutopilotConfig.yield_hold_s`)."""
+        c, w = self.cfg, self.world
+        P, T_, N_, S, yawP, W2v, half = cor.P, cor.T, cor.N, cor.S, cor.yawP, cor.W2v, cor.half
+        hold, lc_hold = cor.hold, cor.lc_hold
+        K, Tn = xy.shape[:2]
+        q = xy.reshape(-1, 2)
+        dd = ((q[:, None, :] - P[None, :, :]) ** 2).sum(-1)
+        nearest = np.argmin(dd, axis=1)
+        rel = q - P[nearest]
+        lon = (rel * T_[nearest]).sum(1)
+        lat = (rel * N_[nearest]).sum(1)
+        dpsi = yaw.reshape(-1) - yawP[nearest]
+        Lh = np.repeat(length, Tn) / 2.0
+        Wh = np.repeat(width, Tn) / 2.0
+        sd, cd = np.abs(np.sin(dpsi)), np.abs(np.cos(dpsi))
+        perp = Lh * sd + Wh * cd
+        along = Lh * cd + Wh * sd
+        if kind == "vehicle":
+            mlat, mlon, tb = c.vehicle_lat_margin_m, c.vehicle_lon_margin_m, c.vehicle_time_buffer_s
+        else:
+            mlat, mlon, tb = c.pedestrian_lat_margin_m, c.pedestrian_lon_margin_m, c.pedestrian_time_buffer_s
+        inside = (np.abs(lat) < W2v[nearest] + perp + mlat) & (np.abs(lon) < 2.0 + along)
+        sc = S[nearest] + lon
+        s_lo = (sc - along - half - mlon).reshape(K, Tn)
+        s_hi = (sc + along + half + mlon).reshape(K, Tn)
+        inside = inside.reshape(K, Tn)
+        cosd = np.cos(dpsi).reshape(K, Tn)
+        # obstacles now: in the corridor ahead of the ego
+        now = inside[:, 0] & (s_hi[:, 0] > 0.0)
+        same_dir = cosd[:, 0] > math.cos(math.radians(45.0))
+        follow = now & same_dir & (s_lo[:, 0] > -half)  # leads (and bodies beside us going our way)
+        # in front: its centre ahead of ours and its near edge not behind our front bumper by more than 1 m
+        ob = now & (s_lo[:, 0] + mlon > -1.0) & (sc.reshape(K, Tn)[:, 0] > 0.0)
+        if kind == "vehicle":
+            ob = self._release_standing(ob, ids, xy[:, 0], yaw[:, 0], length, width, speed,
+                                        P, yawP, S, s_hi[:, 0], out)
+        if ob.any():
+            gap_extra = max(c.gap_min_m - mlon, 0.0) if kind == "vehicle" else 0.5
+            lo0 = s_lo[ob, 0]
+            if kind == "pedestrian":
+                # a pedestrian in our path: keep clear of where it walks next too (one walking
+                # towards us along the corridor must not be met half-way)
+                soon = inside[ob] & (taus_k[None, :] <= c.pedestrian_obstacle_s) & (s_lo[ob] + mlon > -1.0)
+                lo0 = np.minimum(lo0, np.where(soon, s_lo[ob], np.inf).min(axis=1))
+            dist = lo0 - gap_extra - (c.headway_s * v if kind == "vehicle" else 0.0)
+            vt = np.maximum(speed[ob] * cosd[ob, 0], 0.0) if kind == "vehicle" else np.zeros(int(ob.sum()))
+            vd = np.sqrt(vt**2 + 2.0 * c.comfort_decel * np.maximum(dist, 0.0))
             kk = int(np.argmin(vd))
-            out.append((float(dist[kk]), 0.0, float(vd[kk]), f"conflict_{kind}", int(ids[rows[ok][kk]])))
-        return out
+            # the hazard check uses the true remaining distance (without the headway)
+            out.append((float(max(lo0[kk] - gap_extra, 0.0)), float(vt[kk]), float(vd[kk]), f"obstacle_{kind}",
+                        int(ids[ob][kk])))
+        # forecast conflicts (not for bodies we already follow or that are beside / behind us)
+        cand = ~follow & ~(now & ~ob)
+        if kind == "vehicle" and self._stopped_time > c.deadlock_s:
+            cand &= speed > 0.3  # deadlock breaker: stopped actors stay where they are
+        fut = inside[:, 1:] & cand[:, None]
+        n_kind = w.fleet.n if kind == "vehicle" else w.crowd.n
+        flags = self._yield.get(kind)
+        if flags is None or len(flags) != n_kind:
+            flags = np.zeros(n_kind, bool)
+        held = flags[ids]
+        self._yield[kind] = new_flags = np.zeros(n_kind, bool)  # rebuilt every tick
+        if not fut.any():
+            return
+        tbk = (tb + c.yield_hold_s * held)[:, None]
+        tt = taus_k[1:][None, :]
+        e_lo = cor.ego_arc(tt + tbk)  # ego centre arc at tau +- buffer
+        e_hi = cor.ego_arc(np.maximum(tt - tbk, 0.0))
+        hit = fut & (e_lo >= s_lo[:, 1:]) & (e_hi <= s_hi[:, 1:])
+        if c.yield_until_clear:
+            # an actor we already yield to is yielded to until its forecast leaves our corridor ahead
+            # (within horizon_s), whatever the timing: braking for it makes our go plan later, which
+            # alone would turn the conflict off, and the stop / go flicker that follows creeps the
+            # ego into its path (it then stops for our nose and both stand)
+            hit |= fut & held[:, None] & (s_hi[:, 1:] > 0.0) & (tt <= c.horizon_s)
+        anyhit = hit.any(axis=1)
+        rows = np.nonzero(anyhit)[0]
+        if len(rows) == 0:
+            return
+        # the first predicted collision point of each conflicting actor, and where to stop for it:
+        hs = np.where(hit[rows], s_lo[rows, 1:], np.inf)
+        first = hs.min(axis=1)
+        ins = np.concatenate([inside[rows, :1], fut[rows]], axis=1)
+        lo_all = np.where(ins, s_lo[rows], np.inf).min(axis=1)
+        ahead_lo = np.where(ins & (s_lo[rows] + mlon >= 0.0), s_lo[rows], np.inf).min(axis=1)
+        # stop before all of its swept corridor when we still can (an actor walking towards us),
+        # else before the part still ahead of our front bumper
+        stop_at = np.where(lo_all >= 0.5, lo_all, np.minimum(first, ahead_lo)) - 0.5
+        # committed: the front bumper is already past the near edge of the predicted collision zone
+        committed = first + mlon < (0.0 if kind == "vehicle" else -1.0)
+        if hold is not None:
+            in_box = (first >= hold[0] - half - 3.0) & (first <= hold[1] + 3.0)
+            line_stop = hold[0] - c.stop_line_margin_m - half
+            stop_at = np.where(in_box, np.minimum(stop_at, line_stop), stop_at)
+            committed &= ~in_box
+        if lc_hold is not None:
+            in_lc = (first >= lc_hold[0] - half - 3.0) & (first <= lc_hold[1] + 10.0)
+            stop_at = np.where(in_lc, np.minimum(stop_at, lc_hold[0] - 1.0), stop_at)
+            committed &= ~in_lc
+        ok = ~committed
+        new_flags[ids[rows[ok]]] = True
+        new_flags[ids[rows[~ok]][held[rows[~ok]]]] = True  # committed: keep the hysteresis
+        if c.debug:
+            self.debug_conflicts.append({"kind": kind, "ids": ids[rows], "first": first, "stop_at": stop_at,
+                                         "committed": committed, "hit": hit[rows], "s_lo": s_lo[rows], "s_hi": s_hi[rows],
+                                         "inside": inside[rows], "hold": hold, "lc_hold": lc_hold})
+        if not ok.any():
+            return
+        dist = np.maximum(stop_at[ok], 0.0)
+        vd = np.sqrt(2.0 * c.comfort_decel * dist)
+        kk = int(np.argmin(vd))
+        out.append((float(dist[kk]), 0.0, float(vd[kk]), f"conflict_{kind}", int(ids[rows[ok][kk]])))
 
     def _release_standing(self, ob, ids, xy, yaw, length, width, speed, P, yawP, S, s_hi, out) -> np.ndarray:
         """Deadlock breaker for standing vehicles in the corridor: drop those the ego's path clears.

@@ -1,4 +1,4 @@
-"""Any :class:`~tt_agents.base.Agent` as a policy in a plain Gymnasium loop::
+"""Any :class:`~tt_leaderboard.agent.Agent` as a policy in a plain Gymnasium loop::
 
     import gymnasium as gym
     import tt_envs  # registers the envs
@@ -18,7 +18,7 @@
 
 The observation's sensor keys (``gnss``, ``imu``, ``speed``, ``bev``) become the agent's
 ``input_data`` in CARLA's layouts; sensors the observation lacks are read from the env's world
-(``env.unwrapped.world``) by :class:`~tt_agents.sensor_interface.SensorInterface`. Privileged agents
+(``env.unwrapped.world``) by :class:`~tt_leaderboard.sensor_interface.SensorInterface`. Privileged agents
 get that world through ``set_world``.
 """
 
@@ -30,10 +30,10 @@ from typing import Any
 
 import numpy as np
 
-from tt_agents.base import Agent
-from tt_agents.sensor_interface import SensorInterface, global_plans
 from tt_envs.leaderboard.rules import Rules
 from tt_envs.leaderboard.scoring import RouteScorer
+from tt_leaderboard.agent import Agent
+from tt_leaderboard.sensor_interface import SensorInterface, global_plans
 
 __all__ = ["AgentPolicy", "run_episode"]
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tt_agents.base import Agent
+from tt_leaderboard.agent import Agent
 
 __all__ = ["AgentLoadError", "RegisteredAgent", "agent_class", "agent_factory", "known_agents", "load_agent", "register_agent"]
 
@@ -83,7 +83,7 @@ def agent_class(name_or_path: str) -> type[Agent]:
             raise AgentLoadError(f"agent: module {mod_name!r} has no attribute {cls_name!r}")
         obj = getattr(obj, part)
     if not (isinstance(obj, type) and issubclass(obj, Agent)):
-        raise AgentLoadError(f"agent: {target!r} is not a subclass of tt_agents.base.Agent")
+        raise AgentLoadError(f"agent: {target!r} is not a subclass of tt_leaderboard.Agent")
     return obj
 
 
@@ -116,7 +116,7 @@ def load_agent(name_or_path: str, config: dict | str | None = None) -> Agent:
 
 @dataclass(frozen=True)
 class RegisteredAgent:
-    """A picklable :class:`~tt_agents.base.AgentFactory` for a registered name or ``module:Class``."""
+    """A picklable :class:`~tt_leaderboard.agent.AgentFactory` for a registered name or ``module:Class``."""
 
     name: str
     config: Any = None

@@ -15,9 +15,9 @@ from rich.table import Table
 from tt_agents.registry import agent_factory
 from tt_envs.envs.dashboard import dashboard
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.leaderboard.runner import evaluate_route, merge_results, preflight_agent, run_suite, suite_jobs
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
+from tt_leaderboard import evaluate_route, merge_results, preflight_agent, run_suite, suite_jobs
 
 console = Console()
 

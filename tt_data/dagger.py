@@ -31,11 +31,11 @@ import math
 import numpy as np
 from pydantic import Field, model_validator
 
-from tt_agents.base import Agent, Control
 from tt_agents.registry import load_agent
-from tt_agents.sensor_interface import SensorInterface
 from tt_data.driver import RoachEBAgent
 from tt_envs.config import ConfigModel
+from tt_leaderboard.agent import Agent, Control
+from tt_leaderboard.sensor_interface import SensorInterface
 
 __all__ = ["StudentDAggerAgent", "StudentDAggerConfig"]
 

@@ -24,9 +24,9 @@ import numpy as np
 from pydantic import Field
 
 from tt_agents.autopilot import Autopilot
-from tt_agents.base import Agent, Control
 from tt_data import teacher_io
 from tt_envs.config import ConfigModel
+from tt_leaderboard.agent import Agent, Control
 
 __all__ = ["RoachEBAgent", "RoachEBConfig", "FrameLabels", "EB_ALPHA", "EB_BETA", "labels_for"]
 

@@ -35,7 +35,6 @@ from typing import Any
 import numpy as np
 
 from tt_agents.registry import load_agent
-from tt_agents.sensor_interface import SensorInterface, global_plans
 from tt_data import teacher_io
 from tt_data.driver import FrameLabels, labels_for
 from tt_data.episode import EpisodeWriter, encode_lidar, lidar_tables
@@ -56,6 +55,7 @@ from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
 from tt_envs.towns import GEN_PREFIX
 from tt_envs.world import World, WorldConfig
+from tt_leaderboard.sensor_interface import SensorInterface, global_plans
 
 __all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "expert_mask", "futures_from_poses", "downsample_labels"]
 

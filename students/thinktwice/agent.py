@@ -26,11 +26,11 @@ import numpy as np
 from students.agent import StudentAgent
 from students.config import PACKAGED_DIR
 from students.thinktwice.control import ThinkTwiceController
-from tt_agents.base import Control
 from tt_data.schema import CAMERAS
 from tt_envs import constants as C
 from tt_envs.sensors.camera import default_rig
 from tt_envs.sensors.lidar import LidarSpec
+from tt_leaderboard.agent import Control
 
 __all__ = ["ThinkTwiceAgent", "DEFAULT_CHECKPOINT", "HISTORY_S", "sensor_specs"]
 

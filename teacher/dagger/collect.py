@@ -18,7 +18,7 @@ from teacher.config import BCConfig
 from teacher.dagger.labels import discounted, frame_weights, median_labels
 from teacher.dagger.store import FrameStore
 from teacher.env import FAILURE_REASONS, control_to_acc
-from tt_agents.sensor_interface import global_plans
+from tt_leaderboard.sensor_interface import global_plans
 
 __all__ = ["collect"]
 

@@ -35,12 +35,12 @@ import numpy as np
 
 from teacher.config import BCConfig
 from teacher.env import control_to_acc
-from tt_agents.base import Agent, Control
 from tt_agents.registry import load_agent
 from tt_envs.geometry import world_to_ego
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.leaderboard.runner import world_for, drive_record, suite_jobs
 from tt_envs.leaderboard.scoring import KIND_KEY, FAIL_BLOCKED
+from tt_leaderboard.agent import Agent, Control
+from tt_leaderboard.route import world_for, drive_record, suite_jobs
 
 __all__ = ["ShadowedAgent", "diagnose_route", "diagnose_suite", "brake_lead_s", "stall_reports", "summarize",
            "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S", "MIN_GO_S", "MIN_GO_SPEED_MS"]

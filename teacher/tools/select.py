@@ -33,7 +33,7 @@ from teacher.run_dir import RunDir
 from teacher.val_suites import LONG_SUITE, TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
 from tt_envs.fileio import atomic_write_bytes
-from tt_envs.leaderboard.runner import run_suite
+from tt_leaderboard.runner import run_suite
 
 __all__ = ["average_checkpoints", "select_checkpoint", "ANNEAL_TAG"]
 

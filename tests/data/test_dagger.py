@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from test_data_collect import tiny  # tests/data is on sys.path (pytest's rootdir-less prepend import)
-from tt_agents.base import Agent, Control
 from tt_agents.registry import register_agent
 from tt_data.episode import EpisodeFile
 from tt_data.record import expert_mask, plan_episode, record_episode
+from tt_leaderboard.agent import Agent, Control
 
 #: the scripted student's control: no teacher gives exactly this
 SWERVE = (0.5, 0.3, 0.0)

@@ -348,9 +348,9 @@ def test_cli_train_curves_and_bad_set_key(demo, tmp_path):
 def test_tcp_is_a_drop_in_leaderboard_agent(tmp_path):
     from students.checkpoint import save_model
     from students.tcp.model import TCP
-    from tt_agents.base import validate_sensors
     from tt_agents.registry import agent_factory, load_agent
-    from tt_envs.leaderboard.runner import run_suite
+    from tt_leaderboard.agent import validate_sensors
+    from tt_leaderboard.runner import run_suite
 
     cfg = tiny_cfg()
     torch.manual_seed(0)

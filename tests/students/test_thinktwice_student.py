@@ -317,9 +317,9 @@ def test_released_control_rules():
 
 def test_thinktwice_is_a_drop_in_leaderboard_agent(tmp_path):
     from students.checkpoint import save_model
-    from tt_agents.base import validate_sensors
     from tt_agents.registry import agent_factory, load_agent
-    from tt_envs.leaderboard.runner import run_suite
+    from tt_leaderboard.agent import validate_sensors
+    from tt_leaderboard.runner import run_suite
 
     cfg = tiny_cfg(lidar_max_points=4096)
     p = save_model(tmp_path / "tt.pt", "thinktwice", cfg, _net(cfg))

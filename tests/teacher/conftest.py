@@ -97,8 +97,8 @@ def tiny_model(tmp_path_factory):
 
 def drive(agent, vehicles: int, ticks: int):
     """Drive ``agent`` for ``ticks`` on town01 (seed 0, no pedestrians); the world and the controls."""
-    from tt_agents.sensor_interface import SensorInterface, global_plans
     from tt_envs.world import World, WorldConfig
+    from tt_leaderboard.sensor_interface import SensorInterface, global_plans
 
     world = World(WorldConfig(town="town01", vehicles=vehicles, pedestrians=0))
     world.reset(0)

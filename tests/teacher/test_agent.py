@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 from conftest import drive
 
-from tt_agents.base import Control
 from tt_agents.registry import agent_class, load_agent
 from tt_envs.config import ConfigError
+from tt_leaderboard.agent import Control
 
 
 def test_roach_agent_drives_a_world(tiny_model, tmp_path):

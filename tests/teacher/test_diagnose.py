@@ -96,7 +96,7 @@ def test_the_blind_drivers_collisions_are_reported_with_their_geometry(blind_rep
 
 def test_the_shadow_expert_does_not_change_the_drive(blind_report):
     from tt_agents.registry import agent_factory
-    from tt_envs.leaderboard.runner import run_suite
+    from tt_leaderboard.runner import run_suite
 
     plain = run_suite(agent_factory("autopilot", BLIND), "smoke", repetitions=1)
     by_route = {r["route_id"]: r["scores"] for r in plain["_checkpoint"]["records"]}

@@ -10,12 +10,12 @@ import pytest
 import tt_envs  # noqa: F401  (registers the envs)
 from tt_agents import load_agent
 from tt_agents.autopilot import Autopilot
-from tt_agents.sensor_interface import global_plans
 from tt_envs.geometry import world_to_ego
 from tt_envs.route.planning import random_route, route_keypoints
 from tt_envs.towns import get_town
 from tt_envs.traffic.signals import GREEN, RED, YELLOW
 from tt_envs.world import World, WorldConfig
+from tt_leaderboard.sensor_interface import global_plans
 
 
 # --- the autopilot --------------------------------------------------------------------------------
@@ -239,7 +239,7 @@ def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridloc
     Yielding until the turner's forecast has left the corridor gets through the junction by 380 s."""
     from teacher.tools.diagnose import recipe_expert
     from tt_envs.leaderboard.benchmarks import load_benchmarks
-    from tt_envs.leaderboard.runner import _scenario_kwargs, world_for, suite_jobs
+    from tt_leaderboard.route import scenario_kwargs, world_for, suite_jobs
 
     bench = repo_root / "teacher" / "configs" / "benchmarks_teacher.yaml"
     suite = load_benchmarks(bench).suite("teacher_val_long")
@@ -247,7 +247,7 @@ def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridloc
     route = suite.route("7")
     w = world_for(suite, route.town)
     w.reset(job.seed, route_keypoints=route.keypoints,
-            **_scenario_kwargs(w, [s.as_json() for s in suite.scenario_defs.get(route.id, [])]))
+            **scenario_kwargs(w, [s.as_json() for s in suite.scenario_defs.get(route.id, [])]))
     agent = load_agent("autopilot", {**recipe_expert(), "yield_until_clear": until_clear})
     agent.set_world(w)
     agent.set_global_plan(*global_plans(w))

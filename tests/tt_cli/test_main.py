@@ -11,7 +11,7 @@ import pytest
 from tt_cli.main import main
 
 AGENT_FILE = textwrap.dedent('''
-    from tt_agents.base import Agent, Control
+    from tt_leaderboard.agent import Agent, Control
 
     class Braker(Agent):
         """Stands on the brake; crashes after 1 s so a smoke route ends at once."""

@@ -1,4 +1,4 @@
-"""The leaderboard: pinned rules, benchmark suites, routes and scenarios, scoring and the runner.
+"""The leaderboard's rules and data: pinned rules, benchmark suites, routes and scenarios, scoring.
 
 Module map (CARLA Leaderboard 1.0 semantics, SPEC §2–§5):
 
@@ -7,5 +7,8 @@ Module map (CARLA Leaderboard 1.0 semantics, SPEC §2–§5):
   (RC, IS, DS, infractions, status) and aggregates records into the LB 1.0 results JSON.
 - ``benchmarks``: the validated schema of ``benchmarks.yaml`` (suites, routes, scenarios, traffic).
 - ``routes_io``: CARLA-style routes XML and scenario JSON, and their deterministic generation.
-- ``runner``: ``drive_record`` (the one driving loop), ``evaluate_route(agent, suite, job)`` and the parallel, resumable suite runner.
+
+The runner (``drive_record``, ``evaluate_route``, ``run_suite``) and the agent API are the package
+:mod:`tt_leaderboard` (as CARLA keeps its leaderboard apart from scenario_runner's criteria);
+``runner`` here is only a deprecated alias of it.
 """

@@ -180,40 +180,71 @@ def _lane_pairs(lanes_in: int, moves: dict[int, tuple[int, int]]) -> dict[int, l
 
 
 def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
-    """Build the highway-env road network and the layout of a town (deterministic)."""
+    """Build the highway-env road network and the layout of a town (deterministic): the road lanes,
+    then node by node its approaches, connectors and sidewalk corners, then the sidewalks along the
+    roads, the static scenery and the signal offsets (this order is the town's identity: a generated
+    town's digest depends on it)."""
     spec.validate()
-    w = spec.lane_width
-    sw = spec.sidewalk_width
-    pos = {n.name: np.array([n.x, n.y], dtype=float) for n in spec.nodes}
-    node_by_name = {n.name: n for n in spec.nodes}
-
-    # arms[node] = list of (neighbour, lanes_out (node->nb), lanes_in (nb->node), road)
-    arms: dict[str, list[tuple[str, int, int, object]]] = {n.name: [] for n in spec.nodes}
+    b = _TownBuilder(spec)
     for r in spec.roads:
-        arms[r.a].append((r.b, r.lanes_ab, r.lanes_ba, r))
-        arms[r.b].append((r.a, r.lanes_ba, r.lanes_ab, r))
-
-    def half_width(road) -> float:
-        return (road.lanes_ab + road.lanes_ba) * w / 2.0
-
-    # junction box radius: clears the widest crossing road plus a crosswalk
-    radius: dict[str, float] = {}
+        two_way = r.lanes_ab > 0 and r.lanes_ba > 0
+        if r.lanes_ab:
+            b.add_road_lanes(r.a, r.b, r.lanes_ab, two_way, r.speed_limit)
+        if r.lanes_ba:
+            b.add_road_lanes(r.b, r.a, r.lanes_ba, two_way, r.speed_limit)
     for n in spec.nodes:
-        hw = max(half_width(a[3]) for a in arms[n.name])
-        if len(arms[n.name]) == 2:
-            radius[n.name] = max(n.bend_radius, hw + 2.0)
-        else:
-            radius[n.name] = hw + sw + JUNCTION_MARGIN_M + CROSSWALK_WIDTH_M
+        b.add_node(n)
+    for r in spec.roads:
+        if r.sidewalks:
+            b.add_road_sidewalks(r)
+    return b.net, b.layout()
 
-    net = RoadNetwork()
-    lay_kind: dict[LaneIndex, str] = {}
-    lay_junction: dict[LaneIndex, int] = {}
-    lay_move: dict[LaneIndex, int] = {}
-    lay_road: dict[LaneIndex, tuple[str, str]] = {}
-    lay_approach: dict[LaneIndex, int] = {}
+
+#: one arm of a node: (neighbour, lanes out of the node towards it, lanes in from it, the road)
+_Arm = tuple[str, int, int, object]
+
+
+class _TownBuilder:
+    """The accumulators of :func:`build_town`: the road network and every layout table, filled by one
+    method per step (lanes of a road, a node, the sidewalks of a road)."""
+
+    def __init__(self, spec: TownSpec) -> None:
+        self.spec, self.w, self.sw = spec, spec.lane_width, spec.sidewalk_width
+        self.pos = {n.name: np.array([n.x, n.y], dtype=float) for n in spec.nodes}
+        self.arms: dict[str, list[_Arm]] = {n.name: [] for n in spec.nodes}
+        for r in spec.roads:
+            self.arms[r.a].append((r.b, r.lanes_ab, r.lanes_ba, r))
+            self.arms[r.b].append((r.a, r.lanes_ba, r.lanes_ab, r))
+        # junction box radius: clears the widest crossing road plus a crosswalk
+        self.radius: dict[str, float] = {}
+        for n in spec.nodes:
+            hw = max(self.half_width(a[3]) for a in self.arms[n.name])
+            if len(self.arms[n.name]) == 2:
+                self.radius[n.name] = max(n.bend_radius, hw + 2.0)
+            else:
+                self.radius[n.name] = hw + self.sw + JUNCTION_MARGIN_M + CROSSWALK_WIDTH_M
+        self.net = RoadNetwork()
+        self.lane_kind: dict[LaneIndex, str] = {}
+        self.lane_junction: dict[LaneIndex, int] = {}
+        self.lane_movement: dict[LaneIndex, int] = {}
+        self.lane_road: dict[LaneIndex, tuple[str, str]] = {}
+        self.lane_approach: dict[LaneIndex, int] = {}
+        self.junctions: list[Junction] = []
+        self.approaches: list[Approach] = []
+        self.crosswalks: list[Crosswalk] = []
+        self.sw_nodes: list[np.ndarray] = []
+        self.sw_edges: list[tuple[int, int]] = []
+        self.sw_edge_cw: list[int] = []
+        self.sw_side_node: dict[tuple[str, str, str], int] = {}  # (node, neighbour, "L"/"R") -> sidewalk node
+        self.sidewalk_polys: list[np.ndarray] = []
+
+    def half_width(self, road) -> float:
+        return (road.lanes_ab + road.lanes_ba) * self.w / 2.0
 
     # --- road lanes ---------------------------------------------------------------------------
-    def add_directed(a: str, b: str, n_lanes: int, two_way: bool, speed: float) -> None:
+    def add_road_lanes(self, a: str, b: str, n_lanes: int, two_way: bool, speed: float) -> None:
+        """The ``n_lanes`` straight lanes of the directed road a→b, each stopping at the junction boxes."""
+        w, pos, radius = self.w, self.pos, self.radius
         d = _unit(pos[b] - pos[a])
         rt = _right(d)
         p0 = pos[a] + d * radius[a]
@@ -225,46 +256,39 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
             right = LineType.CONTINUOUS_LINE if k == n_lanes - 1 else LineType.NONE
             lane = StraightLane(p0 + rt * off, p1 + rt * off, width=w, line_types=(left, right), speed_limit=speed)
             idx = (f"{a}>{b}:s", f"{a}>{b}:e", k)
-            net.add_lane(idx[0], idx[1], lane)
-            lay_kind[idx] = "road"
-            lay_junction[idx] = -1
-            lay_move[idx] = int(RoadOption.LANEFOLLOW)
-            lay_road[idx] = (a, b)
+            self.net.add_lane(idx[0], idx[1], lane)
+            self.lane_kind[idx] = "road"
+            self.lane_junction[idx] = -1
+            self.lane_movement[idx] = int(RoadOption.LANEFOLLOW)
+            self.lane_road[idx] = (a, b)
 
-    for r in spec.roads:
-        two_way = r.lanes_ab > 0 and r.lanes_ba > 0
-        if r.lanes_ab:
-            add_directed(r.a, r.b, r.lanes_ab, two_way, r.speed_limit)
-        if r.lanes_ba:
-            add_directed(r.b, r.a, r.lanes_ba, two_way, r.speed_limit)
-
-    # --- junctions, approaches, connectors, crosswalks, sidewalk graph ------------------------
-    junctions: list[Junction] = []
-    approaches: list[Approach] = []
-    crosswalks: list[Crosswalk] = []
-    sw_nodes: list[np.ndarray] = []
-    sw_edges: list[tuple[int, int]] = []
-    sw_edge_cw: list[int] = []
-    sw_side_node: dict[tuple[str, str, str], int] = {}  # (node, neighbour, "L"/"R") -> sidewalk node
-    sidewalk_polys: list[np.ndarray] = []
-
-    for n in spec.nodes:
+    # --- a node: junction, approaches, connectors, crosswalks, sidewalk corners ----------------
+    def add_node(self, n) -> None:
         name = n.name
-        c = pos[name]
-        r_box = radius[name]
-        is_junction = len(arms[name]) >= 3
+        c = self.pos[name]
+        is_junction = len(self.arms[name]) >= 3
         control = n.control if is_junction else "none"
-        jid = len(junctions)
+        jid = len(self.junctions)
         # sort arms clockwise by their heading away from the node
-        arm_list = sorted(arms[name], key=lambda a: math.atan2(*(pos[a[0]] - c)[::-1]))
-        dirs = [_unit(pos[a[0]] - c) for a in arm_list]
-        # phase groups: arms roughly collinear with the first arm share group 0
-        groups = []
-        for d in dirs:
-            groups.append(0 if abs(float(np.dot(d, dirs[0]))) > math.cos(math.radians(45)) else 1)
+        arm_list = sorted(self.arms[name], key=lambda a: math.atan2(*(self.pos[a[0]] - c)[::-1]))
+        dirs = [_unit(self.pos[a[0]] - c) for a in arm_list]
+        app_ids = self._add_approaches(name, arm_list, dirs, control, jid) if is_junction else []
+        self._add_connectors(name, arm_list, dirs, app_ids, is_junction, jid)
+        self._add_sidewalk_corners(name, arm_list, dirs, app_ids, is_junction, jid)
+        if is_junction:
+            ring = np.linspace(0, 2 * math.pi, 16, endpoint=False)
+            r_box = self.radius[name]
+            poly = c + r_box * np.stack([np.cos(ring), np.sin(ring)], axis=1)
+            self.junctions.append(Junction(jid, name, c.copy(), r_box, control, app_ids, poly))
+
+    def _add_approaches(self, name: str, arm_list: list[_Arm], dirs: list[np.ndarray], control: str, jid: int) -> list[int]:
+        """One :class:`Approach` per incoming arm of junction ``name`` (stop line, stop trigger, phase
+        group: arms roughly collinear with the first arm share group 0); their ids."""
+        w, c, r_box = self.w, self.pos[name], self.radius[name]
+        groups = [0 if abs(float(np.dot(d, dirs[0]))) > math.cos(math.radians(45)) else 1 for d in dirs]
         app_ids: list[int] = []
         for ai, (nb, _lo, lanes_in, road) in enumerate(arm_list):
-            if lanes_in == 0 or not is_junction:
+            if lanes_in == 0:
                 continue
             d_in = -dirs[ai]  # traffic enters the junction heading towards c
             rt = _right(d_in)
@@ -275,20 +299,26 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
             stop_line = np.stack([end, end + rt * (lanes_in * w)])
             back = end - d_in * STOP_TRIGGER_LENGTH_M
             trigger = np.stack([end, end + rt * lanes_in * w, back + rt * lanes_in * w, back])
-            aid = len(approaches)
-            approaches.append(
+            aid = len(self.approaches)
+            self.approaches.append(
                 Approach(aid, jid, (nb, name), a_lanes, stop_line, d_in, groups[ai] if control == "signal" else -1, trigger,
                          bool(road.priority))
             )
             app_ids.append(aid)
-        # connectors
+        return app_ids
+
+    def _add_connectors(self, name: str, arm_list: list[_Arm], dirs: list[np.ndarray], app_ids: list[int],
+                        is_junction: bool, jid: int) -> None:
+        """A connector lane for every legal movement through node ``name`` (straight lanes, Bézier turns
+        with a speed limit from :data:`TURN_LATERAL_ACCEL`)."""
+        net, w = self.net, self.w
         for ai, (nb_in, _lo, lanes_in, road_in) in enumerate(arm_list):
             if lanes_in == 0:
                 continue
             d_in = -dirs[ai]
-            aid = next((a for a in app_ids if approaches[a].road == (nb_in, name)), -1)
+            aid = next((a for a in app_ids if self.approaches[a].road == (nb_in, name)), -1)
             moves: dict[int, tuple[int, int]] = {}
-            for bi, (nb_out, lanes_out, _li, road_out) in enumerate(arm_list):
+            for bi, (_nb_out, lanes_out, _li, _road_out) in enumerate(arm_list):
                 if bi == ai or lanes_out == 0:
                     continue
                 move = _movement(d_in, dirs[bi])
@@ -299,7 +329,7 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
                 d_out = dirs[bi]
                 move = moves[bi][0]
                 speed = min(road_in.speed_limit, road_out.speed_limit)
-                for i, (ki, ko) in enumerate(pairs):
+                for ki, ko in pairs:
                     src = net.get_lane((f"{nb_in}>{name}:s", f"{nb_in}>{name}:e", ki))
                     dst = net.get_lane((f"{name}>{nb_out}:s", f"{name}>{nb_out}:e", ko))
                     p0 = src.position(src.length, 0.0)
@@ -308,7 +338,6 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
                     nones = (LineType.NONE, LineType.NONE)
                     if move == RoadOption.STRAIGHT or abs(float(np.dot(d_in, d_out))) > 0.999:
                         lane = StraightLane(p0, p3, width=w, line_types=nones, speed_limit=speed)
-                        lane_speed = speed
                     else:
                         pts = _bezier(p0, d_in, p3, d_out)
                         lane_speed = min(speed, math.sqrt(TURN_LATERAL_ACCEL * min_radius(pts)))
@@ -316,88 +345,94 @@ def build_town(spec: TownSpec) -> tuple[RoadNetwork, TownLayout]:
                     k_idx = len(net.graph.get(frm, {}).get(to, []))
                     net.add_lane(frm, to, lane)
                     idx = (frm, to, k_idx)
-                    lay_kind[idx] = "connector"
-                    lay_junction[idx] = jid if is_junction else -1
-                    lay_move[idx] = int(move)
+                    self.lane_kind[idx] = "connector"
+                    self.lane_junction[idx] = jid if is_junction else -1
+                    self.lane_movement[idx] = int(move)
                     if aid >= 0:
-                        lay_approach[idx] = aid
-        # sidewalk corner nodes: two per arm at the crosswalk centre line
+                        self.lane_approach[idx] = aid
+
+    def _add_sidewalk_corners(self, name: str, arm_list: list[_Arm], dirs: list[np.ndarray], app_ids: list[int],
+                              is_junction: bool, jid: int) -> None:
+        """Two sidewalk nodes per arm at the crosswalk centre line, the crosswalk across each arm of a
+        junction, and the corner edges (the right side of an arm meets the left side of the next arm
+        clockwise)."""
+        c, r_box = self.pos[name], self.radius[name]
         r_cw = r_box - CROSSWALK_WIDTH_M / 2.0 if is_junction else r_box
+        nodes = self.sw_side_node
         for ai, (nb, _lo, _li, road) in enumerate(arm_list):
             if not road.sidewalks:
                 continue
             d = dirs[ai]
             rt = _right(d)
-            off = half_width(road) + sw / 2.0
+            off = self.half_width(road) + self.sw / 2.0
             for side, sgn in (("R", 1.0), ("L", -1.0)):
-                sw_side_node[(name, nb, side)] = len(sw_nodes)
-                sw_nodes.append(c + d * r_cw + rt * sgn * off)
+                nodes[(name, nb, side)] = len(self.sw_nodes)
+                self.sw_nodes.append(c + d * r_cw + rt * sgn * off)
             if is_junction:
-                # crosswalk across this arm
-                a_id, b_id = sw_side_node[(name, nb, "L")], sw_side_node[(name, nb, "R")]
-                hw = half_width(road)
+                a_id, b_id = nodes[(name, nb, "L")], nodes[(name, nb, "R")]
+                hw = self.half_width(road)
                 p_in, p_out = c + d * (r_box - CROSSWALK_WIDTH_M), c + d * r_box
                 poly = np.stack([p_in - rt * hw, p_out - rt * hw, p_out + rt * hw, p_in + rt * hw])
-                app_on_arm = next((a for a in app_ids if approaches[a].road == (nb, name)), -1)
-                crosswalks.append(Crosswalk(poly, a_id, b_id, jid, app_on_arm))
-                sw_edges.append((a_id, b_id))
-                sw_edge_cw.append(len(crosswalks) - 1)
-        # corners: right side of arm i meets left side of the next arm clockwise
+                app_on_arm = next((a for a in app_ids if self.approaches[a].road == (nb, name)), -1)
+                self.crosswalks.append(Crosswalk(poly, a_id, b_id, jid, app_on_arm))
+                self.sw_edges.append((a_id, b_id))
+                self.sw_edge_cw.append(len(self.crosswalks) - 1)
         for ai in range(len(arm_list)):
             bi = (ai + 1) % len(arm_list)
             ka, kb = (name, arm_list[ai][0], "R"), (name, arm_list[bi][0], "L")
-            if ka in sw_side_node and kb in sw_side_node and len(arm_list) > 1:
-                sw_edges.append((sw_side_node[ka], sw_side_node[kb]))
-                sw_edge_cw.append(-1)
-        if is_junction:
-            ring = np.linspace(0, 2 * math.pi, 16, endpoint=False)
-            poly = c + r_box * np.stack([np.cos(ring), np.sin(ring)], axis=1)
-            junctions.append(Junction(jid, name, c.copy(), r_box, control, app_ids, poly))
+            if ka in nodes and kb in nodes and len(arm_list) > 1:
+                self.sw_edges.append((nodes[ka], nodes[kb]))
+                self.sw_edge_cw.append(-1)
 
-    # sidewalks along roads: right side of a->b at a joins left side of b->a at b
-    for r in spec.roads:
-        if not r.sidewalks:
-            continue
+    # --- sidewalks along a road -----------------------------------------------------------------
+    def add_road_sidewalks(self, r) -> None:
+        """The two sidewalk edges of road ``r`` (the right side of a→b at a joins the left side of b→a
+        at b) and their polygons."""
         for side_a, side_b in (("R", "L"), ("L", "R")):
             ka, kb = (r.a, r.b, side_a), (r.b, r.a, side_b)
-            sw_edges.append((sw_side_node[ka], sw_side_node[kb]))
-            sw_edge_cw.append(-1)
+            self.sw_edges.append((self.sw_side_node[ka], self.sw_side_node[kb]))
+            self.sw_edge_cw.append(-1)
+        pos, radius = self.pos, self.radius
         d = _unit(pos[r.b] - pos[r.a])
         rt = _right(d)
-        hw = half_width(r)
+        hw = self.half_width(r)
         for sgn in (1.0, -1.0):
             p0, p1 = pos[r.a] + d * radius[r.a], pos[r.b] - d * radius[r.b]
-            inner, outer = hw, hw + sw
-            sidewalk_polys.append(np.stack([p0 + rt * sgn * inner, p1 + rt * sgn * inner, p1 + rt * sgn * outer, p0 + rt * sgn * outer]))
+            inner, outer = hw, hw + self.sw
+            self.sidewalk_polys.append(np.stack([p0 + rt * sgn * inner, p1 + rt * sgn * inner, p1 + rt * sgn * outer,
+                                                 p0 + rt * sgn * outer]))
 
-    rng = np.random.default_rng(spec.seed)
-    buildings, poles = _place_static(spec, pos, radius, half_width, rng)
-    g, y, ar = spec.signal_timing
-    offsets = rng.uniform(0.0, 2 * (g + y + ar), size=len(junctions))
-
-    layout = TownLayout(
-        name=spec.name,
-        description=spec.description,
-        lane_kind=lay_kind,
-        lane_junction=lay_junction,
-        lane_movement=lay_move,
-        lane_road=lay_road,
-        lane_approach=lay_approach,
-        junctions=junctions,
-        approaches=approaches,
-        crosswalks=crosswalks,
-        sidewalk_nodes=np.array(sw_nodes, dtype=float).reshape(-1, 2),
-        sidewalk_edges=np.array(sw_edges, dtype=np.int64).reshape(-1, 2),
-        sidewalk_edge_crosswalk=np.array(sw_edge_cw, dtype=np.int64),
-        sidewalk_polygons=sidewalk_polys,
-        buildings=buildings,
-        poles=poles,
-        signal_timing=spec.signal_timing,
-        signal_offsets=offsets,
-        node_radius=dict(radius),
-        generator=str(spec.extra.get("generator", "")),
-    )
-    return net, layout
+    # --- the layout -----------------------------------------------------------------------------
+    def layout(self) -> TownLayout:
+        """The :class:`TownLayout` of what was built, with the static scenery and signal offsets drawn
+        from the spec's seed."""
+        spec = self.spec
+        rng = np.random.default_rng(spec.seed)
+        buildings, poles = _place_static(spec, self.pos, self.radius, self.half_width, rng)
+        g, y, ar = spec.signal_timing
+        offsets = rng.uniform(0.0, 2 * (g + y + ar), size=len(self.junctions))
+        return TownLayout(
+            name=spec.name,
+            description=spec.description,
+            lane_kind=self.lane_kind,
+            lane_junction=self.lane_junction,
+            lane_movement=self.lane_movement,
+            lane_road=self.lane_road,
+            lane_approach=self.lane_approach,
+            junctions=self.junctions,
+            approaches=self.approaches,
+            crosswalks=self.crosswalks,
+            sidewalk_nodes=np.array(self.sw_nodes, dtype=float).reshape(-1, 2),
+            sidewalk_edges=np.array(self.sw_edges, dtype=np.int64).reshape(-1, 2),
+            sidewalk_edge_crosswalk=np.array(self.sw_edge_cw, dtype=np.int64),
+            sidewalk_polygons=self.sidewalk_polys,
+            buildings=buildings,
+            poles=poles,
+            signal_timing=spec.signal_timing,
+            signal_offsets=offsets,
+            node_radius=dict(self.radius),
+            generator=str(spec.extra.get("generator", "")),
+        )
 
 
 def _place_static(spec: TownSpec, pos, radius, half_width, rng: np.random.Generator):

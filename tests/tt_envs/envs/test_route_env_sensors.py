@@ -130,8 +130,8 @@ def test_scenario_props_are_seen_by_the_sensors():
 
 
 def test_agent_input_data_serves_cameras_and_lidar_in_carla_layouts():
-    from tt_agents.sensor_interface import SensorInterface
     from tt_envs.world import World, WorldConfig
+    from tt_leaderboard.sensor_interface import SensorInterface
 
     w = World(WorldConfig(town="town01", vehicles=10, pedestrians=5))
     w.reset(0)

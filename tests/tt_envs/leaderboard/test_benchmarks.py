@@ -44,8 +44,8 @@ from tt_envs.leaderboard.routes_io import (
     suite_filenames,
 )
 from tt_envs.leaderboard.rules import Rules
-from tt_envs.leaderboard.runner import world_for
 from tt_envs.towns import get_town
+from tt_leaderboard.route import world_for
 
 REPO = Path(__file__).resolve().parents[3]
 

@@ -11,7 +11,7 @@ import yaml
 from tt_agents.registry import agent_factory
 from tt_envs.leaderboard.routes_io import (DATA_DIR, RouteDef, ScenarioDef, check_planned_route, load_routes,
                                            load_scenarios, plan_route_def, save_routes, save_scenarios, suite_filenames)
-from tt_envs.leaderboard.runner import run_suite
+from tt_leaderboard.runner import run_suite
 
 
 @pytest.fixture(scope="module")

@@ -184,7 +184,7 @@ def test_routes_cli_on_a_generated_town_loads_as_a_suite_that_passes_check_suite
 
     from tt_cli.routes import routes_app
     from tt_envs.leaderboard.benchmarks import load_benchmarks
-    from tt_envs.leaderboard.runner import check_suite
+    from tt_leaderboard.runner import check_suite
 
     runner = CliRunner()
     args = ["generate", "--town", "gen:17", "--n", "4", "--seed", "3", "--length", "300-700", "--out", str(tmp_path)]

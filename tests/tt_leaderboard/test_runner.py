@@ -15,15 +15,15 @@ import time
 
 import pytest
 
-from tt_agents.base import Agent, Control
 from tt_agents.registry import agent_factory
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.rules import Rules
-from tt_envs.leaderboard.runner import (UNREADABLE_DIR, AgentSetupError, RecordMismatchError, drive_record,
-                                        merge_results, run_suite)
 from tt_envs.route.planning import plan_route
 from tt_envs.towns import get_town
 from tt_envs.world import World, WorldConfig
+from tt_leaderboard import (UNREADABLE_DIR, AgentSetupError, RecordMismatchError, drive_record, merge_results,
+                            run_suite)
+from tt_leaderboard.agent import Agent, Control
 
 
 class CrashOnRoute1(Agent):
@@ -270,7 +270,7 @@ def test_workers_stop_when_the_parent_is_killed(tmp_path):
         import sys
         sys.path.insert(0, {str(os.path.dirname(__file__))!r})
         from tt_agents.registry import agent_factory
-        from tt_envs.leaderboard.runner import run_suite
+        from tt_leaderboard.runner import run_suite
         if __name__ == "__main__":
             run_suite(agent_factory("test_runner:Sleeper", {{"marker": {str(marker)!r}}}), "smoke", workers=2)
     """))
