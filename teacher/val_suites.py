@@ -21,8 +21,8 @@ import dataclasses
 from pathlib import Path
 
 from tt_envs.towns import TRAINING_TOWNS
-from tt_envs.leaderboard.routes_io import (DEFAULT_SEED, RouteDef, ScenarioDef, generate_routes, generate_suite,
-                                           save_routes, save_scenarios)
+from tt_envs.leaderboard.generate import DEFAULT_SEED, generate_routes, generate_suite
+from tt_envs.leaderboard.routes_io import RouteDef, ScenarioDef, save_routes, save_scenarios
 
 __all__ = ["TEACHER_BENCHMARKS", "SHORT_SUITE", "HOLDOUT", "LONG_SUITE", "LENGTH_M", "ROUTES_PER_TOWN", "DATA_DIR",
            "generate_short", "generate_long", "write_short", "write_long"]

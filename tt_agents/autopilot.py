@@ -767,6 +767,3 @@ class Autopilot(Agent):
         yaw = np.repeat(cr.yaw[sel][:, None], len(taus), axis=1)
         # bodies at least 0.8 m (as the BEV draws them) so thin bodies are not missed
         return xy, yaw, np.maximum(cr.length[sel], 0.8), np.maximum(cr.width[sel], 0.8), sp
-
-    def summary(self) -> dict:
-        return {"config": asdict(self.cfg)}

@@ -18,9 +18,10 @@ from rich.console import Console
 from rich.table import Table
 
 from tt_envs.leaderboard.benchmarks import BenchmarkError, load_benchmarks
-from tt_envs.leaderboard.routes_io import (DATA_DIR, DEFAULT_SEED, SCENARIO_TYPES, SUITE_NAMES, TRAINING_RANGE_M,
-                                           TRAINING_ROUTES, generate_routes, generate_suite, plan_route_def, save_routes,
-                                           save_scenarios, suite_filenames)
+from tt_envs.leaderboard.generate import (DEFAULT_SEED, SUITE_NAMES, TRAINING_RANGE_M, TRAINING_ROUTES, generate_routes,
+                                          generate_suite)
+from tt_envs.leaderboard.routes_io import (DATA_DIR, SCENARIO_TYPES, plan_route_def, save_routes, save_scenarios,
+                                           suite_filenames)
 from tt_envs.towns import check_town_name, get_town
 
 routes_app = typer.Typer(help="Benchmark routes and scenarios: generate the files, draw a route.", no_args_is_help=True)

@@ -49,7 +49,7 @@ from tt_data.schema import (
 )
 from tt_envs import constants as C
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.sensors.camera import default_rig, lidar2img
+from tt_envs.sensors.rig import default_rig, lidar2img
 from tt_envs.sensors.lidar import LidarSpec
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec

@@ -43,7 +43,7 @@ from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from tt_envs import constants as C
 from tt_envs.config import ConfigModel
-from tt_envs.sensors.camera import DEFAULT_FOV
+from tt_envs.sensors.rig import DEFAULT_FOV
 from tt_envs.sensors.weather import DAYLIGHTS, WEATHERS
 from tt_envs.towns import HELDOUT_TOWNS, TRAINING_TOWNS, expand_towns, heldout_of, town_names
 

@@ -20,7 +20,7 @@ from students.config import PACKAGED_DIR
 from students.common import WaypointPID, beta_mode, head_control
 from students.tcp.control import Fusion
 from tt_envs import constants as C
-from tt_envs.sensors.camera import default_rig
+from tt_envs.sensors.rig import default_rig
 from tt_leaderboard.agent import Control
 
 __all__ = ["TCPAgent", "DEFAULT_CHECKPOINT", "front_camera"]

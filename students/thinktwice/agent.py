@@ -28,7 +28,7 @@ from students.config import PACKAGED_DIR
 from students.thinktwice.control import ThinkTwiceController
 from tt_data.schema import CAMERAS
 from tt_envs import constants as C
-from tt_envs.sensors.camera import default_rig
+from tt_envs.sensors.rig import default_rig
 from tt_envs.sensors.lidar import LidarSpec
 from tt_leaderboard.agent import Control
 

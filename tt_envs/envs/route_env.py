@@ -45,10 +45,10 @@ from gymnasium import spaces
 from tt_envs import constants as C
 from tt_envs.envs.dashboard import dashboard
 from tt_envs.sensors.bev import colorize
-from tt_envs.sensors.camera import DEFAULT_FOV as CAMERA_DEFAULT_FOV
-from tt_envs.sensors.camera import DEFAULT_HEIGHT as CAMERA_DEFAULT_HEIGHT
-from tt_envs.sensors.camera import DEFAULT_WIDTH as CAMERA_DEFAULT_WIDTH
-from tt_envs.sensors.camera import SKY_DEPTH_M, default_rig, lidar2img
+from tt_envs.sensors.rig import DEFAULT_FOV as CAMERA_DEFAULT_FOV
+from tt_envs.sensors.rig import DEFAULT_HEIGHT as CAMERA_DEFAULT_HEIGHT
+from tt_envs.sensors.rig import DEFAULT_WIDTH as CAMERA_DEFAULT_WIDTH
+from tt_envs.sensors.rig import SKY_DEPTH_M, default_rig, lidar2img
 from tt_envs.sensors.lidar import LidarSpec
 from tt_envs.sensors.scene import SEMANTIC_CLASSES
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig

@@ -47,15 +47,8 @@ from typing import Annotated, Any, Literal, Union
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, create_model, field_validator
 
-from tt_envs.leaderboard.routes_io import (
-    DATA_DIR,
-    DAYLIGHTS,
-    KNOWN_WEATHERS,
-    RouteDef,
-    ScenarioDef,
-    load_routes,
-    load_scenarios,
-)
+from tt_envs.leaderboard.routes_io import (DATA_DIR, DAYLIGHTS, KNOWN_WEATHERS, RouteDef, ScenarioDef, load_routes,
+                                           load_scenarios)
 from tt_envs.config import ConfigModel, deep_update
 from tt_envs.fileio import sha256_file
 from tt_envs.leaderboard.rules import Penalties, Rules

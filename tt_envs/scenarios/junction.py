@@ -2,7 +2,7 @@
 junction the route crosses, timed to meet the ego there (LB 1.0's ``SyncArrival``).
 
 At the trigger the scenario finds the route's crossing (the junction ahead; ``junction_entry_index``
-of routes_io's params when given), the ego's connector, and the connectors of the other approaches
+of the suite generator's params when given), the ego's connector, and the connectors of the other approaches
 that conflict with it (:func:`~tt_envs.scenarios.tools.conflicting_connectors`). Each tick until the
 actor is spawned it estimates the ego's arrival time ``t_e`` at the conflict point
 (:func:`~tt_envs.scenarios.tools.eta`) and spawns the actor, on the approach lane feeding the chosen

@@ -49,7 +49,7 @@ class Crossing:
 
 def find_crossing(cmap, route, start: int, params=None, ahead_m: float = 80.0, back_m: float = 20.0) -> Crossing | None:
     """The first junction crossing of ``route`` from ``back_m`` before dense index ``start`` to
-    ``ahead_m`` after it; ``params['junction_entry_index']`` (routes_io's) is used when valid."""
+    ``ahead_m`` after it; ``params['junction_entry_index']`` (the suite generator's) is used when valid."""
     lane = route.lane
     jid = cmap.lane_junction[lane]
     n = len(lane)

@@ -1,6 +1,6 @@
 """Scenario 4, obstacle after a turn (SPEC §4; LB 1.0 VehicleTurningRoute).
 
-The route turns LEFT or RIGHT at a junction (the crossing nearest the trigger: routes_io puts the
+The route turns LEFT or RIGHT at a junction (the crossing nearest the trigger: the suite generator puts the
 trigger just past the exit, ``junction_exit_index`` names it). ``obstacle_distance_m`` (default 10 m,
 at least 8 m, more where the walker could not reach the ego's lane in time otherwise) past the
 junction exit a pedestrian or cyclist (``actor``, default ``"pedestrian"``)

@@ -28,7 +28,6 @@ fixed order, so the same seed and the same inputs give the same trajectories bit
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 

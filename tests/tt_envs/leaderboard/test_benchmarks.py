@@ -22,27 +22,11 @@ from tt_envs.leaderboard.benchmarks import (
     suite_digest,
 )
 from tt_cli.routes import routes_app
-from tt_envs.leaderboard.routes_io import (
-    DATA_DIR,
-    DAYLIGHTS,
-    DEFAULT_SEED,
-    LONGEST6_TOWNS,
-    MIN_TRIGGER_SPACING_M,
-    SUITE_NAMES,
-    TOWN05_LONG_LENGTHS,
-    WEATHERS,
-    RouteDef,
-    ScenarioDef,
-    generate_suite,
-    load_routes,
-    load_scenarios,
-    plan_route_def,
-    routes_xml_bytes,
-    save_routes,
-    save_scenarios,
-    scenarios_json_bytes,
-    suite_filenames,
-)
+from tt_envs.leaderboard.generate import (DEFAULT_SEED, LONGEST6_TOWNS, MIN_TRIGGER_SPACING_M, SUITE_NAMES,
+                                          TOWN05_LONG_LENGTHS, generate_suite)
+from tt_envs.leaderboard.routes_io import (DATA_DIR, DAYLIGHTS, WEATHERS, RouteDef, ScenarioDef, load_routes,
+                                           load_scenarios, plan_route_def, routes_xml_bytes, save_routes,
+                                           save_scenarios, scenarios_json_bytes, suite_filenames)
 from tt_envs.leaderboard.rules import Rules
 from tt_envs.towns import get_town
 from tt_leaderboard.route import world_for

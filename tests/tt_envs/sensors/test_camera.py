@@ -428,3 +428,19 @@ def test_weathers():
     assert rain["front"]["rgb"][far].std() < base["front"]["rgb"][far].std()
     for n in names:  # every look builds
         assert specs[n].look(S.PALETTE).lut.shape == (256, 3)
+
+
+def test_the_rig_is_data_without_the_renderer():
+    """Students and the dataset import the rig (tt_envs.sensors.rig): it must not load OpenCV, and the
+    renderer module re-exports the same objects."""
+    import subprocess
+    import sys
+
+    import tt_envs.sensors.camera as camera
+    import tt_envs.sensors.rig as rig
+
+    out = subprocess.run([sys.executable, "-c", "import sys, tt_envs.sensors.rig; print('cv2' in sys.modules)"],
+                         capture_output=True, text=True, check=True).stdout.strip()
+    assert out == "False"
+    assert camera.default_rig is rig.default_rig and camera.CameraSpec is rig.CameraSpec
+    assert [c.id for c in rig.default_rig()] == ["front", "left", "right", "back"]

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from tt_envs.leaderboard.benchmarks import load_benchmarks, suite_digest
-from tt_envs.leaderboard.routes_io import check_planned_route, generate_routes
+from tt_envs.leaderboard.generate import generate_routes
+from tt_envs.leaderboard.routes_io import check_planned_route
 from tt_envs.towns import (FAMILIES, GENERATOR_VERSION, PRESETS, CompiledMap, build_town, check_town_name, expand_towns,
                            generate, get_town, heldout_of, town_spec)
 from tt_envs.towns.checks import map_problems
