@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tt_envs.sensors.camera import CameraRenderer, CameraSpec, default_rig
+from tt_envs.sensors.camera import CameraRenderer
 from tt_envs.sensors.lidar import Lidar, LidarSpec, boxes_3d
+from tt_envs.sensors.rig import OUTPUTS, CameraSpec, default_rig
 from tt_envs.sensors.scene import CARLA_SEMANTIC_IDS, static_scene
 from tt_envs.sensors.weather import WeatherSpec
 
@@ -25,12 +26,32 @@ CARLA_DEPTH_FAR_M = 1000.0
 
 @dataclass(frozen=True)
 class SuiteConfig:
-    """Which sensors to render. ``cameras`` empty and ``lidar`` None render nothing but the BEV."""
+    """Which sensors to render. ``cameras`` empty and ``lidar`` None render nothing but the BEV.
+
+    A frozen dataclass like the specs it holds (:class:`CameraSpec`, :class:`LidarSpec`,
+    :class:`WeatherSpec`, the BEV's ``BevConfig``), not a pydantic model as the user-facing configs
+    are: these are immutable, hashable values that the renderers build per world and key caches on;
+    each checks its fields in ``__post_init__`` with the same kind of error (field name and value).
+    The user-facing configs that hold them (the env config, a collection's schema) are pydantic."""
 
     cameras: tuple[CameraSpec, ...] = field(default_factory=default_rig)
     camera_outputs: tuple[str, ...] = ("rgb", "depth", "semantic")
     lidar: LidarSpec | None = field(default_factory=LidarSpec)
     weather: WeatherSpec = field(default_factory=WeatherSpec)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.cameras, tuple) or not all(isinstance(c, CameraSpec) for c in self.cameras):
+            raise ValueError(f"SuiteConfig.cameras: expected a tuple of CameraSpec, got {self.cameras!r}")
+        ids = [c.id for c in self.cameras]
+        if len(set(ids)) != len(ids):
+            raise ValueError(f"SuiteConfig.cameras: camera ids must be unique, got {ids}")
+        bad = [o for o in self.camera_outputs if o not in OUTPUTS]
+        if bad or not isinstance(self.camera_outputs, tuple):
+            raise ValueError(f"SuiteConfig.camera_outputs: expected a tuple of {OUTPUTS}, got {self.camera_outputs!r}")
+        if self.lidar is not None and not isinstance(self.lidar, LidarSpec):
+            raise ValueError(f"SuiteConfig.lidar: expected a LidarSpec or None, got {self.lidar!r}")
+        if not isinstance(self.weather, WeatherSpec):
+            raise ValueError(f"SuiteConfig.weather: expected a WeatherSpec, got {self.weather!r}")
 
 
 class SensorSuite:

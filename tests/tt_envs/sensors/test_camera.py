@@ -444,3 +444,13 @@ def test_the_rig_is_data_without_the_renderer():
     assert out == "False"
     assert camera.default_rig is rig.default_rig and camera.CameraSpec is rig.CameraSpec
     assert [c.id for c in rig.default_rig()] == ["front", "left", "right", "back"]
+
+
+def test_suite_config_names_the_bad_field():
+    from tt_envs.sensors.suite import SuiteConfig
+
+    SuiteConfig()  # the defaults are valid
+    for kw, field in [({"camera_outputs": ("rgb", "x")}, "camera_outputs"), ({"cameras": []}, "cameras"),
+                      ({"lidar": 3}, "lidar"), ({"weather": "ClearNoon"}, "weather")]:
+        with pytest.raises(ValueError, match=f"SuiteConfig.{field}"):
+            SuiteConfig(**kw)
