@@ -6,6 +6,7 @@ layout may change; only this file follows it). Outputs are plain numpy.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -101,7 +102,14 @@ def _trace(pol, bev, state):
             o = self.pol.forward_all(b, s, deterministic=True)
             return tuple(o[k] for k in _OUT_KEYS) + tuple(o["maps"][k] for k in MAP_LEVELS)
 
-    return th.jit.freeze(th.jit.trace(_Flat().eval(), (bev, state), check_trace=False))
+    # torch 2.13 deprecates torch.jit (trace, freeze) in favour of torch.compile / torch.export. Every
+    # collection's teacher labels were computed through this frozen trace, and a collection is
+    # re-created bit for bit from its seed; another compiler changes the float path and so the labels.
+    # The move waits for a collection that is made anew anyway; until then the two deprecation
+    # warnings are silenced here, by message, and nowhere else.
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"`torch\.jit\.(trace|freeze)` is deprecated", category=DeprecationWarning)
+        return th.jit.freeze(th.jit.trace(_Flat().eval(), (bev, state), check_trace=False))
 
 
 def load(path: str | Path | None = None, torch_threads: int = 1) -> TeacherIO:

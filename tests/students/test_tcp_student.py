@@ -48,7 +48,7 @@ def test_masked_mean_ignores_masked_nan_and_counts_only_valid():
     x = torch.tensor([[1.0, float("inf")], [3.0, float("nan")]], requires_grad=True)
     m = torch.tensor([[True, False], [True, False]])
     v = masked_mean(x, m)
-    assert float(v) == 2.0
+    assert float(v.detach()) == 2.0
     v.backward()
     assert torch.isfinite(x.grad).all() and x.grad[0, 1] == 0
 
