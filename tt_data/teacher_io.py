@@ -105,10 +105,10 @@ def _trace(pol, bev, state):
     # torch 2.13 deprecates torch.jit (trace, freeze) in favour of torch.compile / torch.export. Every
     # collection's teacher labels were computed through this frozen trace, and a collection is
     # re-created bit for bit from its seed; another compiler changes the float path and so the labels.
-    # The move waits for a collection that is made anew anyway; until then the two deprecation
-    # warnings are silenced here, by message, and nowhere else.
+    # The move waits for a collection that is made anew anyway; until then its deprecation
+    # warnings (trace, trace_method, freeze) are silenced here, by message, and nowhere else.
     with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=r"`torch\.jit\.(trace|freeze)` is deprecated", category=DeprecationWarning)
+        warnings.filterwarnings("ignore", message=r"`torch\.jit\.(trace|trace_method|freeze)` is deprecated", category=DeprecationWarning)
         return th.jit.freeze(th.jit.trace(_Flat().eval(), (bev, state), check_trace=False))
 
 

@@ -31,11 +31,11 @@ def test_labels_are_the_front_cameras_on_the_crops_grid_and_the_loss_learns_them
     first = None
     for _ in range(120):
         total, parts = perception_loss(net(batch["image"]), batch, cfg.loss)
-        first = first or (float(total), parts["semantic_acc"])
+        first = first or (float(total.detach()), parts["semantic_acc"])
         opt.zero_grad()
         total.backward()
         opt.step()
-    assert float(total) < first[0] / 3 and parts["semantic_acc"] > max(first[1], 0.8)
+    assert float(total.detach()) < first[0] / 3 and parts["semantic_acc"] > max(first[1], 0.8)
 
 
 def test_tcp_starts_from_a_pretrained_backbone(demo, tmp_path):
