@@ -34,12 +34,11 @@ from teacher.tools.select import ANNEAL_TAG
 from tt_agents.registry import agent_factory
 from tt_envs.config import ConfigError, deep_update
 from tt_envs.fileio import append_csv_row, atomic_write_bytes
-from tt_envs.provenance import git_commit, machine
+from tt_envs.provenance import REPO_ROOT, git_commit, machine
 from tt_leaderboard.runner import run_suite
 
 __all__ = ["REPO_ROOT", "train", "evaluate_checkpoint", "WallClock", "EvalBook"]
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
 
 
 def evaluate_checkpoint(path: str | Path, cfg: TeacherConfig, out_dir: str | Path, agent: str = "roach") -> dict:
