@@ -4,34 +4,22 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Optional
 
 import typer
-from rich.console import Console
-from rich.progress import BarColumn, DownloadColumn, Progress, TextColumn, TimeRemainingColumn, TransferSpeedColumn
 
 from students.registry import config_for
 from tt_data.integrity import check_collection
 from tt_envs.config import parse_set_options
+from tt_envs.progress import ProgressCallback
 
 student_app = typer.Typer(help="Train, plot, diagnose and ship the students (TCP, ThinkTwice).", no_args_is_help=True)
 
 
-def hash_progress() -> Callable[[int, int], None]:
-    """A ``progress(bytes_done, bytes_total)`` for :mod:`tt_data.integrity`: a rich bar on stderr
-    (bytes, rate, time left) that appears with the first hashed file and goes when the last is done."""
-    bar = Progress(TextColumn("checking the data's sha256"), BarColumn(), DownloadColumn(), TransferSpeedColumn(),
-                   TimeRemainingColumn(), console=Console(stderr=True), transient=True)
-    task = bar.add_task("sha256", total=None)
-
-    def update(done: int, total: int) -> None:
-        if not bar.live.is_started:
-            bar.start()
-        bar.update(task, completed=done, total=total)
-        if done >= total:
-            bar.stop()
-
-    return update
+def hash_progress() -> ProgressCallback:
+    """A ``progress(bytes_done, bytes_total)`` for :mod:`tt_data.integrity`, shown in MiB; it appears
+    with the first hashed file and closes when the last is done."""
+    return ProgressCallback("checking the data's sha256", "MiB", scale=1 / 2**20)
 
 
 @student_app.command("train")
@@ -49,17 +37,21 @@ def train_cmd(
     """Train a student; resumable, DDP under torchrun, TensorBoard logs in OUT/tb."""
     from students.train import train  # torch
 
-    kw = {"trust_data": trust_data, "data_progress": hash_progress()}
+    bar = ProgressCallback("train", "samples", close_when_done=False)
+    kw = {"trust_data": trust_data, "data_progress": hash_progress(), "progress": bar,
+          "command": "thinktwice " + " ".join(sys.argv[1:])}
     over = parse_set_options(set_)
-    if resume:
-        extra = sorted(k for k in over if k != "train")
-        if extra:
-            raise ValueError(f"--resume: {extra[0]}.* cannot change on resume (the run's stored config is used)")
-        train(model, config_for(model, preset), data, out, resume=True, resume_overrides=over.get("train"),
-              session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]), **kw)
-        return
-    cfg = config_for(model, preset, over)
-    train(model, cfg, data, out, session_steps=steps, command="thinktwice " + " ".join(sys.argv[1:]), **kw)
+    try:
+        if resume:
+            extra = sorted(k for k in over if k != "train")
+            if extra:
+                raise ValueError(f"--resume: {extra[0]}.* cannot change on resume (the run's stored config is used)")
+            train(model, config_for(model, preset), data, out, resume=True, resume_overrides=over.get("train"),
+                  session_steps=steps, **kw)
+        else:
+            train(model, config_for(model, preset, over), data, out, session_steps=steps, **kw)
+    finally:
+        bar.close()
 
 
 @student_app.command("curves")

@@ -5,7 +5,7 @@ A run folder ``RUN`` holds::
     config.json        model, resolved config, data folder and the sha256 of its index.json
     state.pt           the resumable state: weights, AdamW, step, position in the data, RNG, time spent
     last.pt, best.pt   model files (:mod:`students.checkpoint`): the newest epoch, the lowest val loss
-    metrics.csv        one row per epoch: train / val loss and terms, lr, samples/s, wall, closed-loop DS
+    metrics.csv        one row per epoch: train / val loss and terms, lr, samples/s, walls, closed-loop DS
     train_log.csv      one row per ``log_every_steps``
     tb/                TensorBoard events (SB3's convention: ``tensorboard --logdir RUN/tb``)
     sessions.json      command, commit, start and wall time of every session
@@ -15,6 +15,12 @@ copies of the teacher's restarts from standstill with ``restart_repeat``) under 
 global batch is the next ``batch_size`` indices (the last incomplete one dropped); process ``r`` of
 ``N`` takes its contiguous share. Dropout draws from torch's global RNG, saved in ``state.pt``. So
 ``--resume`` from any step reproduces the uninterrupted run exactly (a test checks the weights).
+
+Throughput, one definition (:func:`samples_per_s`) for ``metrics.csv``, ``train_log.csv``, the
+step lines, the progress bar and ``perf/bench_student.py --data``: training samples over the wall
+time of the training loop (data loading, optimizer steps, periodic state saves) in the current epoch
+of this session. Validation and the closed loop are timed apart (``wall_val_s``,
+``wall_closed_loop_s`` in ``metrics.csv``).
 
 The learning rate is a pure function of the step (``step``: ×gamma every ``step_epochs``; ``cosine``:
 to 0 over the run), set before each update, so nothing else needs saving.
@@ -146,6 +152,12 @@ class EpochSampler(Sampler[int]):
 
     def __len__(self) -> int:
         return (self.batches - self.start) * (self.part.stop - self.part.start)
+
+
+def samples_per_s(samples: int, wall_s: float) -> float:
+    """The run's one throughput figure: training samples over the training loop's wall seconds
+    (see the module docstring for what that wall time holds)."""
+    return samples / max(wall_s, 1e-9)
 
 
 def batches_per_epoch(n: int, batch_size: int, cap: int | None) -> int:
@@ -445,7 +457,8 @@ class _Session:
 
     def end_epoch(self, val_set: Any, spe: int, seen: int, ep_wall: float) -> dict[str, Any]:
         """Close the epoch: val loss, ``last.pt`` (and ``best.pt`` on a new lowest val loss), the state,
-        the optional closed loop, and the ``metrics.csv`` row (returned)."""
+        the optional closed loop, and the ``metrics.csv`` row (returned). ``seen`` samples were trained
+        in ``ep_wall`` seconds of this epoch's training loop (this session)."""
         st, t, info, rf, name = self.st, self.t, self.info, self.rf, self.name
         train_means = {k: v / max(1, st["batch"]) for k, v in st["sums"].items()}
         st["epoch"] += 1
@@ -456,6 +469,7 @@ class _Session:
         if info.main:
             vl = DataLoader(val_set, batch_size=t.batch_size // info.world, num_workers=t.num_workers,
                             generator=torch.Generator().manual_seed(t.seed))
+            tv = time.perf_counter()
             val = evaluate(self.net, vl, self.loss_fn, self.forward, self.cfg, info.device, t.max_val_batches) if len(val_set) else {}
             meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
             save_model(rf.last, name, self.cfg, self.net, meta)
@@ -467,20 +481,24 @@ class _Session:
             row = {"epoch": st["epoch"], "step": st["step"], "lr": lr_at(st["step"], spe, t),
                    **{f"train_{k}": round(v, 6) for k, v in train_means.items()},
                    **{f"val_{k}": round(v, 6) for k, v in val.items()},
-                   "samples_per_s": round(seen / max(ep_wall, 1e-9), 2), "epoch_wall_s": round(ep_wall, 1),
+                   "samples_per_s": round(samples_per_s(seen, ep_wall), 2), "epoch_wall_s": round(ep_wall, 1),
+                   "wall_val_s": round(time.perf_counter() - tv, 1), "wall_closed_loop_s": "",
                    "elapsed_s": round(self.elapsed(), 1),
                    "peak_rss_mb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
                    "closed_loop_ds": "", "closed_loop_rc": "", "closed_loop_is": ""}  # every row, one CSV header
         self.save_state()  # before the closed loop: an error there costs no training
         if info.main:
             if t.closed_loop_every and st["epoch"] % t.closed_loop_every == 0:
+                tc = time.perf_counter()
                 row.update({f"closed_loop_{k}": v for k, v in closed_loop(name, rf.last, t.closed_loop_suite, self.say).items()})
+                row["wall_closed_loop_s"] = round(time.perf_counter() - tc, 1)
             append_csv_row(rf.metrics, row)
             for k, v in row.items():
                 if k.startswith(("val_", "closed_loop_")) and v != "":
                     self.writer.add_scalar(k.replace("_", "/", 1), v, st["step"])  # type: ignore[union-attr]
             self.say(f"epoch {st['epoch']:3d} done: train {train_means.get('loss', float('nan')):.4f}  "
-                     f"val {val.get('loss', float('nan')):.4f}  {row['samples_per_s']:.1f} samples/s")
+                     f"val {val.get('loss', float('nan')):.4f}  {row['samples_per_s']:.1f} samples/s (training), "
+                     f"val {row['wall_val_s']:.0f} s")
         barrier(info)
         return row
 
@@ -488,7 +506,8 @@ class _Session:
 def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, resume: bool = False,
           resume_overrides: dict[str, Any] | None = None, session_steps: int | None = None, command: str | None = None,
           log: Callable[[str], None] = print, trust_data: bool = False,
-          data_progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
+          data_progress: Callable[[int, int], None] | None = None,
+          progress: Callable[[int, int, float, str], None] | None = None) -> dict[str, Any]:
     """Train (or with ``resume`` continue) student ``name`` on the collection ``data`` into ``out``;
     ``resume`` uses the run's stored config (``cfg`` is ignored) with ``resume_overrides`` of
     :data:`RESUMABLE_KEYS` applied; ``session_steps`` stops this session after that many optimizer
@@ -498,7 +517,10 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     (:mod:`tt_data.integrity`; ``data_progress(bytes_done, bytes_total)`` follows it) unless
     ``trust_data``. A row that fails to decode during training (the disk went bad after the check)
     saves the state at the last finished step and raises :class:`~tt_data.episode.ShardError` naming
-    the file and frame: the run resumes once the episode is re-collected."""
+    the file and frame: the run resumes once the episode is re-collected.
+
+    ``progress(samples_done, samples_total, samples_per_s, note)`` runs after every optimizer step
+    (samples = steps × ``train.batch_size``; ``note`` names the step, epoch and loss)."""
     info = init_distributed()
     say = log if info.main else (lambda _m: None)
     rf = RunFolder(out)
@@ -533,6 +555,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     run = _Session(name, cfg, rf, info, net, resume, command, threads, say)
     st = run.st
     spe = batches_per_epoch(len(pool), t.batch_size, t.max_train_batches)
+    total_steps = spe * t.epochs
     session_start_step = st["step"]
     row: dict[str, Any] = {}
     stopped = False
@@ -551,17 +574,18 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                                 drop_last=True, pin_memory=info.device.startswith("cuda"),
                                 generator=torch.Generator().manual_seed(t.seed))
             seen, te = 0, time.perf_counter()
-            tl = time.perf_counter()
             for batch in _batches(loader, run.save_state, st, rf, data, signals):
                 lr = lr_at(st["step"], spe, t)
                 loss_v, parts = run.step(batch, lr)
                 seen += t.batch_size
                 for k, v in {"loss": loss_v, **parts}.items():
                     st["sums"][k] = st["sums"].get(k, 0.0) + v
+                sps = samples_per_s(seen, time.perf_counter() - te)
                 if info.main and st["step"] % t.log_every_steps == 0:
-                    now = time.perf_counter()
-                    run.log_step(lr, loss_v, parts, t.log_every_steps * t.batch_size / max(now - tl, 1e-9))
-                    tl = now
+                    run.log_step(lr, loss_v, parts, sps)
+                if info.main and progress is not None:
+                    progress(st["step"] * t.batch_size, total_steps * t.batch_size, sps,
+                             f"step {st['step']:,}/{total_steps:,}  epoch {st['epoch'] + 1}/{t.epochs}  loss {loss_v:.3f}")
                 if st["step"] % t.checkpoint_every_steps == 0:
                     run.save_state()
                 if session_steps is not None and st["step"] - session_start_step >= session_steps:

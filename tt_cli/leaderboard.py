@@ -9,12 +9,12 @@ from pathlib import Path
 import cv2
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 from rich.table import Table
 
 from tt_agents.registry import agent_factory
 from tt_envs.envs.dashboard import dashboard
 from tt_envs.leaderboard.benchmarks import load_benchmarks
+from tt_envs.progress import LiveProgress
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
 from tt_leaderboard import evaluate_route, merge_results, preflight_agent, run_suite, suite_jobs
@@ -46,12 +46,18 @@ def eval_(
     factory = agent_factory(agent, agent_config_option(config))
     load_benchmarks(benchmarks).suite(suite)  # a bad file or suite name fails before the progress bar
     t0 = time.perf_counter()
-    with Progress("[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), console=console) as bar:
-        task = bar.add_task(f"{agent} on {suite}", total=None)
+    with LiveProgress(f"{agent} on {suite}", None, "routes", watch=True, count_running=True) as live:
+
+        def progress(k: int, n: int) -> None:
+            if live.total is None:  # the first call: the records a --resume kept
+                live.total = n
+                live.start_at(k)
+            live.update(k, n)
+
         results = run_suite(
             factory, suite, repetitions=repetitions, workers=workers, out=out, resume=resume, shard=sh,
-            benchmarks_path=benchmarks, progress=lambda k, n: bar.update(task, completed=k, total=n),
-            log=lambda msg: bar.console.print(f"[yellow]{msg}[/yellow]"), backend=backend, ray_address=ray_address,
+            benchmarks_path=benchmarks, progress=progress, heartbeats=live.folder,
+            log=live.log, backend=backend, ray_address=ray_address,
         )
     _print_results(results, time.perf_counter() - t0)
 

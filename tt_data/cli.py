@@ -20,6 +20,7 @@ from tt_data.schema import CollectConfig
 from tt_data.show import draw_frame
 from tt_data.stats import collection_stats, verify_collection
 from tt_envs.config import deep_update, parse_set_options
+from tt_envs.progress import LiveProgress
 
 __all__ = ["collect_cmd", "data_app"]
 
@@ -67,12 +68,18 @@ def collect_cmd(
         base["towns"] = [t.strip() for t in towns.split(",") if t.strip()]
     cfg = CollectConfig.from_dict(base)
     t0 = time.perf_counter()
+    with LiveProgress("collect", cfg.frames, "frames", watch=True) as live:
 
-    def progress(done: int, total: int, e: dict) -> None:
-        typer.echo(f"episode {e['episode']:5d} {e['town']} {e['route']:<22} {e['end']:<10} {e['frames']:4d} frames "
-                   f"({e['wall_s']:.1f} s)  total {done}/{total}  {time.perf_counter() - t0:.0f} s", err=True)
+        def progress(done: int, total: int, e: dict | None) -> None:
+            if e is None:  # before the first new episode: what --resume kept
+                live.start_at(done)
+                return
+            live.update(done)
+            live.log(f"episode {e['episode']:5d} {e['town']} {e['route']:<22} {e['end']:<10} {e['frames']:4d} frames kept "
+                     f"({e['wall_s']:.1f} s); the collection (episodes 0, 1, ... in order) now holds {done:,} of {total:,} frames")
 
-    doc = collect(cfg, out, workers=workers, resume=resume, backend=backend, ray_address=ray_address, progress=progress)
+        doc = collect(cfg, out, workers=workers, resume=resume, backend=backend, ray_address=ray_address, progress=progress,
+                      heartbeats=live.folder)
     dt = time.perf_counter() - t0
     typer.echo(f"{doc['frames']} frames in {len(doc['episodes'])} episodes, {doc['bytes_per_frame'] / 1024:.1f} KiB/frame, "
                f"{dt:.1f} s ({doc['frames'] / max(dt, 1e-9):.1f} frames/s) -> {out}")

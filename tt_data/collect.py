@@ -66,15 +66,16 @@ def _safe_class(n: str):
         return None
 
 
-def run_episode(cfg_dict: dict, k: int, out_dir: str) -> dict:
-    """Worker entry point (picklable): record episode ``k`` into ``out_dir``; its index entry."""
+def run_episode(cfg_dict: dict, k: int, out_dir: str, heartbeats: str | None = None) -> dict:
+    """Worker entry point (picklable): record episode ``k`` into ``out_dir`` (its frames reported in
+    ``heartbeats`` as it drives); its index entry."""
     import torch
 
     torch.set_num_threads(1)  # one core per worker: the teacher's convs, OpenCV's resizes
     cv2.setNumThreads(1)
 
     cfg = CollectConfig.from_dict(cfg_dict)
-    e = record_episode(cfg, plan_episode(cfg, k), Path(out_dir) / episode_filename(k))
+    e = record_episode(cfg, plan_episode(cfg, k), Path(out_dir) / episode_filename(k), heartbeats)
     e["worker_pid"] = os.getpid()
     e["worker_peak_rss_mb"] = round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1)  # Linux: KiB
     return e
@@ -106,8 +107,8 @@ def _check_out(out: Path) -> None:
 
 
 class _Serial:
-    def __init__(self, cfg: dict, out: str) -> None:
-        self.cfg, self.out, self.todo = cfg, out, []
+    def __init__(self, cfg: dict, out: str, heartbeats: str | None) -> None:
+        self.cfg, self.out, self.todo, self.heartbeats = cfg, out, [], heartbeats
 
     def slots(self) -> int:
         return 1
@@ -117,7 +118,7 @@ class _Serial:
 
     def next_done(self) -> tuple[int, dict]:
         k = self.todo.pop(0)
-        return k, run_episode(self.cfg, k, self.out)
+        return k, run_episode(self.cfg, k, self.out, self.heartbeats)
 
     def pending(self) -> int:
         return len(self.todo)
@@ -127,8 +128,8 @@ class _Serial:
 
 
 class _Pool:
-    def __init__(self, cfg: dict, out: str, workers: int) -> None:
-        self.cfg, self.out, self.workers = cfg, out, workers
+    def __init__(self, cfg: dict, out: str, workers: int, heartbeats: str | None) -> None:
+        self.cfg, self.out, self.workers, self.heartbeats = cfg, out, workers, heartbeats
         self.ex = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"), initializer=exit_with_parent,
                                       initargs=(os.getpid(),))
         self.fut: dict[Future, int] = {}
@@ -137,7 +138,7 @@ class _Pool:
         return self.workers
 
     def submit(self, k: int) -> None:
-        self.fut[self.ex.submit(run_episode, self.cfg, k, self.out)] = k
+        self.fut[self.ex.submit(run_episode, self.cfg, k, self.out, self.heartbeats)] = k
 
     def next_done(self) -> tuple[int, dict]:
         done, _ = wait(list(self.fut), return_when=FIRST_COMPLETED)
@@ -155,13 +156,13 @@ class _Pool:
 
 
 class _Ray:
-    def __init__(self, cfg: dict, out: str, workers: int, address: str | None) -> None:
+    def __init__(self, cfg: dict, out: str, workers: int, address: str | None, heartbeats: str | None) -> None:
         try:
             self.ray = ray = init_ray(address)
         except RuntimeError as e:
             raise CollectError(str(e)) from None
         self.remote = ray.remote(num_cpus=1)(run_episode)
-        self.cfg, self.out = cfg, out
+        self.cfg, self.out, self.heartbeats = cfg, out, heartbeats
         self.workers = max(1, int(workers))
         self.refs: dict[Any, int] = {}
 
@@ -169,7 +170,7 @@ class _Ray:
         return self.workers
 
     def submit(self, k: int) -> None:
-        self.refs[self.remote.remote(self.cfg, k, self.out)] = k
+        self.refs[self.remote.remote(self.cfg, k, self.out, self.heartbeats)] = k
 
     def next_done(self) -> tuple[int, dict]:
         ready, _ = self.ray.wait(list(self.refs), num_returns=1)
@@ -191,8 +192,13 @@ class _Ray:
 
 def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bool = False,
             backend: Literal["process", "ray"] = "process", ray_address: str | None = None,
-            progress: Callable[[int, int, dict], None] | None = None) -> dict:
-    """Collect ``cfg.frames`` kept frames into ``out``; return the index document."""
+            progress: Callable[[int, int, dict | None], None] | None = None, heartbeats: str | None = None) -> dict:
+    """Collect ``cfg.frames`` kept frames into ``out``; return the index document.
+
+    ``progress(kept_frames, cfg.frames, entry)`` runs once with ``entry=None`` before the first new
+    episode (the frames a ``resume`` kept), then after every finished episode with its index entry.
+    With ``heartbeats`` (a :class:`~tt_envs.progress.LiveProgress` folder) each running episode reports
+    its recorded frames there."""
     out = Path(out)
     check_driver(cfg.driver)
     if backend not in ("process", "ray"):
@@ -255,8 +261,11 @@ def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bo
     K, _ = prefix()
     be: Any = None
     if K is None:
-        be = _Serial(cfg_dict, str(out)) if workers == 1 and backend == "process" else (
-            _Pool(cfg_dict, str(out), workers) if backend == "process" else _Ray(cfg_dict, str(out), workers, ray_address))
+        be = _Serial(cfg_dict, str(out), heartbeats) if workers == 1 and backend == "process" else (
+            _Pool(cfg_dict, str(out), workers, heartbeats) if backend == "process"
+            else _Ray(cfg_dict, str(out), workers, ray_address, heartbeats))
+        if progress:
+            progress(prefix()[1], cfg.frames, None)
         nxt = 0
         try:
             while K is None:

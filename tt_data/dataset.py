@@ -106,7 +106,7 @@ class DemoDataset(Dataset):
         self._row = np.concatenate(row_idx) if row_idx else np.zeros(0, np.int32)
         names = self.episodes[0].meas.dtype.names if self.episodes else ()
         bad = [f for f in self.future_fields if f not in names and f not in BIG_FIELDS]
-        if bad:
+        if bad and self.episodes:  # no episodes (an empty val split): no fields to check
             raise ValueError(f"future_fields: unknown {bad}")
 
     def __len__(self) -> int:

@@ -49,6 +49,7 @@ from tt_data.schema import (
 )
 from tt_envs import constants as C
 from tt_envs.leaderboard.benchmarks import load_benchmarks
+from tt_envs.progress import Heartbeat
 from tt_envs.sensors.rig import default_rig, lidar2img
 from tt_envs.sensors.lidar import LidarSpec
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
@@ -218,8 +219,10 @@ def calibration_of(suite) -> dict[str, dict[str, np.ndarray]]:
 # --------------------------------------------------------------------------------------------------
 # the episode
 # --------------------------------------------------------------------------------------------------
-def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> dict:
-    """Drive and write episode ``plan`` to ``path`` (atomically); return its index entry."""
+def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, heartbeats: str | None = None) -> dict:
+    """Drive and write episode ``plan`` to ``path`` (atomically); return its index entry. With
+    ``heartbeats`` (a :class:`~tt_envs.progress.LiveProgress` folder) the frames recorded so far are
+    reported there as it drives."""
 
     t_start = time.perf_counter()
     rt = runtime(cfg)
@@ -259,6 +262,7 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
     tracks_control = hasattr(agent, "expert_in_control")
     end = None
     writer = EpisodeWriter(path, fields, cfg.compression_level, capacity=cfg.episode_frames)
+    beat = Heartbeat(heartbeats, f"{plan.episode:06d}", f"episode {plan.episode} ({plan.town})", cfg.episode_frames, "frames")
     try:
         while end is None:
             ctrl = agent(sensors.read(world), float(world.time))
@@ -292,6 +296,7 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
                 end = "deviation"
             elif len(rows) >= cfg.episode_frames and world.frame % every == 0:
                 end = "max_frames"
+            beat.beat(len(rows))
         recorded = len(rows)
         ticks = np.array([r["tick"] for r in rows], np.int64)
         stuck_row = None
@@ -326,6 +331,8 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path) -> d
     except BaseException:
         writer.abort()
         raise
+    finally:
+        beat.close()
     return {"episode": plan.episode, "file": Path(path).name, "town": plan.town, "town_generator": meta["town_generator"],
             "route": plan.route,
             "driver": cfg.driver, "weather": f"{plan.weather}{plan.daylight}", "vehicles": meta["vehicles"],

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import io
 import json
 import os
 import tempfile
@@ -59,13 +60,31 @@ def sha256_file(path: str | os.PathLike, chunk: int = 1 << 20) -> str:
 
 def append_csv_row(path: str | os.PathLike, row: dict[str, Any]) -> None:
     """Append one row to a CSV log, writing the header (the row's keys) when the file is new. Logs grow a
-    row at a time, so a crash loses at most the row being written, never the file."""
+    row at a time, so a crash loses at most the row being written, never the file. A row with a column
+    the header lacks (a run resumed by newer code) rewrites the file, atomically, under the union of
+    both headers, the old rows' new cells empty; a column the row lacks is written empty."""
     p = Path(path)
-    new = not p.is_file()
+    if p.is_file():
+        with p.open(newline="") as fh:
+            reader = csv.DictReader(fh)
+            header = list(reader.fieldnames or [])
+            extra = [k for k in row if k not in header]
+            if extra:
+                rows = list(reader)
+        if extra:
+            buf = io.StringIO()
+            w = csv.DictWriter(buf, fieldnames=header + extra, restval="")
+            w.writeheader()
+            w.writerows(rows)
+            w.writerow(row)
+            atomic_write_text(p, buf.getvalue())
+            return
+        with p.open("a", newline="") as fh:
+            csv.DictWriter(fh, fieldnames=header, restval="").writerow(row)
+        return
     with p.open("a", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(row))
-        if new:
-            w.writeheader()
+        w.writeheader()
         w.writerow(row)
 
 

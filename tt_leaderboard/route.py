@@ -33,6 +33,7 @@ import numpy as np
 from tt_envs.leaderboard.benchmarks import Suite
 from tt_envs.leaderboard.routes_io import plan_route_def
 from tt_envs.leaderboard.scoring import FAIL_CRASHED, FAIL_SETUP, RouteScorer
+from tt_envs.progress import Heartbeat
 from tt_envs.sensors.weather import WeatherSpec
 from tt_envs.world import World, WorldConfig
 from tt_leaderboard.agent import Agent, AgentFactory, validate_sensors
@@ -96,7 +97,7 @@ def world_for(suite: Suite, town: str):
 
 def drive_record(world, make_agent: Callable[[], Any], rules, route_id: str, keypoints, index: int, seed: int,
                  scenarios: list[dict] | None = None, on_tick: Callable[[Any], None] | None = None,
-                 weather: tuple[str, str] | None = None) -> dict:
+                 weather: tuple[str, str] | None = None, progress: Callable[[float], None] | None = None) -> dict:
     """Reset ``world`` on a route, drive it with the agent ``make_agent()`` builds until the scorer ends
     it, and return the LB 1.0 record. The one driving loop of the runner and of the dev tools.
     ``weather`` = (weather, daylight) of the agent's cameras (None: ClearNoon).
@@ -106,6 +107,7 @@ def drive_record(world, make_agent: Callable[[], Any], rules, route_id: str, key
     the evaluation) ends only this record ("Failed - Agent crashed"), and so does a ``run_step`` that
     takes longer than ``rules.agent_step_limit_s`` of wall time ("Failed - Agent took too long").
     ``on_tick(world)`` runs after every tick (videos, event logs); it must not change the world.
+    ``progress(route_completion_percent)`` runs after every tick too (a :class:`Heartbeat`'s ``beat``).
     """
     t0 = time.perf_counter()
     world.reset(seed, route_keypoints=keypoints, **scenario_kwargs(world, list(scenarios or [])))
@@ -139,6 +141,8 @@ def drive_record(world, make_agent: Callable[[], Any], rules, route_id: str, key
                 scorer.update(ev, traffic_speed=_traffic_speed(world))
                 if on_tick is not None:
                     on_tick(world)
+                if progress is not None:
+                    progress(scorer.rc)
     if agent is not None:
         try:
             agent.destroy()
@@ -183,17 +187,25 @@ def _step_limit(limit_s: float) -> Iterator[Callable[[], Any]]:
         signal.signal(signal.SIGALRM, previous)
 
 
-def evaluate_route(agent: AgentFactory, suite: Suite, job: Job, on_tick: Callable[[Any], None] | None = None) -> dict:
+def evaluate_route(agent: AgentFactory, suite: Suite, job: Job, on_tick: Callable[[Any], None] | None = None,
+                   heartbeats: str | None = None) -> dict:
     """Drive one record with a fresh ``agent()`` and return its LB 1.0 record (with our provenance
     under ``meta``).
 
     ``on_tick(world)`` is called after every tick (e.g. to record a video); it must not change the world.
+    With ``heartbeats`` (a :class:`~tt_envs.progress.LiveProgress` folder) the route's completion is
+    reported there as it drives.
     """
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
     world = world_for(suite, route.town)
     weather = suite.weather_for(route, job.repetition)
-    rec = drive_record(world, agent, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick, weather)
+    beat = Heartbeat(heartbeats, f"{job.index:05d}", f"route {route.id} rep {job.repetition} ({route.town})", 100.0, "%")
+    try:
+        rec = drive_record(world, agent, suite.rules_for(), route.id, route.keypoints, job.index, job.seed, scenarios, on_tick,
+                           weather, beat.beat)
+    finally:
+        beat.close()
     rec["meta"].update(_provenance(suite, job, agent), traffic=dict(world.spawned), weather="".join(weather))
     return rec
 

@@ -51,6 +51,7 @@ def run_suite(
     shard: tuple[int, int] | None = None,
     benchmarks_path: str | Path | None = None,
     progress: Callable[[int, int], None] | None = None,
+    heartbeats: str | None = None,
     log: Callable[[str], None] | None = None,
     backend: str = "process",
     ray_address: str | None = None,
@@ -60,7 +61,9 @@ def run_suite(
     :func:`tt_agents.registry.agent_factory`. ``log`` gets one line per notable event (records moved
     aside, crashed workers). ``backend="ray"`` runs the records as Ray tasks (``ray_address``: an
     existing cluster; default a local ``ray.init()``), with ``workers`` of them in flight; the records
-    equal the process pool's."""
+    equal the process pool's. ``progress(done, total)`` follows the finished records; with a
+    ``heartbeats`` folder (:class:`tt_envs.progress.LiveProgress`) each running route reports its
+    completion there as it drives."""
     if backend not in ("process", "ray"):
         raise ValueError(f"backend: expected 'process' or 'ray', got {backend!r}")
     say = log or (lambda _msg: None)
@@ -107,12 +110,12 @@ def run_suite(
 
     path = str(bench.path) if bench.path is not None else None
     if backend == "ray" and todo:
-        RayWorkers(max(1, workers), agent, path, suite.name, ray_address).run(todo, finished, died)
+        RayWorkers(max(1, workers), agent, path, suite.name, ray_address, heartbeats).run(todo, finished, died)
     elif workers <= 1 or len(todo) <= 1:
         for job in todo:
-            finished(job, evaluate_route(agent, suite, job))
+            finished(job, evaluate_route(agent, suite, job, heartbeats=heartbeats))
     else:
-        Workers(min(workers, len(todo)), agent, path, suite.name).run(todo, finished, died)
+        Workers(min(workers, len(todo)), agent, path, suite.name, heartbeats).run(todo, finished, died)
     records = [done[j.index] for j in sorted(jobs, key=lambda j: j.index)]
     results = aggregate(records, total if shard is None else len(jobs), entry_status_hint=entry_hint(records))
     results["meta"] = {"agent": agent.name, "agent_config": plain(agent.config),

@@ -9,7 +9,8 @@ run in parallel equal a serial run bit for bit.
   ``n`` in flight; a task whose worker dies is a crashed route, as with the process pool.
 
 Both call ``done(job, record)`` for every finished record and ``died(job, reason)`` for every route
-lost with its worker; the caller writes the records.
+lost with its worker; the caller writes the records. With a ``heartbeats`` folder
+(:class:`tt_envs.progress.LiveProgress`) every running route reports its completion there.
 """
 
 from __future__ import annotations
@@ -25,7 +26,8 @@ from tt_leaderboard.agent import AgentFactory
 from tt_leaderboard.route import Job, evaluate_route
 
 
-def _worker_main(conn: Connection, parent_pid: int, agent: AgentFactory, bench_path: str | None, suite_name: str) -> None:
+def _worker_main(conn: Connection, parent_pid: int, agent: AgentFactory, bench_path: str | None, suite_name: str,
+                 heartbeats: str | None) -> None:
     """A worker process: evaluate the jobs it is sent, one at a time, until it gets ``None``."""
     exit_with_parent(parent_pid)
     suite = load_benchmarks(bench_path).suite(suite_name)
@@ -33,15 +35,16 @@ def _worker_main(conn: Connection, parent_pid: int, agent: AgentFactory, bench_p
         job = conn.recv()
         if job is None:
             return
-        conn.send((job.index, evaluate_route(agent, suite, job)))
+        conn.send((job.index, evaluate_route(agent, suite, job, heartbeats=heartbeats)))
 
 
 class Workers:
     """``n`` worker processes fed one job at a time; a worker that dies is reported and replaced."""
 
-    def __init__(self, n: int, agent: AgentFactory, bench_path: str | None, suite_name: str) -> None:
+    def __init__(self, n: int, agent: AgentFactory, bench_path: str | None, suite_name: str,
+                 heartbeats: str | None = None) -> None:
         self._ctx = mp.get_context("spawn")
-        self._args = (os.getpid(), agent, bench_path, suite_name)
+        self._args = (os.getpid(), agent, bench_path, suite_name, heartbeats)
         self._slots: list[list[Any]] = [self._start() for _ in range(n)]  # [process, connection, job or None]
 
     def _start(self) -> list[Any]:
@@ -94,19 +97,20 @@ class Workers:
             conn.close()
 
 
-def _ray_job(agent: AgentFactory, bench_path: str | None, suite_name: str, job: Job) -> dict:
+def _ray_job(agent: AgentFactory, bench_path: str | None, suite_name: str, heartbeats: str | None, job: Job) -> dict:
     """One record in a Ray worker (the same pure function of the job as a process-pool worker)."""
-    return evaluate_route(agent, load_benchmarks(bench_path).suite(suite_name), job)
+    return evaluate_route(agent, load_benchmarks(bench_path).suite(suite_name), job, heartbeats=heartbeats)
 
 
 class RayWorkers:
     """Records as Ray tasks (``ray.init()`` locally, or ``address`` of a running cluster); at most
     ``n`` in flight. A task whose worker dies is a crashed route, as with the process pool."""
 
-    def __init__(self, n: int, agent: AgentFactory, bench_path: str | None, suite_name: str, address: str | None) -> None:
+    def __init__(self, n: int, agent: AgentFactory, bench_path: str | None, suite_name: str, address: str | None,
+                 heartbeats: str | None = None) -> None:
         self.ray = ray = init_ray(address)
         self.n = n
-        self.args = (agent, bench_path, suite_name)
+        self.args = (agent, bench_path, suite_name, heartbeats)
         self.task = ray.remote(num_cpus=1, max_retries=0)(_ray_job)
 
     def run(self, jobs: list[Job], done: Callable[[Job, dict], None], died: Callable[[Job, str], None]) -> None:

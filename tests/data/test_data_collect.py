@@ -7,6 +7,7 @@ import json
 import shutil
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,7 @@ from tt_data.index import read_index
 from tt_data.integrity import IntegrityError
 from tt_data.schema import CollectConfig
 from tt_data.stats import collection_stats, verify_collection
+from tt_envs.progress import read_heartbeats
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = dict(towns=["town01"], camera_width=64, camera_height=32, lidar_channels=8, lidar_horizontal_resolution=64,
@@ -129,9 +131,25 @@ def test_roach_eb_is_a_leaderboard_agent():
 
 
 def test_two_workers_give_the_same_files(serial, tmp_path):
-    collect(tiny(frames=30), tmp_path / "pool", workers=2)
-    assert shas(tmp_path / "pool") == shas(serial)
+    beats, seen, stop = tmp_path / "beats", {}, threading.Event()
+    beats.mkdir()
+
+    def watch() -> None:  # what `thinktwice collect` shows of the running episodes
+        while not stop.wait(0.05):
+            for doc in read_heartbeats(beats).values():
+                seen[doc["label"]] = max(seen.get(doc["label"], 0.0), doc["done"])
+
+    t = threading.Thread(target=watch)
+    t.start()
+    try:
+        collect(tiny(frames=30), tmp_path / "pool", workers=2, heartbeats=str(beats))
+    finally:
+        stop.set()
+        t.join()
+    assert shas(tmp_path / "pool") == shas(serial)  # reporting progress changes no byte
     assert not list((tmp_path / "pool").glob(".*tmp"))
+    assert any(label.startswith("episode 0 (") for label in seen) and max(seen.values()) > 1
+    assert read_heartbeats(beats) == {}  # every episode removed its file
 
 
 def test_resume_gives_the_uninterrupted_files(serial, tmp_path):
@@ -145,7 +163,10 @@ def test_resume_gives_the_uninterrupted_files(serial, tmp_path):
 
     cfg = tiny(frames=30)
     record_episode(cfg, plan_episode(cfg, 5), out / "ep_000005.h5")  # finished by a worker after the prefix was full
-    collect(cfg, out, resume=True)
+    reports: list = []
+    collect(cfg, out, resume=True, progress=lambda *r: reports.append(r))
+    assert reports[0] == (int(read_index(serial)["episodes"][0]["frames"]), 30, None)  # what the resume kept, first
+    assert all(r[2] is not None and r[1] == 30 for r in reports[1:]) and reports[-1][0] >= 30
     assert shas(out) == shas(serial)
     assert sorted(p.name for p in out.glob("ep_*")) == sorted(shas(serial))
     assert not list(out.glob(".*tmp"))

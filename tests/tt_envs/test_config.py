@@ -60,3 +60,18 @@ def test_atomic_write_leaves_the_old_file_on_failure(tmp_path, monkeypatch):
         atomic_write_bytes(p, b"torn")
     assert json.loads(p.read_text()) == {"k": 1}
     assert [f.name for f in p.parent.iterdir()] == ["x.json"]  # no temporary file left behind
+
+
+def test_csv_log_rows_keep_their_columns_when_a_row_brings_a_new_one(tmp_path):
+    import csv
+
+    from tt_envs.fileio import append_csv_row
+
+    p = tmp_path / "metrics.csv"
+    append_csv_row(p, {"epoch": 1, "loss": 2.5})
+    append_csv_row(p, {"loss": 2.0, "epoch": 2})  # another key order: by name, not position
+    append_csv_row(p, {"epoch": 3, "loss": 1.5, "wall_val_s": 4.0})  # newer code adds a column
+    append_csv_row(p, {"epoch": 4})  # a missing cell is empty
+    rows = list(csv.DictReader(p.open()))
+    assert [(r["epoch"], r["loss"], r["wall_val_s"]) for r in rows] == [("1", "2.5", ""), ("2", "2.0", ""), ("3", "1.5", "4.0"),
+                                                                         ("4", "", "")]
