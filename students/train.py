@@ -519,7 +519,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     saves the state at the last finished step and raises :class:`~tt_data.episode.ShardError` naming
     the file and frame: the run resumes once the episode is re-collected.
 
-    ``progress(samples_done, samples_total, samples_per_s, note)`` runs after every optimizer step
+    ``progress(samples_done, samples_total, samples_per_s, note)`` runs before the first step and after every one
     (samples = steps × ``train.batch_size``; ``note`` names the step, epoch and loss)."""
     info = init_distributed()
     say = log if info.main else (lambda _m: None)
@@ -561,6 +561,8 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     stopped = False
     why = ""
     signals = _StopSignals(enabled=info.world == 1)
+    if info.main and progress is not None:  # before the first batch, whose loader start takes a while
+        progress(st["step"] * t.batch_size, total_steps * t.batch_size, 0.0, f"step {st['step']:,}/{total_steps:,}  starting")
     net.train()
     try:
         while st["epoch"] < t.epochs and not stopped:

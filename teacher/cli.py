@@ -25,10 +25,11 @@ from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
 from tt_envs.config import parse_set_options
 from tt_envs.fileio import atomic_write_bytes
+from tt_envs.progress import ProgressCallback
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_leaderboard.runner import run_suite
 
-teacher_app = typer.Typer(help="The Roach-like PPO teacher (privileged BEV expert).", no_args_is_help=True)
+teacher_app = typer.Typer(help="Train, select, evaluate, ship and diagnose the Roach-like teacher (privileged BEV expert).", no_args_is_help=True)
 
 
 @teacher_app.command("train")
@@ -49,7 +50,20 @@ def train_cmd(
         over.setdefault("ppo", {})["n_envs"] = int(n_envs)
     if no_bc:
         over.setdefault("bc", {})["enabled"] = False
-    best = train(config, out, resume=resume, total_timesteps=total_timesteps, overrides=over or None, log=typer.echo)
+    bars = {"bc": ProgressCallback("teacher BC warm start (DAgger)", "ticks", close_when_done=False),
+            "ppo": ProgressCallback("teacher PPO", "steps", close_when_done=False)}
+
+    def progress(phase: str, done: float, total: float) -> None:
+        if phase == "ppo":
+            bars["bc"].close()
+        bars[phase](done, total)
+
+    try:
+        best = train(config, out, resume=resume, total_timesteps=total_timesteps, overrides=over or None, log=typer.echo,
+                     progress=progress)
+    finally:
+        for bar in bars.values():
+            bar.close()
     typer.echo(json.dumps({"best": {k: best.get(k) for k in ("tag", "ds", "rc", "is", "checkpoint")}}, indent=1))
 
 

@@ -27,8 +27,8 @@ import torch as th
 from teacher.checkpoint import checkpoint_meta, load_model
 from teacher.config import DEFAULT_CONFIG, TeacherConfig, load_config
 from teacher.dagger.loop import run_dagger
-from teacher.ppo import (Checkpoints, EpisodeStats, Evaluations, build_model, make_single_env, make_vec_env,
-                         run_logger, spaces_env)
+from teacher.ppo import (Checkpoints, EpisodeStats, Evaluations, StepProgress, build_model, make_single_env,
+                         make_vec_env, run_logger, spaces_env)
 from teacher.run_dir import RunDir
 from teacher.tools.select import ANNEAL_TAG
 from tt_agents.registry import agent_factory
@@ -131,8 +131,10 @@ def _resolve_config(config: str | Path | Mapping | TeacherConfig | None, run: Ru
 
 def train(config: str | Path | Mapping | TeacherConfig | None = None, out: str | Path = "runs/roach", *,
           resume: bool = False, total_timesteps: int | None = None, overrides: Mapping[str, Any] | None = None,
-          log: Callable[[str], None] = print, agent: str = "roach") -> dict:
-    """The recipe (see the module docstring); returns the best evaluation record (``best.json``)."""
+          log: Callable[[str], None] = print, agent: str = "roach",
+          progress: Callable[[str, float, float], None] | None = None) -> dict:
+    """The recipe (see the module docstring); returns the best evaluation record (``best.json``).
+    ``progress(phase, done, total)`` follows the DAgger ticks (``"bc"``) and the PPO steps (``"ppo"``)."""
     run = RunDir(out, name=agent)
     cfg, source = _resolve_config(config, run, resume, overrides)
     n_total = int(total_timesteps if total_timesteps is not None else cfg.ppo.n_timesteps)
@@ -183,6 +185,7 @@ def train(config: str | Path | Mapping | TeacherConfig | None = None, out: str |
             return {key: res[key] for key in ("ds", "rc", "is")}
 
         bc_state = run_dagger(model, env, bc_cfg, run, log=say, after_iteration=after, out_of_time=clock.out_of_time,
+                              progress=None if progress is None else (lambda d, n: progress("bc", d, n)),
                               after_anneal=after_anneal)
         env.close()
         done = int(bc_state["done_iterations"])
@@ -214,7 +217,7 @@ def train(config: str | Path | Mapping | TeacherConfig | None = None, out: str |
     t0 = time.perf_counter()
     start_steps = model.num_timesteps
     if remaining > 0:
-        callbacks = [EpisodeStats(),
+        callbacks = [EpisodeStats(), *([] if progress is None else [StepProgress(lambda d, n: progress("ppo", d, n), n_total)]),
                      Checkpoints(t.checkpoint_freq, run, t.keep_checkpoints, clock.save, clock.spent, say),
                      Evaluations(t.eval_freq, run, lambda tag, ckp, steps: scored(tag, ckp, f"{steps} steps", steps))]
         model.learn(total_timesteps=remaining, callback=callbacks, reset_num_timesteps=reset, progress_bar=False)

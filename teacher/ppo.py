@@ -111,6 +111,18 @@ class EveryNSteps(BaseCallback):
         return True
 
 
+class StepProgress(BaseCallback):
+    """``report(steps_done, steps_total)`` after every vectorized step (the progress bar)."""
+
+    def __init__(self, report: Callable[[float, float], None], total: int) -> None:
+        super().__init__()
+        self.report, self.total = report, int(total)
+
+    def _on_step(self) -> bool:
+        self.report(self.num_timesteps, self.total)
+        return True
+
+
 class Checkpoints(EveryNSteps):
     """Save ``RUN/checkpoints/<name>_<steps>_steps.zip`` every ``freq`` steps (the last ``keep`` kept),
     and stop learning once ``out_of_time()``."""

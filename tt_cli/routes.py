@@ -22,6 +22,7 @@ from tt_envs.leaderboard.generate import (DEFAULT_SEED, SUITE_NAMES, TRAINING_RA
                                           generate_suite)
 from tt_envs.leaderboard.routes_io import (DATA_DIR, SCENARIO_TYPES, plan_route_def, save_routes, save_scenarios,
                                            suite_filenames)
+from tt_envs.progress import ProgressCallback
 from tt_envs.towns import check_town_name, get_town
 
 routes_app = typer.Typer(help="Benchmark routes and scenarios: generate the files, draw a route.", no_args_is_help=True)
@@ -70,7 +71,7 @@ def generate(
             console.print("[red]--town: give --out (the packaged folder holds the benchmark suites only)[/red]")
             raise typer.Exit(2)
         label = name or town.replace(":", "_")
-        _write(table, folder, label, *generate_routes(label, [(town, lo, hi)] * n, seed), seed)
+        _write(table, folder, label, *_with_bar(label, lambda bar: generate_routes(label, [(town, lo, hi)] * n, seed, bar)), seed)
     else:
         names = list(SUITE_NAMES) if suite == "all" else [suite]
         unknown = [x for x in names if x not in SUITE_NAMES]
@@ -78,9 +79,18 @@ def generate(
             console.print(f"[red]unknown suite {unknown[0]!r}; known suites: {', '.join(SUITE_NAMES)}, all[/red]")
             raise typer.Exit(2)
         for label in names:
-            _write(table, folder, label, *generate_suite(label, seed), seed)
+            _write(table, folder, label, *_with_bar(label, lambda bar: generate_suite(label, seed, bar)), seed)
     console.print(table)
     console.print(f"written to {folder}")
+
+
+def _with_bar(label: str, work):
+    """``work(progress)`` under a per-route progress bar named for the suite."""
+    bar = ProgressCallback(f"routes of {label}", "routes")
+    try:
+        return work(bar)
+    finally:
+        bar.close()
 
 
 def _length_range(text: str) -> tuple[float, float]:

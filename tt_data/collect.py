@@ -123,7 +123,7 @@ class _Serial:
     def pending(self) -> int:
         return len(self.todo)
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
         self.todo.clear()
 
 
@@ -149,9 +149,14 @@ class _Pool:
     def pending(self) -> int:
         return len(self.fut)
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
+        """Shut the pool down; with ``abort`` (a stop signal, an error) end the running episodes
+        first instead of waiting for them: a resume collects them again, bit for bit."""
         for f in self.fut:
             f.cancel()
+        if abort:  # the executor has no public way to end running tasks; its processes are ours to end
+            for proc in list((getattr(self.ex, "_processes", None) or {}).values()):
+                proc.terminate()
         self.ex.shutdown(wait=True, cancel_futures=True)
 
 
@@ -181,10 +186,13 @@ class _Ray:
     def pending(self) -> int:
         return len(self.refs)
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
         for r in list(self.refs):
             try:
-                self.ray.get(r)  # let in-flight episodes finish (their files are removed below)
+                if abort:
+                    self.ray.cancel(r, force=True)
+                else:
+                    self.ray.get(r)  # let in-flight episodes finish (their files are removed below)
             except Exception:  # noqa: BLE001
                 pass
         self.refs.clear()
@@ -284,8 +292,10 @@ def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bo
                 write([done[j] for j in sorted(done) if K is None or j <= K])
                 if progress:
                     progress(total, cfg.frames, e)
-        finally:
-            be.close()
+        except BaseException:  # a stop signal or an error: what finished is in the index already
+            be.close(abort=True)
+            raise
+        be.close()
     # episodes past the prefix (finished by other workers meanwhile, or while the pool shut down) are not part of it
     for j in [j for j in done if j > K]:
         done.pop(j)

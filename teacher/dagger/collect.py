@@ -25,10 +25,11 @@ __all__ = ["collect"]
 
 def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: float, cfg: BCConfig,
             rng: np.random.Generator, store: FrameStore, log: Callable[[str], None] = print,
-            seed: int | None = None) -> dict:
+            seed: int | None = None, on_tick: Callable[[int], None] | None = None) -> dict:
     """Drive ``n_steps`` ticks (episodes by the expert with probability ``beta``), label with the expert.
 
-    ``seed`` seeds the env's first reset (its later resets draw from the env's own RNG). The returned
+    ``seed`` seeds the env's first reset (its later resets draw from the env's own RNG);
+    ``on_tick(ticks_so_far)`` runs after every tick (progress; it must not touch the env). The returned
     ``blocked_hold`` counts, over the last ``blocked_s`` of each policy episode that ended blocked, the
     expert's ticks by what it did: ``"go"`` (it asked to drive on) or the binding reason of its hold."""
     expert = expert_factory()
@@ -62,6 +63,8 @@ def collect(env, policy, expert_factory: Callable[[], Any], n_steps: int, beta: 
             ep["why"].append(why if label[0] <= 0.0 else "go")
             obs, r, te, tr, info = env.step(action)
             steps += 1
+            if on_tick is not None:
+                on_tick(steps)
             rewards.append(float(r))
             if te or tr or steps >= cap:
                 break

@@ -74,7 +74,8 @@ def _mean_tail(agg: dict[str, list[float]]) -> dict[str, float]:
 def run_dagger(model, env, cfg: BCConfig, run: RunDir | str | Path, *, log: Callable[[str], None] = print,
                after_iteration: Callable[[int, Any], dict | None] | None = None,
                out_of_time: Callable[[float], bool] | None = None,
-               after_anneal: Callable[[Path, Any], dict | None] | None = None) -> dict:
+               after_anneal: Callable[[Path, Any], dict | None] | None = None,
+               progress: Callable[[float, float], None] | None = None) -> dict:
     """DAgger warm start of ``model.policy`` (see the module docstring); returns ``bc/state.json``'s document.
 
     ``out_of_time(estimate_s)`` is asked before each iteration with the previous iteration's wall time
@@ -82,6 +83,7 @@ def run_dagger(model, env, cfg: BCConfig, run: RunDir | str | Path, *, log: Call
     (``state["stopped"] = "time_budget"``). Then, with ``bc.anneal_updates``, the anneal runs (once, unless
     its own estimate overruns) and writes ``bc/anneal.zip``; ``after_anneal(path, model)`` adds to its record.
     A resume after the anneal loads ``anneal.zip`` into the policy and returns: the warm start is over.
+    ``progress(ticks_done, ticks_total)`` follows the collection ticks of all iterations.
     """
     rd = run if isinstance(run, RunDir) else RunDir(run)
     rd.bc.mkdir(parents=True, exist_ok=True)
@@ -120,8 +122,10 @@ def run_dagger(model, env, cfg: BCConfig, run: RunDir | str | Path, *, log: Call
         t0 = time.perf_counter()
         rng = np.random.default_rng([cfg.seed, k])
         policy.set_training_mode(False)
+        on_tick = None if progress is None else (
+            lambda s, k=k: progress(k * cfg.steps_per_iter + min(s, cfg.steps_per_iter), cfg.iterations * cfg.steps_per_iter))
         stats = collect(env, model, expert_factory, cfg.steps_per_iter, beta, cfg, rng, store, log,
-                        seed=int(rng.integers(2**31)))
+                        seed=int(rng.integers(2**31)), on_tick=on_tick)
         store.trim(cfg.max_frames)
         t1 = time.perf_counter()
         n_up = cfg.first_updates if (k == 0 and cfg.first_updates) else cfg.updates_per_iter

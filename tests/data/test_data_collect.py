@@ -402,6 +402,36 @@ def test_killing_the_collector_ends_its_workers(tmp_path):
             proc.kill()
 
 
+def test_sigterm_stops_the_collection_with_the_resume_command_and_the_resume_loses_nothing(serial, tmp_path):
+    import os
+    import signal
+    import time
+
+    cfg = tmp_path / "tiny.json"
+    cfg.write_text(json.dumps(TINY))
+    out = tmp_path / "c"
+    argv = ["collect", "--out", str(out), "--frames", "30", "--workers", "2", "--config", str(cfg)]
+    proc = subprocess.Popen([sys.executable, "-m", "tt_cli.main", *argv], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 180
+        while not ((out / "index.json").is_file() and read_index(out)["episodes"]):  # an episode is finished
+            assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+            time.sleep(0.2)
+        t0 = time.monotonic()
+        os.kill(proc.pid, signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 143, err
+    assert time.monotonic() - t0 < 30  # the running episodes are ended, not waited for
+    line = next(x for x in err.splitlines() if x.startswith("stopped on SIGTERM"))
+    assert line.endswith("continue with: thinktwice " + " ".join(argv) + " --resume")
+    collect(tiny(frames=30), out, resume=True)
+    assert shas(out) == shas(serial)
+
+
 def test_the_plan_never_drives_a_validation_route_and_moves_no_other_episode():
     """teacher_val's routes (the last ``suite_holdout`` of each training suite) are never collected;
     a draw that lands on one becomes a random route, so every other episode is the one planned

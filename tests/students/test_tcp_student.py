@@ -228,13 +228,13 @@ def test_resume_equals_an_uninterrupted_run(demo, tmp_path):
     cfg = cfg.replace(model=cfg.model.replace(dropout=0.5))  # dropout draws from the saved RNG
     reports: list[tuple[int, int, float, str]] = []
     train("tcp", cfg, demo, tmp_path / "a", log=lambda m: None, progress=lambda *r: reports.append(r))
-    # one report per optimizer step, in samples (steps x batch), with the run's one samples/s figure
-    assert [r[0] for r in reports] == [8 * k for k in range(1, 7)] and {r[1] for r in reports} == {48}
+    # one report before the first step and one per step, in samples (steps x batch), with the run's one samples/s figure
+    assert [r[0] for r in reports] == [8 * k for k in range(0, 7)] and {r[1] for r in reports} == {48}
     assert reports[-1][3].startswith("step 6/6  epoch 2/2")
     log = list(csv.DictReader((tmp_path / "a" / "train_log.csv").open()))
     metrics = list(csv.DictReader((tmp_path / "a" / "metrics.csv").open()))
-    assert float(log[2]["samples_per_s"]) == pytest.approx(reports[2][2], rel=1e-3)  # step 3: the end of epoch 1
-    assert float(metrics[0]["samples_per_s"]) == pytest.approx(reports[2][2], rel=0.25)  # the same figure, measured at the epoch's end
+    assert float(log[2]["samples_per_s"]) == pytest.approx(reports[3][2], rel=1e-3)  # step 3: the end of epoch 1
+    assert float(metrics[0]["samples_per_s"]) == pytest.approx(reports[3][2], rel=0.25)  # the same figure, measured at the epoch's end
     assert float(metrics[0]["wall_val_s"]) >= 0.0
     train("tcp", cfg, demo, tmp_path / "b", session_steps=4, log=lambda m: None)  # stops mid-epoch 2
     assert not (tmp_path / "b" / "metrics.csv").read_text().count("\n2,")

@@ -27,10 +27,14 @@ def _over(**sections) -> dict:
 def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
     over = _over(ppo={"n_epochs": 1, "n_timesteps": 5000}, bc={"enabled": False},
                  train={"eval_freq": 0, "checkpoint_freq": 16, "time_budget_s": 0.5})
-    train(overrides=over, out=tmp_path / "run", log=lambda _m: None)
+    reports: list[tuple[str, float, float]] = []
+    train(overrides=over, out=tmp_path / "run", log=lambda _m: None, progress=lambda *r: reports.append(r))
     run = RunDir(tmp_path / "run")
     m = load_model(run.final)
     assert 0 < m.num_timesteps < 5000  # stopped by the budget, not by n_timesteps
+    # the bar follows every PPO step up to where the budget stopped it
+    assert {r[0] for r in reports} == {"ppo"} and {r[2] for r in reports} == {5000}
+    assert [r[1] for r in reports] == list(range(1, len(reports) + 1)) and reports[-1][1] <= m.num_timesteps
     assert run.read_json(run.wall)["elapsed_s"] >= 0.5
     sessions = run.read_json(run.sessions)["sessions"]
     assert len(sessions) == 1 and sessions[0]["seed"] == 0
@@ -46,9 +50,12 @@ def test_zero_ppo_timesteps_ships_the_last_dagger_iteration_as_final(tmp_path):
                                               "first_updates": None, "batch_size": 8, "anneal_updates": 0},
                  train={"eval_suite": "smoke", "eval_benchmarks": None, "eval_workers": 1})
     lines: list[str] = []
-    train(overrides=over, out=tmp_path / "run", log=lines.append)
+    reports: list[tuple[str, float, float]] = []
+    train(overrides=over, out=tmp_path / "run", log=lines.append, progress=lambda *r: reports.append(r))
     run = RunDir(tmp_path / "run")
     assert any("[ppo] skipped: n_timesteps is 0" in m for m in lines)
+    assert {r[0] for r in reports} == {"bc"} and {r[2] for r in reports} == {60}  # 2 iterations x 30 DAgger ticks
+    assert [r[1] for r in reports] == sorted(r[1] for r in reports) and reports[-1][1] == 60
     assert not run.checkpoints.exists()
     assert run.final.read_bytes() == run.bc_iteration(1).read_bytes()
     rows = run.evals_csv.read_text().splitlines()

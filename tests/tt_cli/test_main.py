@@ -54,3 +54,13 @@ def test_an_agent_from_a_file_runs_and_a_resume_under_another_agent_is_refused(t
     capsys.readouterr()
     assert main(["eval", "--agent", "autopilot", "--suite", "smoke", "--out", "run", "--resume"]) == 2
     assert "agent is 'my_agent.py:Braker', this run's is 'autopilot'" in " ".join(capsys.readouterr().err.split())
+
+
+def test_help_shows_types_but_not_for_flags(capsys):
+    assert main(["eval", "--help"]) == 0
+    out = capsys.readouterr().out
+    assert "<int>" in out and "--no-resume" in out  # typed options keep their type
+    assert "<bool>" not in out  # a flag takes no value, so it shows none
+    assert main(["--help"]) == 0
+    top = " ".join(capsys.readouterr().out.split())
+    assert "students (TCP, ThinkTwice)" in top and "students (TCP)." not in top

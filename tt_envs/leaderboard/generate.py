@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 import os
 import zlib
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -297,22 +297,27 @@ def _draw_route(cmap: CompiledMap, rng: np.random.Generator, lo: float, hi: floa
     raise RuntimeError(f"generate_suite: {what}: no route of {lo:.0f}-{hi:.0f} m in {cmap.name} re-planned within 1 % in {ROUTE_TRIES} tries")
 
 
-def generate_suite(name: str, seed: int = DEFAULT_SEED) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
-    """Routes and scenarios of suite ``name`` (one of :data:`SUITE_NAMES`); deterministic in ``seed``."""
-    return _generate(name, _suite_specs(name, seed), seed)
+def generate_suite(name: str, seed: int = DEFAULT_SEED, progress: Callable[[int, int], None] | None = None
+                   ) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
+    """Routes and scenarios of suite ``name`` (one of :data:`SUITE_NAMES`); deterministic in ``seed``.
+    ``progress(routes_done, routes_total)`` runs after every route."""
+    return _generate(name, _suite_specs(name, seed), seed, progress)
 
 
-def generate_routes(name: str, specs: Sequence[tuple[str, float, float]], seed: int = DEFAULT_SEED
-                    ) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
+def generate_routes(name: str, specs: Sequence[tuple[str, float, float]], seed: int = DEFAULT_SEED,
+                    progress: Callable[[int, int], None] | None = None) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
     """Routes of a suite defined outside this module (e.g. the teacher's validation suites): one
     route per ``(town, min_m, max_m)``, default weather and daylight, scenarios placed as for the
-    benchmark suites; deterministic in ``(name, seed)``."""
-    return _generate(name, [_RouteSpec(str(t), float(lo), float(hi)) for t, lo, hi in specs], seed)
+    benchmark suites; deterministic in ``(name, seed)``. ``progress`` as for :func:`generate_suite`."""
+    return _generate(name, [_RouteSpec(str(t), float(lo), float(hi)) for t, lo, hi in specs], seed, progress)
 
 
-def _generate(name: str, specs: list[_RouteSpec], seed: int) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
+def _generate(name: str, specs: list[_RouteSpec], seed: int, progress: Callable[[int, int], None] | None = None
+              ) -> tuple[list[RouteDef], dict[str, list[ScenarioDef]]]:
     routes: list[RouteDef] = []
     scenarios: dict[str, list[ScenarioDef]] = {}
+    if progress is not None:
+        progress(0, len(specs))  # before the first town compiles, which takes the longest
     for k, sp in enumerate(specs):
         rng = _suite_rng(name, seed, k)
         cmap = get_town(sp.town)
@@ -320,6 +325,8 @@ def _generate(name: str, specs: list[_RouteSpec], seed: int) -> tuple[list[Route
         rid = str(k)
         routes.append(RouteDef(rid, sp.town, kp, sp.weather, sp.daylight, round(dense.length, 1)))
         scenarios[rid] = place_scenarios(cmap, dense, rng)
+        if progress is not None:
+            progress(k + 1, len(specs))
     return routes, scenarios
 
 
