@@ -1,9 +1,13 @@
 """Student cost on this machine: agent inference ms per step on one core (camera crop, route planners,
-network, PID), and training samples/s of one optimizer step on a synthetic batch.
+network, PID), and training samples/s of one optimizer step on a synthetic batch (model only).
 
     python perf/bench_student.py [--model tcp] [--preset cpu] [--checkpoint PATH] [--steps 200] [--core 0]
+    python perf/bench_student.py --data DATA [--train-steps 50]   # + the real training loop's samples/s
 
-Without ``--checkpoint`` a freshly initialised network of the preset is timed (same cost).
+Without ``--checkpoint`` a freshly initialised network of the preset is timed (same cost). With
+``--data`` it also trains ``--train-steps`` steps of the preset on that collection in a temporary run
+folder and prints the run's own figure (``students.train.samples_per_s``: data loading included,
+validation excluded), the one ``metrics.csv`` and the step lines report.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ def main() -> None:
     p.add_argument("--steps", type=int, default=200)
     p.add_argument("--train-steps", type=int, default=10)
     p.add_argument("--core", type=int, default=None, help="pin to this CPU core")
+    p.add_argument("--data", default=None, help="a collection: also time the real training loop on it")
     a = p.parse_args()
     if a.core is not None:
         os.sched_setaffinity(0, {a.core})
@@ -81,11 +86,29 @@ def main() -> None:
         total.backward()
         opt.step()
         tt.append(time.perf_counter() - t)
-    print(json.dumps({"model": a.model, "preset": a.preset, "params_M": round(sum(p.numel() for p in net.parameters()) / 1e6, 2),
-                      "input_hw": [h, w], "inference_ms_mean": round(float(ms.mean()), 2),
-                      "inference_ms_p95": round(float(np.percentile(ms, 95)), 2),
-                      "train_threads": torch.get_num_threads(), "train_batch": B,
-                      "train_samples_per_s_model_only": round(B / float(np.mean(tt[2:])), 1)}, indent=1))
+    doc = {"model": a.model, "preset": a.preset, "params_M": round(sum(p.numel() for p in net.parameters()) / 1e6, 2),
+           "input_hw": [h, w], "inference_ms_mean": round(float(ms.mean()), 2),
+           "inference_ms_p95": round(float(np.percentile(ms, 95)), 2),
+           "train_threads": torch.get_num_threads(), "train_batch": B,
+           "train_samples_per_s_model_only": round(B / float(np.mean(tt[2:])), 1)}
+    if a.data:
+        doc["train_samples_per_s"] = training_loop_rate(a.model, cfg, a.data, a.train_steps)
+    print(json.dumps(doc, indent=1))
+
+
+def training_loop_rate(model: str, cfg, data: str, steps: int) -> float:
+    """The run's samples/s after ``steps`` optimizer steps of the real loop on ``data`` (the last
+    ``train_log.csv`` row; one epoch, so the figure spans every step)."""
+    import csv
+
+    from students.train import train
+
+    run = os.path.join(tempfile.mkdtemp(), "run")
+    t = cfg.train
+    cfg = cfg.replace(train=t.replace(epochs=1, max_train_batches=steps, log_every_steps=1, closed_loop_every=0, val_fraction=0.0))
+    train(model, cfg, data, run, log=lambda _m: None, trust_data=True)
+    rows = list(csv.DictReader(open(os.path.join(run, "train_log.csv"))))
+    return float(rows[-1]["samples_per_s"])
 
 
 if __name__ == "__main__":
