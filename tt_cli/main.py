@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import signal
 import sys
+import threading
 
 import typer
+from typer.core import TyperOption
 from typer.exceptions import TyperException
 from rich.console import Console
 
@@ -41,8 +43,6 @@ def _flags_show_no_type() -> None:
     """typer (0.29) prints every option's type in ``--help``, ``<bool>`` for an on/off flag too, which
     reads as if ``--resume`` took a value: leave a flag's type column empty (its own ``--help``
     included), keep every other type. A typer without this hook is left as it is."""
-    from typer.core import TyperOption
-
     shown = getattr(TyperOption, "display_type_rich", None)
     if shown is None or getattr(shown, "flags_show_no_type", False):
         return
@@ -139,8 +139,6 @@ def main(argv: list[str] | None = None) -> int:
 def _catch_stops() -> dict[int, object]:
     """Route SIGTERM, and SIGINT where it has Python's default handler (a job started with ``&``
     ignores it, and must go on ignoring it), to :func:`_raise_stopped`; the handlers it replaced."""
-    import threading
-
     if threading.current_thread() is not threading.main_thread():
         return {}
     previous = {signal.SIGTERM: signal.signal(signal.SIGTERM, _raise_stopped)}
