@@ -36,7 +36,7 @@ SHIMS: dict[str, str] = {
 FORBIDDEN_SAME_LAYER = (("tt_agents", "teacher"), ("tt_agents", "students"), ("tt_data", "students"), ("teacher", "students"))
 #: Heavy packages that may be imported inside a function, so that importing a module stays cheap; a
 #: project module that imports one of them at its top (directly or through another) may be too.
-LAZY_OK = ("torch", "stable_baselines3", "tensorboard", "h5py", "hdf5plugin", "ray", "minari")
+LAZY_OK = ("torch", "stable_baselines3", "tensorboard", "h5py", "hdf5plugin", "ray", "minari", "scipy")
 
 
 def _layer(module: str) -> int:

@@ -110,6 +110,8 @@ def run_dagger(model, env, cfg: BCConfig, run: RunDir | str | Path, *, log: Call
     last_s = float(state["history"][-1].get("wall_s", 0.0)) if state["history"] else 0.0
     bf16 = use_bf16(cfg)
     log(f"[bc] updates in {'bf16 autocast' if bf16 else 'float32'} (autocast_bf16={cfg.autocast_bf16!r})")
+    if progress is not None:
+        progress(start * cfg.steps_per_iter, cfg.iterations * cfg.steps_per_iter)
     for k in range(start, cfg.iterations):
         if out_of_time is not None and out_of_time(last_s + anneal_estimate_s(cfg, state["history"])):
             state["stopped"] = "time_budget"

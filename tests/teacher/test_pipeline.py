@@ -55,7 +55,7 @@ def test_zero_ppo_timesteps_ships_the_last_dagger_iteration_as_final(tmp_path):
     run = RunDir(tmp_path / "run")
     assert any("[ppo] skipped: n_timesteps is 0" in m for m in lines)
     assert {r[0] for r in reports} == {"bc"} and {r[2] for r in reports} == {60}  # 2 iterations x 30 DAgger ticks
-    assert [r[1] for r in reports] == sorted(r[1] for r in reports) and reports[-1][1] == 60
+    assert reports[0][1] == 0 and [r[1] for r in reports] == sorted(r[1] for r in reports) and reports[-1][1] == 60
     assert not run.checkpoints.exists()
     assert run.final.read_bytes() == run.bc_iteration(1).read_bytes()
     rows = run.evals_csv.read_text().splitlines()

@@ -29,7 +29,6 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 from tt_envs.events import TickEvents
 from tt_envs.leaderboard.rules import Rules
@@ -465,6 +464,8 @@ def comfort_score(speed: Sequence[float], yaw: Sequence[float], dt: float) -> tu
     consecutive and non-overlapping; an incomplete tail is dropped; a drive of ≤ 20 frames is one
     window. Returns ``(share or None when < 3 frames, number of windows)``.
     """
+    from scipy.signal import savgol_filter  # scipy.signal takes ~1 s to import: only when a record is scored
+
     n = len(speed)
     if n < 3 or dt <= 0:
         return None, 0
