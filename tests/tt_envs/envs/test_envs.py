@@ -16,12 +16,18 @@ ENV_IDS = ["ThinkTwice-Privileged-v0", "ThinkTwice-Route-v0"]
 SMALL = dict(town="town01", vehicles=10, pedestrians=5, route_length=(150.0, 300.0))
 
 
+# The checkers' advice that our spaces take on purpose: unbounded measurements (GNSS, speed) are
+# Box(-inf, inf); the action is CARLA's (throttle and brake in [0, 1]); Route-v0's sensors are nested
+# like the leaderboard's (SB3 takes them through tt_envs.wrappers.FlattenSensors, tested there).
+@pytest.mark.filterwarnings("ignore:.*Box observation space (minimum|maximum) value is:UserWarning")
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_gymnasium_check_env(env_id):
     env = gym.make(env_id, **SMALL)
     gym_check_env(env.unwrapped, skip_render_check=True)
 
 
+@pytest.mark.filterwarnings("ignore:We recommend you to use a symmetric and normalized Box action space:UserWarning")
+@pytest.mark.filterwarnings("ignore:Nested observation spaces are not supported:UserWarning")
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_sb3_check_env(env_id):
     from stable_baselines3.common.env_checker import check_env
