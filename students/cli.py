@@ -35,13 +35,21 @@ def train_cmd(
                                     "the first step (after `thinktwice data verify DATA`)"),
 ) -> None:
     """Train a student; resumable, DDP under torchrun, TensorBoard logs in OUT/tb."""
-    from students.train import train  # torch
-
+    check = hash_progress()
     bar = ProgressCallback("train", "samples", close_when_done=False)
-    kw = {"trust_data": trust_data, "data_progress": hash_progress(), "progress": bar,
+
+    def progress(done: float, total: float, rate: float, note: str) -> None:
+        check.close()  # one display at a time: the data check is over once training reports
+        bar(done, total, rate, note)
+
+    kw = {"trust_data": trust_data, "data_progress": check, "progress": progress,
           "command": "thinktwice " + " ".join(sys.argv[1:])}
-    over = parse_set_options(set_)
     try:
+        if not trust_data:
+            check(0, None)  # shown now: torch and the data take seconds to load before the first file is hashed
+        from students.train import train  # torch
+
+        over = parse_set_options(set_)
         if resume:
             extra = sorted(k for k in over if k != "train")
             if extra:
@@ -51,6 +59,7 @@ def train_cmd(
         else:
             train(model, config_for(model, preset, over), data, out, session_steps=steps, **kw)
     finally:
+        check.close()
         bar.close()
 
 

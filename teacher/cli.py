@@ -43,8 +43,6 @@ def train_cmd(
     set_: Optional[list[str]] = typer.Option(None, "--set", help="override a config value, e.g. --set bc.iterations=3"),
 ) -> None:
     """Train the teacher: BC warm start (DAgger from the autopilot), then PPO; resumable."""
-    from teacher.pipeline import train  # torch
-
     over = parse_set_options(set_)
     if n_envs is not None:
         over.setdefault("ppo", {})["n_envs"] = int(n_envs)
@@ -59,6 +57,9 @@ def train_cmd(
         bars[phase](done, total)
 
     try:
+        bars["ppo" if no_bc else "bc"](0, None)  # shown now: torch, the config and the envs take seconds to load
+        from teacher.pipeline import train  # torch
+
         best = train(config, out, resume=resume, total_timesteps=total_timesteps, overrides=over or None, log=typer.echo,
                      progress=progress)
     finally:
