@@ -35,16 +35,14 @@ def train_cmd(
                                     "the first step (after `thinktwice data verify DATA`)"),
 ) -> None:
     """Train a student; resumable, DDP under torchrun, TensorBoard logs in OUT/tb."""
-    check = hash_progress()
-    bar = ProgressCallback("train", "samples", close_when_done=False)
+    with hash_progress() as check, ProgressCallback("train", "samples", close_when_done=False) as bar:
 
-    def progress(done: float, total: float, rate: float, note: str) -> None:
-        check.close()  # one display at a time: the data check is over once training reports
-        bar(done, total, rate, note)
+        def progress(done: float, total: float, rate: float, note: str) -> None:
+            check.close()  # one display at a time: the data check is over once training reports
+            bar(done, total, rate, note)
 
-    kw = {"trust_data": trust_data, "data_progress": check, "progress": progress,
-          "command": "thinktwice " + " ".join(sys.argv[1:])}
-    try:
+        kw = {"trust_data": trust_data, "data_progress": check, "progress": progress,
+              "command": "thinktwice " + " ".join(sys.argv[1:])}
         if not trust_data:
             check(0, None)  # shown now: torch and the data take seconds to load before the first file is hashed
         from students.train import train  # torch
@@ -58,9 +56,6 @@ def train_cmd(
                   session_steps=steps, **kw)
         else:
             train(model, config_for(model, preset, over), data, out, session_steps=steps, **kw)
-    finally:
-        check.close()
-        bar.close()
 
 
 @student_app.command("curves")

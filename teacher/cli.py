@@ -48,23 +48,19 @@ def train_cmd(
         over.setdefault("ppo", {})["n_envs"] = int(n_envs)
     if no_bc:
         over.setdefault("bc", {})["enabled"] = False
-    bars = {"bc": ProgressCallback("teacher BC warm start (DAgger)", "ticks", close_when_done=False),
-            "ppo": ProgressCallback("teacher PPO", "steps", close_when_done=False)}
+    with (ProgressCallback("teacher BC warm start (DAgger)", "ticks", close_when_done=False) as bc,
+          ProgressCallback("teacher PPO", "steps", close_when_done=False) as ppo):
 
-    def progress(phase: str, done: float, total: float) -> None:
-        if phase == "ppo":
-            bars["bc"].close()
-        bars[phase](done, total)
+        def progress(phase: str, done: float, total: float) -> None:
+            if phase == "ppo":
+                bc.close()
+            (ppo if phase == "ppo" else bc)(done, total)
 
-    try:
-        bars["ppo" if no_bc else "bc"](0, None)  # shown now: torch, the config and the envs take seconds to load
+        (ppo if no_bc else bc)(0, None)  # shown now: torch, the config and the envs take seconds to load
         from teacher.pipeline import train  # torch
 
         best = train(config, out, resume=resume, total_timesteps=total_timesteps, overrides=over or None, log=typer.echo,
                      progress=progress)
-    finally:
-        for bar in bars.values():
-            bar.close()
     typer.echo(json.dumps({"best": {k: best.get(k) for k in ("tag", "ds", "rc", "is", "checkpoint")}}, indent=1))
 
 

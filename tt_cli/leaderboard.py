@@ -50,7 +50,6 @@ def eval_(
 
         def progress(k: int, n: int) -> None:
             if live.total is None:  # the first call: the records a --resume kept
-                live.total = n
                 live.start_at(k)
             live.update(k, n)
 

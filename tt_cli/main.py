@@ -75,15 +75,9 @@ app.add_typer(data_app, name="data")
 app.add_typer(student_app, name="student")
 
 
-
 #: Commands whose finished work survives a stop and that go on with ``--resume`` (``student train``
 #: says so itself, with the step it saved).
 RESUMABLE = (("collect",), ("eval",), ("teacher", "train"))
-
-
-class Stopped(KeyboardInterrupt):
-    """Ctrl-C or SIGTERM, raised in the main thread, so that pools, progress displays and partial
-    files are closed on the way out."""
 
 
 #: The stop signal that arrived ("SIGINT", "SIGTERM"), if any: typer turns a KeyboardInterrupt into
@@ -92,8 +86,10 @@ _stop: dict[str, str] = {}
 
 
 def _raise_stopped(signum: int, _frame) -> None:  # type: ignore[no-untyped-def]
+    """Ctrl-C or SIGTERM as a KeyboardInterrupt in the main thread, so that pools, progress displays
+    and partial files are closed on the way out."""
     _stop["signal"] = signal.Signals(signum).name
-    raise Stopped(_stop["signal"])
+    raise KeyboardInterrupt(_stop["signal"])
 
 
 def resume_hint(args: list[str]) -> str | None:

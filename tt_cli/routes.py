@@ -71,7 +71,9 @@ def generate(
             console.print("[red]--town: give --out (the packaged folder holds the benchmark suites only)[/red]")
             raise typer.Exit(2)
         label = name or town.replace(":", "_")
-        _write(table, folder, label, *_with_bar(label, lambda bar: generate_routes(label, [(town, lo, hi)] * n, seed, bar)), seed)
+        with ProgressCallback(f"routes of {label}", "routes") as bar:
+            routes, scen = generate_routes(label, [(town, lo, hi)] * n, seed, bar)
+        _write(table, folder, label, routes, scen, seed)
     else:
         names = list(SUITE_NAMES) if suite == "all" else [suite]
         unknown = [x for x in names if x not in SUITE_NAMES]
@@ -79,18 +81,11 @@ def generate(
             console.print(f"[red]unknown suite {unknown[0]!r}; known suites: {', '.join(SUITE_NAMES)}, all[/red]")
             raise typer.Exit(2)
         for label in names:
-            _write(table, folder, label, *_with_bar(label, lambda bar: generate_suite(label, seed, bar)), seed)
+            with ProgressCallback(f"routes of {label}", "routes") as bar:
+                routes, scen = generate_suite(label, seed, bar)
+            _write(table, folder, label, routes, scen, seed)
     console.print(table)
     console.print(f"written to {folder}")
-
-
-def _with_bar(label: str, work):
-    """``work(progress)`` under a per-route progress bar named for the suite."""
-    bar = ProgressCallback(f"routes of {label}", "routes")
-    try:
-        return work(bar)
-    finally:
-        bar.close()
 
 
 def _length_range(text: str) -> tuple[float, float]:

@@ -64,27 +64,25 @@ def append_csv_row(path: str | os.PathLike, row: dict[str, Any]) -> None:
     the header lacks (a run resumed by newer code) rewrites the file, atomically, under the union of
     both headers, the old rows' new cells empty; a column the row lacks is written empty."""
     p = Path(path)
+    header: list[str] = []
     if p.is_file():
         with p.open(newline="") as fh:
             reader = csv.DictReader(fh)
             header = list(reader.fieldnames or [])
             extra = [k for k in row if k not in header]
-            if extra:
-                rows = list(reader)
-        if extra:
-            buf = io.StringIO()
-            w = csv.DictWriter(buf, fieldnames=header + extra, restval="")
-            w.writeheader()
-            w.writerows(rows)
-            w.writerow(row)
+            if header and extra:
+                buf = io.StringIO()
+                w = csv.DictWriter(buf, fieldnames=header + extra, restval="")
+                w.writeheader()
+                w.writerows(reader)
+                w.writerow(row)
+        if header and extra:
             atomic_write_text(p, buf.getvalue())
             return
-        with p.open("a", newline="") as fh:
-            csv.DictWriter(fh, fieldnames=header, restval="").writerow(row)
-        return
     with p.open("a", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(row))
-        w.writeheader()
+        w = csv.DictWriter(fh, fieldnames=header or list(row), restval="")
+        if not header:
+            w.writeheader()
         w.writerow(row)
 
 

@@ -61,7 +61,7 @@ class Heartbeat:
         self._next = now + self.every_s
         doc = {"label": self.label, "done": float(done), "total": self.total, "unit": self.unit}
         tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}.tmp")
-        try:
+        try:  # not fileio.atomic_write_text: its fsync per beat buys nothing for a file the next beat replaces
             tmp.write_text(json.dumps(doc))
             os.replace(tmp, self.path)  # the reader sees the old file or the new one, never half of one
         except OSError:
@@ -295,7 +295,7 @@ class ProgressCallback:
     """A ``progress(done, total[, rate, note])`` callback for work that reports its own counts (a
     hash check, a training loop): it opens a :class:`LiveProgress` at its first call, so that another
     display shown before it (rich allows one at a time) has ended, and closes it once ``done`` reaches
-    ``total`` (``close_when_done``) or at :meth:`close`. ``scale`` converts the work's units into the
+    ``total`` (``close_when_done``) or at :meth:`close` (or the end of a ``with`` block). ``scale`` converts the work's units into the
     display's (bytes to MiB: ``1 / 2**20``)."""
 
     def __init__(self, what: str, unit: str, *, scale: float = 1.0, close_when_done: bool = True,
@@ -315,3 +315,9 @@ class ProgressCallback:
         if self.live is not None:
             self.live.__exit__(None, None, None)
             self.live = None
+
+    def __enter__(self) -> "ProgressCallback":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
