@@ -274,7 +274,7 @@ class LiveProgress:
             for task in self._jobs.values():
                 self._bars.remove_task(task)
             self._bars.stop()
-        else:
+        elif not exc or exc[0] is None:  # after an error the error is the last word, not a progress line
             self.log(self.plain_line())
         if self.folder is not None:
             shutil.rmtree(self.folder, ignore_errors=True)
@@ -311,13 +311,14 @@ class ProgressCallback:
         if self.close_when_done and total is not None and done >= total:
             self.close()
 
-    def close(self) -> None:
+    def close(self, *exc: Any) -> None:
+        """End the display; ``exc`` is ``__exit__``'s exception triple when the work failed."""
         if self.live is not None:
-            self.live.__exit__(None, None, None)
+            self.live.__exit__(*(exc or (None, None, None)))
             self.live = None
 
     def __enter__(self) -> "ProgressCallback":
         return self
 
     def __exit__(self, *exc: Any) -> None:
-        self.close()
+        self.close(*exc)

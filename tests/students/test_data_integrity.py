@@ -110,7 +110,8 @@ def test_every_reader_refuses_a_changed_file_naming_it_and_both_hashes(bad, demo
     for what, argv in checks.items():
         code, out = _cli(argv, capsys)
         lines = [x for x in out.splitlines() if x.strip()]
-        assert code == 2 and len(lines) == 1, (what, out)
+        shown = [x for x in lines if x.startswith("checking the data's sha256:")]  # the check's start line, before torch loads
+        assert code == 2 and len(lines) - len(shown) == 1 and len(shown) <= 1, (what, out)
         assert f.name in out and want in out and got in out and "thinktwice data verify" in out, (what, out)
     assert not (tmp_path / "run" / "state.pt").exists()
     assert not (tmp_path / "agg").exists() or not any((tmp_path / "agg").iterdir())
