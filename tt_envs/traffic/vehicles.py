@@ -308,7 +308,6 @@ class VehicleFleet:
             return
         self._time = t
         cm = self.cmap
-        n = self.n
         path = self.path
         off = self.path_offsets()
         half = self.length / 2.0
@@ -322,7 +321,9 @@ class VehicleFleet:
         gap_geo, dv_geo = self._geometric_gaps(look, obstacles, obstacle_speed, pedestrians)
 
         # ---- 3. junction entry
-        gap_stop = self._junction_gaps(off, approach_state, gap_path, dt)
+        inside = (obstacle_lane >= 0) & (cm.lane_junction[np.maximum(obstacle_lane, 0)] >= 0)
+        gap_stop = self._junction_gaps(off, approach_state, gap_path, dt, obstacle_lane[inside],
+                                       obstacle_s[inside] - obstacles[inside, 3] / 2.0)
 
         # ---- 4. speed limits of this and the next lanes
         v0 = cm.lane_speed[path[:, 0]] * self.speed_factor
@@ -454,8 +455,14 @@ class VehicleFleet:
         dv[ii_ok[order]] = self.v[ii_ok[order]] - np.maximum(along[order], 0.0)
         return gap, dv
 
-    def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray, dt: float) -> np.ndarray:
-        """Distance to the stop line for vehicles not cleared to enter their next junction."""
+    def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray, dt: float,
+                       other_lane: np.ndarray, other_tail: np.ndarray) -> np.ndarray:
+        """Distance to the stop line for vehicles not cleared to enter their next junction.
+
+        ``other_lane`` / ``other_tail``: the connectors and tail positions along them of bodies
+        inside a junction that hold no clearance of ours (the ego). They block conflicting
+        clearances like a holder does: the ego asks no one before it enters, and a vehicle cleared
+        across its path would stop at its body and wait while the ego waits for it."""
         cm = self.cmap
         n = self.n
         path = self.path
@@ -516,13 +523,14 @@ class VehicleFleet:
         allowed = ready.copy()  # everything but the traffic cleared inside
         # conflicts with vehicles holding a clearance
         holders = np.nonzero(self.grant >= 0)[0]
-        if len(holders):
+        if len(holders) or len(other_lane):
             h_lane = self.grant[holders]
             # position of each holder along its granted connector (negative before the line)
             on = self.lane[holders] == h_lane
             after = self.prev_lane[holders] == h_lane
             s_h = np.where(on, self.s[holders], np.where(after, self.s[holders] + cm.lane_length[h_lane], -1.0))
-            tail = s_h - self.length[holders] / 2.0
+            tail = np.concatenate([s_h - self.length[holders] / 2.0, other_tail])
+            h_lane = np.concatenate([h_lane, other_lane])
             blocked = self.conf.conflict[c_lane[:, None], h_lane[None, :]] & (tail[None, :] < self.conf.clear_s[c_lane[:, None], h_lane[None, :]])
             ready &= ~blocked.any(axis=1)
         # priority roads (a roundabout's ring): a request from a yielding approach waits while a
