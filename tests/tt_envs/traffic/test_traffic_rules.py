@@ -284,6 +284,44 @@ def test_without_the_reservation_the_left_turner_waits_for_ever(monkeypatch):
     assert granted is None
 
 
+def _oncoming_grant_with_the_ego_on(ego_s: float | None, seconds: float = 3.0):
+    """Town05: the ego stands on the left-turn connector 298 at ``ego_s`` (None: the ego is not
+    there), a car waits at the line of lane 0 to go straight across it (connector 303) on green.
+    Returns when the car was cleared (None if never) and its closest approach to the ego's body."""
+    cmap = get_town("town05")
+    fleet = VehicleFleet(cmap)
+    assert fleet.conf.conflict[303, 298]
+    _place(fleet, [0], [cmap.lane_length[0] - 4.0], [0.0])
+    fleet.routes[0] = [0, 303]
+    fleet._refill(0)
+    green = np.zeros(len(cmap.approach_control), np.int64)
+    kw = {}
+    if ego_s is not None:
+        p = EgoParams()
+        xy, yaw = cmap.position(np.array([298]), np.array([ego_s]))
+        body = np.array([[xy[0, 0], xy[0, 1], yaw[0], p.length, p.width]])
+        kw = dict(obstacles=body, ob_lane=np.array([298]), ob_s=np.array([ego_s]), ob_v=np.zeros(1))
+    granted = None
+    for k in range(int(round(seconds / DT))):
+        _step_fleet(fleet, k * DT, green, **kw)
+        if granted is None and fleet.grant[0] == 303:
+            granted = k * DT
+    return granted
+
+
+def test_the_ego_inside_a_junction_holds_off_conflicting_clearances():
+    """The ego stands 4.8 m into its left turn: the oncoming car is not cleared across its path (it
+    would drive up to the ego's body and both would wait for each other); once the ego's tail is past
+    the conflict, it is; and with no ego there it goes at once (the car is not held for another reason)."""
+    cmap = get_town("town05")
+    clear = float(VehicleFleet(cmap).conf.clear_s[303, 298])
+    tail = EgoParams().length / 2.0
+    assert 4.8 - tail < clear < cmap.lane_length[298] - 1.0
+    assert _oncoming_grant_with_the_ego_on(None) == 0.0
+    assert _oncoming_grant_with_the_ego_on(4.8) is None
+    assert _oncoming_grant_with_the_ego_on(clear + tail + 0.5) == 0.0
+
+
 # --- 4. traffic safety over long runs -----------------------------------------------------------
 @lru_cache(maxsize=None)
 def _safety_run(town: str, seconds: float, seed: int, ego_off_road: bool):
