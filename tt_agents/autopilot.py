@@ -733,6 +733,8 @@ class Autopilot(Agent):
         st = w.signals.approach_states(w.time)[appc]
         can_stop = line > v**2 / (2.0 * 3.0) + 1.0
         must_stop = has & (((ctrl == 1) & ((st == RED) | ((st == YELLOW) & can_stop))) | ((ctrl == 2) & ~fl.stop_done[sel]))
+        # the fleet clears no one across the ego's connector while the ego is inside the junction
+        must_stop |= has & fl.held_by_others(conn)
         # stop-sign vehicles that have stopped wait for their clearance: they may start at any time
         may_start = (grant >= 0) | (has & (ctrl == 2) & fl.stop_done[sel])
         acc = np.where((v < 0.5) & may_start & ~must_stop, c.start_accel, acc)

@@ -1,8 +1,9 @@
 """What holds a blocked record? Drive gen_val records with the autopilot; once the ego has stood 25 s,
 print what holds the ego (the autopilot's debug) and what holds that vehicle (the fleet's gaps, grant,
-lanes, and whether its connector conflicts with the ego's). docs/experiments/towns.md, session 10.
+lanes, and whether its connector conflicts with the ego's). A route that ends without such a stand
+prints its status and the seconds the ego stood in all. docs/experiments/towns.md, sessions 10-11.
 
-    python docs/experiments/towns_blocked.py 73 78 90
+    python docs/experiments/towns_blocked.py 73 78 90 [--stand 25]
 """
 import sys
 import numpy as np
@@ -13,9 +14,15 @@ from tt_leaderboard.route import drive_record, suite_jobs, world_for
 class Done(Exception):
     pass
 
+args = sys.argv[1:]
+STAND_S = 25.0
+if "--stand" in args:
+    i = args.index("--stand")
+    STAND_S = float(args[i + 1])
+    del args[i:i + 2]
 suite = load_benchmarks().suite("gen_val")
 jobs = {j.route_id: j for j in suite_jobs(suite)}
-for rid in sys.argv[1:]:
+for rid in args:
     job = jobs[rid]
     route = suite.route(rid)
     world = world_for(suite, route.town)
@@ -24,14 +31,15 @@ for rid in sys.argv[1:]:
     def make():
         holder["a"] = made()
         return holder["a"]
-    state = {"stood": 0.0, "printed": False}
+    state = {"stood": 0.0, "printed": False, "total": 0.0}
     def look(w):
         a = holder.get("a")
         if w.ego.speed < 0.1:
             state["stood"] += w.dt
+            state["total"] += w.dt
         else:
             state["stood"] = 0.0
-        if state["stood"] >= 25.0 and not state["printed"]:
+        if state["stood"] >= STAND_S and not state["printed"]:
             state["printed"] = True
             d = a.debug
             f = w.fleet
@@ -70,6 +78,7 @@ for rid in sys.argv[1:]:
     try:
         rec = drive_record(world, make, suite.rules_for(), rid, route.keypoints, job.index, job.seed,
                            [s.as_json() for s in suite.scenario_defs.get(rid, [])], look, suite.weather_for(route, job.repetition))
-        print(f"route {rid}: {rec['status']} (no 25 s stand)")
+        print(f"route {rid}: {rec['status']} (no {STAND_S:g} s stand; stood {state['total']:.0f} s in all, "
+              f"route time {rec['meta']['duration_game']:.0f} s)")
     except Done:
         pass

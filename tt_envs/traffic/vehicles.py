@@ -119,6 +119,9 @@ class VehicleFleet:
             _TABLES[cmap] = (ConnectorConflicts(cmap), RoutingTable(cmap))
         self.conf, self.table = _TABLES[cmap]
         self.n = 0
+        #: connectors and tail positions along them of the bodies inside a junction that hold no
+        #: clearance of ours (the ego), as of the last :meth:`step`
+        self.others_inside: tuple[np.ndarray, np.ndarray] = (np.zeros(0, np.int64), np.zeros(0))
 
     # --- spawning -------------------------------------------------------------------------------
     def reset(self, n: int, rng: np.random.Generator, keep_out: np.ndarray | None = None, keep_out_radius: float = 30.0) -> None:
@@ -322,8 +325,8 @@ class VehicleFleet:
 
         # ---- 3. junction entry
         inside = (obstacle_lane >= 0) & (cm.lane_junction[np.maximum(obstacle_lane, 0)] >= 0)
-        gap_stop = self._junction_gaps(off, approach_state, gap_path, dt, obstacle_lane[inside],
-                                       obstacle_s[inside] - obstacles[inside, 3] / 2.0)
+        self.others_inside = (obstacle_lane[inside], obstacle_s[inside] - obstacles[inside, 3] / 2.0)
+        gap_stop = self._junction_gaps(off, approach_state, gap_path, dt)
 
         # ---- 4. speed limits of this and the next lanes
         v0 = cm.lane_speed[path[:, 0]] * self.speed_factor
@@ -455,14 +458,21 @@ class VehicleFleet:
         dv[ii_ok[order]] = self.v[ii_ok[order]] - np.maximum(along[order], 0.0)
         return gap, dv
 
-    def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray, dt: float,
-                       other_lane: np.ndarray, other_tail: np.ndarray) -> np.ndarray:
-        """Distance to the stop line for vehicles not cleared to enter their next junction.
+    def held_by_others(self, conn: np.ndarray) -> np.ndarray:
+        """Whether a clearance onto each connector in ``conn`` is refused now for the bodies of
+        :attr:`others_inside` (the ego inside a junction). They block conflicting clearances like a
+        holder does: the ego asks no one before it enters, and a vehicle cleared across its path
+        would stop at its body and wait while the ego waits for it. Public so that a privileged
+        agent's forecast knows those vehicles stay at their line."""
+        lane, tail = self.others_inside
+        conn = np.asarray(conn, np.int64)
+        if not len(lane) or not len(conn):
+            return np.zeros(len(conn), bool)
+        c, h = conn[:, None], lane[None, :]
+        return (self.conf.conflict[c, h] & (tail[None, :] < self.conf.clear_s[c, h])).any(axis=1)
 
-        ``other_lane`` / ``other_tail``: the connectors and tail positions along them of bodies
-        inside a junction that hold no clearance of ours (the ego). They block conflicting
-        clearances like a holder does: the ego asks no one before it enters, and a vehicle cleared
-        across its path would stop at its body and wait while the ego waits for it."""
+    def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray, dt: float) -> np.ndarray:
+        """Distance to the stop line for vehicles not cleared to enter their next junction."""
         cm = self.cmap
         n = self.n
         path = self.path
@@ -522,15 +532,15 @@ class VehicleFleet:
         ready &= self._exit_room(path[cand], k[cand] + 1, room_for)
         allowed = ready.copy()  # everything but the traffic cleared inside
         # conflicts with vehicles holding a clearance
+        ready &= ~self.held_by_others(c_lane)
         holders = np.nonzero(self.grant >= 0)[0]
-        if len(holders) or len(other_lane):
+        if len(holders):
             h_lane = self.grant[holders]
             # position of each holder along its granted connector (negative before the line)
             on = self.lane[holders] == h_lane
             after = self.prev_lane[holders] == h_lane
             s_h = np.where(on, self.s[holders], np.where(after, self.s[holders] + cm.lane_length[h_lane], -1.0))
-            tail = np.concatenate([s_h - self.length[holders] / 2.0, other_tail])
-            h_lane = np.concatenate([h_lane, other_lane])
+            tail = s_h - self.length[holders] / 2.0
             blocked = self.conf.conflict[c_lane[:, None], h_lane[None, :]] & (tail[None, :] < self.conf.clear_s[c_lane[:, None], h_lane[None, :]])
             ready &= ~blocked.any(axis=1)
         # priority roads (a roundabout's ring): a request from a yielding approach waits while a
