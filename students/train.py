@@ -33,6 +33,7 @@ import io
 import json
 import math
 import resource
+import shlex
 import signal
 import sys
 import threading
@@ -610,8 +611,8 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
     if stopped:
         run.save_state()
         say(f"stopped {why} at step {st['step']} (epoch {st['epoch'] + 1} of {t.epochs}, batch {st['batch']} of {spe}); "
-            f"state saved in {rf.state}; continue with: thinktwice student train --model {name} --data {data} "
-            f"--out {rf.root} --resume")
+            f"state saved in {rf.state}; continue with: "
+            + shlex.join(["thinktwice", "student", "train", "--model", name, "--data", str(data), "--out", str(rf.root), "--resume"]))
     else:
         say(f"done: {t.epochs} epochs, {st['step']} steps; {rf.best} (lowest val loss) and {rf.last}")
     if run.writer is not None:

@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import shlex
 import signal
 import sys
 import threading
@@ -97,7 +98,7 @@ def resume_hint(args: list[str]) -> str | None:
     words = [a for a in args if not a.startswith("-")]
     if not any(tuple(words[: len(c)]) == c for c in RESUMABLE):
         return None
-    return " ".join(["thinktwice", *args] + ([] if "--resume" in args else ["--resume"]))
+    return shlex.join(["thinktwice", *args] + ([] if "--resume" in args else ["--resume"]))  # quoted: pasteable
 
 
 def main(argv: list[str] | None = None) -> int:

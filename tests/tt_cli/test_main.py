@@ -8,7 +8,7 @@ import textwrap
 
 import pytest
 
-from tt_cli.main import main
+from tt_cli.main import main, resume_hint
 
 AGENT_FILE = textwrap.dedent('''
     from tt_leaderboard.agent import Agent, Control
@@ -64,3 +64,12 @@ def test_help_shows_types_but_not_for_flags(capsys):
     assert main(["--help"]) == 0
     top = " ".join(capsys.readouterr().out.split())
     assert "students (TCP, ThinkTwice)" in top and "students (TCP)." not in top
+
+
+def test_the_resume_command_of_a_stop_pastes_back_into_a_shell():
+    """A --set value with spaces and quotes (a JSON driver config) comes back as one word."""
+    import shlex
+
+    args = ["collect", "--out", "DATA", "--set", 'driver_config={"student": "tcp", "x": 1}']
+    assert shlex.split(resume_hint(args)) == ["thinktwice", *args, "--resume"]
+    assert resume_hint(["routes", "check", "R"]) is None
