@@ -4,7 +4,10 @@ Prints ticks/s of both (one process, one core: run under ``taskset -c 0`` to pin
 counts, the ratio, and the reset time after the first reset. highway-env is configured at 10 Hz
 simulation / 10 Hz policy with its default observation, like our default tick.
 
-    python perf/bench_core.py [--ticks 2000]
+    python perf/bench_core.py [--ticks 2000] [--town gen:3 --vehicles 120 --pedestrians 60]
+
+``--vehicles`` / ``--pedestrians`` set the traffic (default: the town's density), so that another
+town is compared with town05 at town05's actor count.
 """
 
 from __future__ import annotations
@@ -19,10 +22,10 @@ import numpy as np
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
-def bench_ours(ticks: int, town: str) -> dict:
+def bench_ours(ticks: int, town: str, traffic: dict) -> dict:
     import tt_envs  # noqa: F401  (registers the envs)
 
-    env = gym.make("ThinkTwice-Privileged-v0", town=town)
+    env = gym.make("ThinkTwice-Privileged-v0", town=town, **traffic)
     t = time.perf_counter()
     env.reset(seed=0)
     first_reset = time.perf_counter() - t
@@ -72,8 +75,11 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--ticks", type=int, default=2000)
     p.add_argument("--town", default="town05")
+    p.add_argument("--vehicles", type=int, default=None, help="background vehicles (default: the town's density)")
+    p.add_argument("--pedestrians", type=int, default=None, help="pedestrians (default: the town's density)")
     a = p.parse_args()
-    ours = bench_ours(a.ticks, a.town)
+    traffic = {k: getattr(a, k) for k in ("vehicles", "pedestrians") if getattr(a, k) is not None}
+    ours = bench_ours(a.ticks, a.town, traffic)
     hw = bench_highway_env(max(a.ticks // 4, 200))
     print(f"ThinkTwice-Privileged-v0 ({a.town}): {ours['ticks_per_s']:.0f} ticks/s with {ours['actors']} actors "
           f"({ours['vehicles']} vehicles, {ours['pedestrians']} pedestrians, ego)")

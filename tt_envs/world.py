@@ -239,15 +239,22 @@ class World:
         if sm is not None:  # scenario hook: triggers, spawning and steering scenario actors
             sm.before_traffic(self)
         ego_box = self.ego.box()[None, :]
-        # one nearest-lane query per tick serves the fleet (the ego as an obstacle on its lane,
+        # one nearest-lane query per tick (two in a junction) serves the fleet (the ego as an obstacle on its lane,
         # when it drives along it) and the lane events
-        proj = m.project(ego_box[:, :2])
+        proj = fp = m.project(ego_box[:, :2])
         lane = int(proj.lane[0])
         along = abs(math.remainder(self.ego.yaw - float(proj.heading[0]), 2 * math.pi)) < math.pi / 2
-        on_lane = along and proj.distance[0] < m.lane_width[lane] / 2.0 + 0.5
+        if m.lane_junction[lane] >= 0 or not along:
+            # connectors overlap inside a junction: the nearest can be one that crosses the ego's
+            # heading, while the fleet must know the connector the ego drives along (it holds off
+            # clearances across it); the lane events keep the heading-free projection
+            fp = m.project(ego_box[:, :2], ego_box[:, 2])
+            lane = int(fp.lane[0])
+            along = abs(math.remainder(self.ego.yaw - float(fp.heading[0]), 2 * math.pi)) < math.pi / 2
+        on_lane = along and fp.distance[0] < m.lane_width[lane] / 2.0 + 0.5
         # sidewalk pedestrians are out of every lane's reach: only those on the road matter
         peds = self.crowd.boxes()[self.crowd.on_road_mask()]
-        ob_box, ob_lane, ob_s, ob_v = ego_box, np.array([lane if on_lane else -1]), proj.s, np.array([self.ego.speed])
+        ob_box, ob_lane, ob_s, ob_v = ego_box, np.array([lane if on_lane else -1]), fp.s, np.array([self.ego.speed])
         props = self.scenario_props() if sm is not None else None
         if props is not None and len(props):  # scenario props are static obstacles for traffic
             k = len(props)

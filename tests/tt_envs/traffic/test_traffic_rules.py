@@ -437,3 +437,30 @@ def test_different_seed_different_world(three_worlds):
     assert not np.array_equal(a[0], c[0]) or not np.array_equal(a[1], c[1])
     assert not np.array_equal(a[2], c[2])
     assert not np.array_equal(a[3], c[3])
+
+
+def test_the_fleet_sees_the_ego_on_its_connector_where_a_crossing_one_is_nearer():
+    """Inside a junction the nearest lane centre to the ego can be a connector that crosses it; the
+    fleet is told the connector the ego drives along (a heading-aware projection), so that it holds
+    off the clearances across it."""
+    w = World(WorldConfig(town="town05", vehicles=4, pedestrians=0))
+    w.reset(seed=0)
+    cm = w.cmap
+    found = None
+    for c in np.flatnonzero(cm.lane_junction >= 0):
+        for s in np.arange(2.0, cm.lane_length[c] - 2.0, 1.0):
+            xy, yaw = cm.position(np.array([c]), np.array([s]))
+            free, aware = cm.project(xy), cm.project(xy, yaw)
+            crosses = abs(math.remainder(float(free.heading[0]) - float(yaw[0]), 2 * math.pi)) > math.pi / 2
+            if int(free.lane[0]) != c and crosses and int(aware.lane[0]) == c:
+                found = (int(c), float(s), xy[0], float(yaw[0]))
+                break
+        if found:
+            break
+    assert found is not None, "town05 has no connector point whose nearest lane crosses it"
+    c, s, xy, yaw = found
+    w.ego.reset(float(xy[0]), float(xy[1]), yaw)
+    w.step(0.0, 0.0, 1.0)
+    lane, tail = w.fleet.others_inside
+    assert lane.tolist() == [c]
+    assert abs(tail[0] - (s - w.ego.params.length / 2.0)) < 0.5
