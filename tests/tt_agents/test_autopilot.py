@@ -257,3 +257,34 @@ def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridloc
     s = float(w.route.s_along[w.route_index])
     junction_s = 1345.0  # the route's arc just past the junction (the ego stood at 1323.6 before)
     assert (s > junction_s) == until_clear, s
+
+
+def test_the_forecast_keeps_a_vehicle_the_ego_holds_at_its_line():
+    """The ego stands 4.8 m into town05's left turn 298; a car waits at its green line to go straight
+    across (connector 303). The fleet will not clear it while the ego is inside, so the autopilot's
+    forecast keeps it before its line: forecasting it across (it may start on green) had the ego
+    yield inside the junction to a car that waited for the ego."""
+    w = World(WorldConfig(town="town05", vehicles=1, pedestrians=0))
+    w.reset(seed=0)
+    cm, fl = w.cmap, w.fleet
+    app = int(cm.lane_approach[303])
+    assert cm.approach_control[app] == 1 and fl.conf.conflict[303, 298]
+    t = next(k * 0.1 for k in range(3000) if w.signals.approach_states(k * 0.1)[app] == GREEN
+             and w.signals.approach_states(k * 0.1 + 0.1)[app] == GREEN)
+    w.time = t - w.dt  # the next tick is on green
+    xy, yaw = cm.position(np.array([298]), np.array([4.8]))
+    w.ego.reset(float(xy[0, 0]), float(xy[0, 1]), float(yaw[0]))
+    fl.lane[0], fl.s[0], fl.v[0], fl.prev_lane[0], fl.grant[0] = 0, cm.lane_length[0] - 4.0 - fl.length[0] / 2.0, 0.0, -1, -1
+    fl.routes[0] = [0, 303]
+    fl._refill(0)
+    fl._update_pose()
+    w.step(0.0, 0.0, 1.0)
+    assert fl.grant[0] != 303 and fl.held_by_others(np.array([303]))[0]
+    agent = load_agent("autopilot")
+    agent.set_world(w)
+    agent._stopped_time = 0.0  # the per-route state _vehicle_forecast reads (no route is prepared here)
+    taus = np.arange(0.0, 4.01, 0.5)
+    f_xy, f_yaw, length, _w, _v = agent._vehicle_forecast(np.array([0]), taus)
+    pr = cm.project(f_xy[0], f_yaw[0])
+    front = pr.s + length[0] / 2.0
+    assert set(pr.lane.tolist()) == {0} and front.max() <= cm.lane_length[0] + 0.01, (pr.lane, front)
