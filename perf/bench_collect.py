@@ -40,7 +40,7 @@ def main() -> None:
     out = Path(a.out) if a.out else Path(tempfile.mkdtemp(prefix="bench_collect."))
     eps: list[dict] = []
     t0 = time.perf_counter()
-    doc = collect(cfg, out, workers=a.workers, backend=a.backend, progress=lambda d, n, e: eps.append(e))
+    doc = collect(cfg, out, workers=a.workers, backend=a.backend, progress=lambda d, n, e: e is not None and eps.append(e))  # e None: the start
     wall = time.perf_counter() - t0
     kept = {e["file"] for e in doc["episodes"]}
     ep_wall = sum(e["wall_s"] - e.get("setup_s", 0.0) for e in eps)  # steady: without compiling the towns
