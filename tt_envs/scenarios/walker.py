@@ -7,7 +7,9 @@ would reach the line about when the walker reaches the ego's lane, or once the e
 distance from it, whichever comes first: :func:`avoid_distance`), it crosses the road perpendicularly to the
 sidewalk opposite at ``speed``, without gap acceptance towards the ego — but only when no background
 vehicle is on the crossing or would reach it within :data:`BACKGROUND_GAP_S`, and no fast one
-(> :data:`FAST_VEHICLE_MS`, too fast to stop once it sees the walker) before the walker is across,
+(> :data:`FAST_VEHICLE_MS`, too fast to stop once it sees the walker) before the walker is across;
+a walker held back that way sets off later only while the ego is still a stopping distance away
+(:func:`avoid_distance`; else its start would be a collision no driver could avoid),
 and on the road it stands still whenever its next steps would take it into a background vehicle's
 way (:data:`STEP_LOOK_S`), so scenario walkers never run into background traffic; background
 vehicles yield to it like to any pedestrian on the road. On the far side it walks on as an
@@ -147,6 +149,11 @@ class CrossingWalkerScenario(Scenario):
                 cruise = max(v, 0.8 * float(world.cmap.lane_speed[r.lane[self.cross_index]]))
                 if eta(d, v, cruise) > t_walk + 0.3 and d > avoid_distance(v, world.ego.params.length / 2.0):
                     return
+            if self.info.get("blocked_ticks") and d < avoid_distance(world.ego.speed, world.ego.params.length / 2.0):
+                # held by background traffic until the ego is too close to stop: it no longer sets off
+                # (it gives up once the ego passes, or goes if the ego slows down enough)
+                self.info["late_ticks"] = self.info.get("late_ticks", 0) + 1
+                return
             p0 = crowd.xy[i][None].copy()
             opp = self.spot.opposite
             a = crowd.nodes[crowd.edges[opp, 0]]

@@ -241,6 +241,35 @@ def test_occluded_pedestrian_hidden_then_enters_the_ego_lane(empty):
     assert np.isclose(np.linalg.norm(w.crowd.velocity[i]), w.crowd.base_speed[i])  # walks on
 
 
+@pytest.mark.parametrize("cruise,sets_off", [(7.0, False), (3.0, True)])
+def test_a_walker_held_by_background_traffic_sets_off_only_at_a_stopping_distance(empty, monkeypatch, cruise, sets_off):
+    """Background traffic holds the walker until the ego is 8 m from the crossing. At 7 m/s that is
+    inside the ego's stopping distance (11.9 m): it no longer sets off (its late start was a
+    collision no driver could avoid) and gives up once the ego passes; at 3 m/s (5.9 m) it goes."""
+    from tt_envs.scenarios.walker import CrossingWalkerScenario
+
+    w = empty
+    kp, r = straight_route(w.cmap, 200.0, pick=7)
+    w.reset(2, route_keypoints=kp, scenarios=[entry(3, r, 20, pedestrian_distance_m=20.0, trigger_distance_m=20.0, speed_ms=3.0)])
+    sc = w.scenario_manager.scenarios[0]
+    i = sc.pedestrians[0]
+    monkeypatch.setattr(CrossingWalkerScenario, "_background_clear", lambda self, world, p0, p1: self.cross_s - ego_route_s(world) < 8.0)
+    d = Teleport(w, cruise=cruise, v0=cruise)
+    started = None
+    for _ in range(400):
+        d.step()
+        if started is None and w.crowd.jaywalking[i]:
+            started = (float(sc.cross_s - ego_route_s(w)), float(w.ego.speed))
+        if sc.state == DONE:
+            break
+    assert sc.info.get("blocked_ticks", 0) > 0  # it was held
+    if sets_off:
+        assert started is not None and started[0] >= avoid_distance(started[1], w.ego.params.length / 2.0) - 1.0, started
+        assert sc.reason == "crossed"
+    else:
+        assert started is None and sc.state == DONE and sc.reason == "background traffic on the crossing"
+
+
 def test_props_are_layout_obstacles(empty):
     w = empty
     kp, r = straight_route(w.cmap, 200.0, pick=7)
