@@ -230,17 +230,24 @@ def test_autopilot_deadlock_breaker_creeps_past_a_standing_vehicle_its_footprint
     assert _standing_release(agent, clear_lat, speed=1.0) == (True, [])
 
 
-@pytest.mark.parametrize("until_clear", [True, False])
-def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridlock(until_clear, repo_root):
+@pytest.mark.parametrize("until_clear,fleet_hold,through", [(True, True, True), (False, True, True), (False, False, False)])
+def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridlock(until_clear, fleet_hold, through,
+                                                                                  repo_root, monkeypatch):
     """teacher_val_long route 7 at ~340 s, driven by the DAgger expert (roach.yaml's expert_config): a
     car turns left across the ego's lane at a junction. Yielding by timing alone flickers stop / go as
     the ego's own braking makes its go plan later; the ego creeps into the turner's way, the turner
-    stops for its nose and both stand for good (the route ends blocked, as it did before yield_until_clear).
-    Yielding until the turner's forecast has left the corridor gets through the junction by 380 s."""
+    stops for its nose and both stand for good (the route ended blocked before yield_until_clear).
+    Two mechanisms now prevent it, each alone: yielding until the turner's forecast has left the
+    corridor, and the fleet's hold on clearances across the ego once it is inside the junction
+    (``VehicleFleet.held_by_others``). With both off the gridlock comes back; with either on the ego
+    is through the junction by 380 s."""
     from teacher.tools.diagnose import recipe_expert
     from tt_envs.leaderboard.benchmarks import load_benchmarks
+    from tt_envs.traffic.vehicles import VehicleFleet
     from tt_leaderboard.route import scenario_kwargs, world_for, suite_jobs
 
+    if not fleet_hold:
+        monkeypatch.setattr(VehicleFleet, "held_by_others", lambda self, conn: np.zeros(len(np.atleast_1d(conn)), bool))
     bench = repo_root / "teacher" / "configs" / "benchmarks_teacher.yaml"
     suite = load_benchmarks(bench).suite("teacher_val_long")
     job = next(j for j in suite_jobs(suite, 1) if j.route_id == "7")
@@ -256,7 +263,7 @@ def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridloc
         w.step(c.throttle, c.steer, c.brake)
     s = float(w.route.s_along[w.route_index])
     junction_s = 1345.0  # the route's arc just past the junction (the ego stood at 1323.6 before)
-    assert (s > junction_s) == until_clear, s
+    assert (s > junction_s) == through, s
 
 
 def test_the_forecast_keeps_a_vehicle_the_ego_holds_at_its_line():
