@@ -155,6 +155,7 @@ class VehicleFleet:
         self.v = cm.lane_speed[self.lane] * self.speed_factor * rng.uniform(0.0, 0.8, size=n)
         self.prev_lane = np.full(n, -1, np.int64)
         self.grant = np.full(n, -1, np.int64)  # connector lane the vehicle is cleared to use
+        self.others_inside = (np.zeros(0, np.int64), np.zeros(0))  # nothing of the last episode leaks in
         self.stop_done = np.zeros(n, dtype=bool)
         self.stop_time = np.full(n, np.inf)
         self.stopped_for = np.zeros(n)  # seconds below STOPPED_SPEED_MS (gridlock metric)
