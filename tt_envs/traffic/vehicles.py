@@ -465,12 +465,16 @@ class VehicleFleet:
         holder does: the ego asks no one before it enters, and a vehicle cleared across its path
         would stop at its body and wait while the ego waits for it. Public so that a privileged
         agent's forecast knows those vehicles stay at their line."""
-        lane, tail = self.others_inside
-        conn = np.asarray(conn, np.int64)
-        if not len(lane) or not len(conn):
+        return self._held_off(np.asarray(conn, np.int64), *self.others_inside)
+
+    def _held_off(self, conn: np.ndarray, h_lane: np.ndarray, h_tail: np.ndarray) -> np.ndarray:
+        """Whether a clearance onto each connector in ``conn`` is refused by bodies on connectors
+        ``h_lane`` whose tails are at ``h_tail`` along them: one on a conflicting connector whose tail
+        has not passed where it clears the conflict (``clear_s``)."""
+        if not len(h_lane) or not len(conn):
             return np.zeros(len(conn), bool)
-        c, h = conn[:, None], lane[None, :]
-        return (self.conf.conflict[c, h] & (tail[None, :] < self.conf.clear_s[c, h])).any(axis=1)
+        c, h = conn[:, None], h_lane[None, :]
+        return (self.conf.conflict[c, h] & (h_tail[None, :] < self.conf.clear_s[c, h])).any(axis=1)
 
     def _junction_gaps(self, off: np.ndarray, approach_state: np.ndarray, gap_path: np.ndarray, dt: float) -> np.ndarray:
         """Distance to the stop line for vehicles not cleared to enter their next junction."""
@@ -532,7 +536,7 @@ class VehicleFleet:
         room_for = np.where(cm.approach_yield[c_app], 2.0 * self.length[cand] + EXIT_ROOM_M, self.length[cand])
         ready &= self._exit_room(path[cand], k[cand] + 1, room_for)
         allowed = ready.copy()  # everything but the traffic cleared inside
-        # conflicts with vehicles holding a clearance
+        # conflicts with the ego inside a junction and with vehicles holding a clearance
         ready &= ~self.held_by_others(c_lane)
         holders = np.nonzero(self.grant >= 0)[0]
         if len(holders):
@@ -541,9 +545,7 @@ class VehicleFleet:
             on = self.lane[holders] == h_lane
             after = self.prev_lane[holders] == h_lane
             s_h = np.where(on, self.s[holders], np.where(after, self.s[holders] + cm.lane_length[h_lane], -1.0))
-            tail = s_h - self.length[holders] / 2.0
-            blocked = self.conf.conflict[c_lane[:, None], h_lane[None, :]] & (tail[None, :] < self.conf.clear_s[c_lane[:, None], h_lane[None, :]])
-            ready &= ~blocked.any(axis=1)
+            ready &= ~self._held_off(c_lane, h_lane, s_h - self.length[holders] / 2.0)
         # priority roads (a roundabout's ring): a request from a yielding approach waits while a
         # vehicle of the same junction's priority approach asks for a conflicting connector or the same
         # exit, unless it can no longer stop before the line (it would stand in the ring's way)
