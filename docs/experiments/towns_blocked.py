@@ -5,7 +5,8 @@ prints its status and the seconds the ego stood in all. docs/experiments/towns.m
 
     python docs/experiments/towns_blocked.py 73 78 90 [--stand 25]
 """
-import sys
+import argparse
+
 import numpy as np
 from tt_agents.registry import agent_factory
 from tt_envs.leaderboard.benchmarks import load_benchmarks
@@ -14,15 +15,14 @@ from tt_leaderboard.route import drive_record, suite_jobs, world_for
 class Done(Exception):
     pass
 
-args = sys.argv[1:]
-STAND_S = 25.0
-if "--stand" in args:
-    i = args.index("--stand")
-    STAND_S = float(args[i + 1])
-    del args[i:i + 2]
+parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+parser.add_argument("routes", nargs="+", help="gen_val route ids")
+parser.add_argument("--stand", type=float, default=25.0, help="seconds of standing before the diagnosis prints")
+opts = parser.parse_args()
+STAND_S = opts.stand
 suite = load_benchmarks().suite("gen_val")
 jobs = {j.route_id: j for j in suite_jobs(suite)}
-for rid in args:
+for rid in opts.routes:
     job = jobs[rid]
     route = suite.route(rid)
     world = world_for(suite, route.town)
