@@ -10,6 +10,11 @@ the desired speed is below ``brake_speed`` or the speed exceeds it by ``brake_ra
 
 :func:`beta_mode` is the teacher's (SPEC §7's mode rules), re-exported so that students import it from
 here rather than from the teacher package.
+
+:class:`StandstillTimer` and :func:`wants_acceleration` are the released ThinkTwice agent's creep rule
+(TransFuser's, "crawl"): once the ego has stood longer than a limit, it drives on whenever either branch
+asks for any acceleration. ThinkTwice's controller always applies it; TCP's applies it behind
+``control.creep_s`` (released TCP has no such rule).
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ from students.config import TCPControlConfig
 from teacher.distributions import beta_mode
 
 __all__ = ["mlp", "BetaHead", "LOG_CONCENTRATION_MAX", "beta_mode", "IMAGENET_MEAN", "IMAGENET_STD", "image_stats", "normalise_image",
-           "PIDController", "WaypointPID", "head_control"]
+           "PIDController", "WaypointPID", "head_control", "wants_acceleration", "StandstillTimer"]
 
 IMAGENET_MEAN = (0.485, 0.456, 0.406)
 IMAGENET_STD = (0.229, 0.224, 0.225)
@@ -139,3 +144,25 @@ def head_control(acc: float, steer: float) -> tuple[float, float, float]:
     acc, steer = float(np.clip(acc, -1.0, 1.0)), float(np.clip(steer, -1.0, 1.0))
     return (acc, steer, 0.0) if acc >= 0.0 else (0.0, steer, -acc)
 
+
+def wants_acceleration(head: tuple[float, float, float], pid_throttle: float, pid_brake: float) -> bool:
+    """The released ThinkTwice agent's ``overall_pred_is_accel``: the head's (throttle, steer, brake) or
+    the PID's throttle / brake asks for any acceleration (throttle above 0 or brake below 0.95)."""
+    return head[0] > 0 or pid_throttle > 0 or head[2] < 0.95 or pid_brake < 0.95
+
+
+class StandstillTimer:
+    """Counts the ticks the ego has stood (speed below ``speed_ms``); the count restarts at the first
+    faster tick. :meth:`step` answers whether the ego had stood longer than ``limit_s`` *before* this
+    tick's speed is counted, as the released agent checks its ``stuck_detector`` before updating it.
+    The limit is in seconds (the released 20 ticks at 20 Hz are 1 s), so the rule is the same at our 10 Hz."""
+
+    def __init__(self, limit_s: float, speed_ms: float, tick_hz: float) -> None:
+        self.limit_ticks = float(limit_s) * float(tick_hz)
+        self.speed_ms = float(speed_ms)
+        self.ticks = 0
+
+    def step(self, speed: float) -> bool:
+        stuck = self.ticks > self.limit_ticks
+        self.ticks = self.ticks + 1 if speed < self.speed_ms else 0
+        return stuck

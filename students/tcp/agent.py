@@ -72,7 +72,7 @@ class TCPAgent(StudentAgent):
         ctrl = head_control(acc, steer)
         traj = self.pid.step(wp, float(obs["speed"]), obs["target_point"])
         head_weight = self.fusion.head_weight()
-        throttle, steer, brake = self.fusion.step(ctrl, traj[:3])
+        throttle, steer, brake = self.fusion.step(ctrl, traj[:3], float(obs["speed"]))
         self.debug = {"waypoints": wp, "target_point": obs["target_point"], "command": int(obs["command"]),
-                      "head": ctrl, "pid": traj[:3], "head_weight": head_weight, **traj[3]}
+                      "head": ctrl, "pid": traj[:3], "head_weight": head_weight, "creeping": self.fusion.creeping, **traj[3]}
         return Control(throttle, steer, brake)

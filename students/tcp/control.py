@@ -8,6 +8,13 @@ the control head. :func:`fuse` mixes the PID's control with the control head's B
   of fused |steer| above ``turn_steer``: 10 of 20 ticks at 20 Hz), when the shares swap. The window is
   counted in seconds, so at our 10 Hz it is 10 ticks and the rule stays the released one.
 
+With ``creep_s`` set (off by default: released TCP has no such rule), the released ThinkTwice agent's
+creep (:class:`students.common.StandstillTimer`): once the ego has stood longer than ``creep_s``, the
+fused control becomes ``creep_throttle`` and no brake whenever either branch asks for any acceleration.
+ThinkTwice's released agent, built on TCP's, takes the rule from TransFuser ("crawl"): a student that
+brakes a little at standstill with nothing in the way drives on instead of standing until the
+leaderboard's blocked rule ends the route.
+
 Departure: we tick at 10 Hz (CARLA's TCP agent at 20 Hz), so the PID's window of 40 steps spans 4 s, not
 2 s (TCP's config counts steps).
 """
@@ -18,9 +25,20 @@ from collections import deque
 
 import numpy as np
 
+from students.common import StandstillTimer, wants_acceleration
 from students.config import TCPControlConfig
 
-__all__ = ["Fusion", "fuse"]
+__all__ = ["Fusion", "fuse", "clean_pid"]
+
+
+def clean_pid(traj: tuple[float, float, float]) -> tuple[float, float, float]:
+    """TCP's agent on the PID's (throttle, steer, brake): a brake below 0.05, or below the throttle, is none."""
+    tt, st, bt = traj
+    if bt < 0.05:
+        bt = 0.0
+    if tt > bt:
+        bt = 0.0
+    return tt, st, bt
 
 
 def fuse(ctrl: tuple[float, float, float], traj: tuple[float, float, float], cfg: TCPControlConfig,
@@ -28,11 +46,7 @@ def fuse(ctrl: tuple[float, float, float], traj: tuple[float, float, float], cfg
     """``weight`` (default ``control_weight``) · head + (1 − it) · PID per channel (TCP's agent), throttle
     ≤ ``max_throttle``, no throttle above a ``brake_cut`` brake."""
     w = cfg.control_weight if weight is None else float(weight)
-    tt, st, bt = traj
-    if bt < 0.05:
-        bt = 0.0
-    if tt > bt:
-        bt = 0.0
+    tt, st, bt = clean_pid(traj)
     throttle = float(np.clip(w * ctrl[0] + (1 - w) * tt, 0.0, cfg.max_throttle))
     steer = float(np.clip(w * ctrl[1] + (1 - w) * st, -1.0, 1.0))
     brake = float(np.clip(w * ctrl[2] + (1 - w) * bt, 0.0, 1.0))
@@ -48,6 +62,8 @@ class Fusion:
         self.cfg = cfg
         self.steers: deque[float] = deque(maxlen=max(1, int(round(cfg.turn_window_s * float(tick_hz)))))
         self.turning = False
+        self.standstill = StandstillTimer(cfg.creep_s, cfg.creep_speed, tick_hz) if cfg.creep_s is not None else None
+        self.creeping = False
 
     def head_weight(self) -> float:
         c = self.cfg
@@ -55,9 +71,15 @@ class Fusion:
             return c.control_weight
         return 1.0 - c.released_alpha if self.turning else c.released_alpha
 
-    def step(self, ctrl: tuple[float, float, float], traj: tuple[float, float, float]) -> tuple[float, float, float]:
-        """The fused (throttle, steer, brake); the turning status for the next tick follows from its steer."""
+    def step(self, ctrl: tuple[float, float, float], traj: tuple[float, float, float], speed: float) -> tuple[float, float, float]:
+        """The fused (throttle, steer, brake) at ``speed`` (m/s); the turning status for the next tick
+        follows from its steer."""
         out = fuse(ctrl, traj, self.cfg, self.head_weight())
+        self.creeping = False
+        if self.standstill is not None and self.standstill.step(speed):
+            tt, _, bt = clean_pid(traj)
+            if wants_acceleration(ctrl, tt, bt):
+                out, self.creeping = (self.cfg.creep_throttle, out[1], 0.0), True
         self.steers.append(abs(out[1]))
         n = sum(1 for s in self.steers if s > self.cfg.turn_steer)
         self.turning = n > self.cfg.turn_share * self.steers.maxlen

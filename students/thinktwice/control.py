@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from students.config import ThinkTwiceControlConfig
-from students.common import WaypointPID, head_control
+from students.common import StandstillTimer, WaypointPID, head_control, wants_acceleration
 
 __all__ = ["ThinkTwiceController"]
 
@@ -23,8 +23,7 @@ class ThinkTwiceController:
     def __init__(self, cfg: ThinkTwiceControlConfig, tick_hz: float) -> None:
         self.cfg = cfg
         self.pid = WaypointPID(cfg.pid)
-        self.stuck_ticks = 0
-        self.stuck_limit = cfg.stuck_s * float(tick_hz)
+        self.standstill = StandstillTimer(cfg.stuck_s, cfg.stuck_speed, tick_hz)
 
     def step(self, acc: float, steer: float, waypoints: np.ndarray, speed: float, target: np.ndarray) -> tuple[float, float, float, dict]:
         """(throttle, steer, brake, debug) from the head's (acc, steer) Beta mode in [-1, 1]², the
@@ -36,17 +35,13 @@ class ThinkTwiceController:
             brake_t = 0.0
         if throttle_t > brake_t:
             brake_t = 0.0
-        wants_acc = throttle_t > 0 or throttle_c > 0 or brake_t < 0.95 or brake_c < 0.95
+        wants_acc = wants_acceleration((throttle_c, steer_c, brake_c), throttle_t, brake_t)
         wants_brake = brake_t > c.brake_threshold or brake_c > c.brake_threshold
         turning = abs(steer_c) > c.turn_steer
         throttle, brake = (0.0, 1.0) if wants_brake else (1.0, 0.0)
-        stuck = self.stuck_ticks > self.stuck_limit
+        stuck = self.standstill.step(speed)
         if stuck:
             throttle, brake = (1.0, 0.0) if wants_acc else (0.0, 1.0)
-        if speed < c.stuck_speed:
-            self.stuck_ticks += 1
-        else:
-            self.stuck_ticks = 0
         cap = c.speed_cap_turn if turning else c.speed_cap
         max_throttle = c.crawl_throttle if speed > cap else (c.throttle_turn if turning else c.throttle)
         throttle = float(np.clip(throttle, 0.0, max_throttle))

@@ -111,20 +111,20 @@ def test_released_blend_gives_the_pid_0_7_and_the_head_0_7_while_turning():
     f = Fusion(cfg, tick_hz=10.0)
     assert f.steers.maxlen == 10 and f.head_weight() == pytest.approx(0.3)
     head, pid = (0.0, 1.0, 0.0), (0.5, 0.0, 0.0)
-    out = f.step(head, pid)
+    out = f.step(head, pid, 5.0)
     assert out == pytest.approx((0.35, 0.3, 0.0))  # 0.3 * head + 0.7 * pid
     for _ in range(4):
-        f.step(head, pid)
+        f.step(head, pid, 5.0)
     assert not f.turning  # 5 of 10 turning: not more than half
-    f.step(head, pid)
+    f.step(head, pid, 5.0)
     assert f.turning and f.head_weight() == pytest.approx(0.7)
-    assert f.step(head, pid) == pytest.approx((0.15, 0.7, 0.0))
+    assert f.step(head, pid, 5.0) == pytest.approx((0.15, 0.7, 0.0))
     straight = (0.5, 0.0, 0.0)
     for _ in range(6):
-        f.step(straight, straight)
+        f.step(straight, straight, 5.0)
     assert not f.turning
     paper = Fusion(tiny_cfg().control, tick_hz=10.0)
-    assert paper.step(head, pid) == pytest.approx((0.25, 0.5, 0.0)) and paper.head_weight() == 0.5
+    assert paper.step(head, pid, 5.0) == pytest.approx((0.25, 0.5, 0.0)) and paper.head_weight() == 0.5
     assert np.isclose(Fusion(cfg, tick_hz=20.0).steers.maxlen, 20)
 
 
@@ -176,3 +176,19 @@ def test_thinktwice_pyramid_gives_the_teachers_maps_in_scaled_units():
     for k, (a, b) in enumerate(zip(maps[1:], t[1:]), start=3):
         torch.testing.assert_close(a, b / scales[f"teacher_map{k}"], rtol=1e-4, atol=1e-5)
     torch.testing.assert_close(mine, feat / scales["teacher_feature"], rtol=1e-4, atol=1e-5)
+
+
+def test_creep_drives_on_after_standing_when_a_branch_asks_for_any_acceleration():
+    """control.creep_s (the released ThinkTwice agent's rule): off by default; with 1 s at 10 Hz, the
+    11th standing tick in a row gets creep_throttle and no brake when the head brakes below 0.95, not
+    when both branches brake fully, and a faster tick restarts the count."""
+    weak, pid_stop = (0.0, 0.1, 0.3), (0.0, 0.0, 1.0)
+    off = Fusion(tiny_cfg().control, tick_hz=10.0)
+    assert all(off.step(weak, pid_stop, 0.0)[0] == 0.0 for _ in range(30))
+    f = Fusion(tiny_cfg().control.replace(creep_s=1.0), tick_hz=10.0)
+    outs = [f.step(weak, pid_stop, 0.0) for _ in range(12)]
+    assert all(o[0] == 0.0 and o[2] > 0.5 for o in outs[:11])  # ticks 0-10: stood 0..10 ticks, not more than 10
+    assert outs[11] == pytest.approx((0.6, 0.05, 0.0)) and f.creeping
+    assert f.step((0.0, 0.1, 1.0), pid_stop, 0.0)[2] == pytest.approx(1.0) and not f.creeping  # nobody asks to go
+    f.step(weak, pid_stop, 0.6)  # moving: the count restarts
+    assert f.step(weak, pid_stop, 0.0)[0] == 0.0 and not f.creeping
