@@ -152,8 +152,8 @@ class TCPControlConfig(ConfigModel):
     turn_steer: float = Field(0.1, ge=0.0, description="released: |steer| above this counts as turning")
     turn_window_s: float = Field(1.0, gt=0.0, description="released: the last 20 ticks at 20 Hz")
     turn_share: float = Field(0.5, ge=0.0, lt=1.0, description="released: turning when more than this share of the window turns (10 of 20)")
-    creep_s: float | None = Field(None, gt=0.0, description="None: released TCP (no creep). Seconds: after standing longer, drive on at "
-                                  "creep_throttle whenever either branch asks for any acceleration (released ThinkTwice: 1.0)")
+    creep_s: float | None = Field(1.0, gt=0.0, description="after standing longer (s), drive on at creep_throttle whenever either branch "
+                                  "asks for any acceleration (released ThinkTwice: 1.0); None: released TCP, no creep")
     creep_speed: float = Field(0.5, ge=0.0, description="creep: m/s; slower counts as standing (released ThinkTwice)")
     creep_throttle: float = Field(0.6, ge=0.0, le=1.0, description="creep: the throttle (released ThinkTwice's cap on a straight road)")
 

@@ -8,9 +8,11 @@ the control head. :func:`fuse` mixes the PID's control with the control head's B
   of fused |steer| above ``turn_steer``: 10 of 20 ticks at 20 Hz), when the shares swap. The window is
   counted in seconds, so at our 10 Hz it is 10 ticks and the rule stays the released one.
 
-With ``creep_s`` set (off by default: released TCP has no such rule), the released ThinkTwice agent's
-creep (:class:`students.common.StandstillTimer`): once the ego has stood longer than ``creep_s``, the
-fused control becomes ``creep_throttle`` and no brake whenever either branch asks for any acceleration.
+Departure from released TCP, which has no such rule: the released ThinkTwice agent's creep
+(:class:`students.common.StandstillTimer`; ``creep_s`` 1.0, ``None`` turns it off): once the ego has stood
+longer than ``creep_s``, the fused control becomes ``creep_throttle`` and no brake whenever either
+branch asks for any acceleration. It is on because it won its arm on ``teacher_val``
+(docs/experiments/students.md, "The creep arm").
 ThinkTwice's released agent, built on TCP's, takes the rule from TransFuser ("crawl"): a student that
 brakes a little at standstill with nothing in the way drives on instead of standing until the
 leaderboard's blocked rule ends the route.

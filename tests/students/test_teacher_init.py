@@ -179,13 +179,14 @@ def test_thinktwice_pyramid_gives_the_teachers_maps_in_scaled_units():
 
 
 def test_creep_drives_on_after_standing_when_a_branch_asks_for_any_acceleration():
-    """control.creep_s (the released ThinkTwice agent's rule): off by default; with 1 s at 10 Hz, the
+    """control.creep_s (the released ThinkTwice agent's rule): None turns it off; with 1 s at 10 Hz, the
     11th standing tick in a row gets creep_throttle and no brake when the head brakes below 0.95, not
     when both branches brake fully, and a faster tick restarts the count."""
     weak, pid_stop = (0.0, 0.1, 0.3), (0.0, 0.0, 1.0)
-    off = Fusion(tiny_cfg().control, tick_hz=10.0)
+    off = Fusion(tiny_cfg().control.replace(creep_s=None), tick_hz=10.0)
     assert all(off.step(weak, pid_stop, 0.0)[0] == 0.0 for _ in range(30))
-    f = Fusion(tiny_cfg().control.replace(creep_s=1.0), tick_hz=10.0)
+    assert tiny_cfg().control.creep_s == 1.0  # on by default
+    f = Fusion(tiny_cfg().control, tick_hz=10.0)
     outs = [f.step(weak, pid_stop, 0.0) for _ in range(12)]
     assert all(o[0] == 0.0 and o[2] > 0.5 for o in outs[:11])  # ticks 0-10: stood 0..10 ticks, not more than 10
     assert outs[11] == pytest.approx((0.6, 0.05, 0.0)) and f.creeping
