@@ -230,17 +230,19 @@ def test_autopilot_deadlock_breaker_creeps_past_a_standing_vehicle_its_footprint
     assert _standing_release(agent, clear_lat, speed=1.0) == (True, [])
 
 
-@pytest.mark.parametrize("until_clear,fleet_hold,through", [(True, True, True), (False, True, True), (False, False, False)])
+@pytest.mark.parametrize("until_clear,fleet_hold,through", [(True, True, True), (False, False, False)])
 def test_autopilot_yielding_until_clear_does_not_creep_into_a_turner_and_gridlock(until_clear, fleet_hold, through,
                                                                                   repo_root, monkeypatch):
     """teacher_val_long route 7 at ~340 s, driven by the DAgger expert (roach.yaml's expert_config): a
     car turns left across the ego's lane at a junction. Yielding by timing alone flickers stop / go as
     the ego's own braking makes its go plan later; the ego creeps into the turner's way, the turner
     stops for its nose and both stand for good (the route ended blocked before yield_until_clear).
-    Two mechanisms now prevent it, each alone: yielding until the turner's forecast has left the
-    corridor, and the fleet's hold on clearances across the ego once it is inside the junction
-    (``VehicleFleet.held_by_others``). With both off the gridlock comes back; with either on the ego
-    is through the junction by 380 s."""
+    Two mechanisms act here: yielding until the turner's forecast has left the corridor, and the fleet's
+    hold on clearances across the ego once it is inside the junction (``VehicleFleet.held_by_others``).
+    With both off the gridlock comes back; with both on the ego is through the junction by 380 s. The
+    fleet's hold alone is not asserted: without the yield this route's outcome changed between two CPUs
+    on the same code (through on one; standing at 1322.6 m, before the junction, on the other), so it
+    hangs on the last bits of floating point; the hold itself is tested on its own (tests/tt_envs/traffic/test_traffic_rules.py, and the next test here)."""
     from teacher.tools.diagnose import recipe_expert
     from tt_envs.leaderboard.benchmarks import load_benchmarks
     from tt_envs.traffic.vehicles import VehicleFleet
