@@ -31,7 +31,7 @@ from students.config import TCPControlConfig
 from teacher.distributions import beta_mode
 
 __all__ = ["mlp", "BetaHead", "LOG_CONCENTRATION_MAX", "beta_mode", "IMAGENET_MEAN", "IMAGENET_STD", "image_stats", "normalise_image",
-           "PIDController", "WaypointPID", "head_control", "wants_acceleration", "StandstillTimer"]
+           "PIDController", "WaypointPID", "head_control", "clean_pid", "wants_acceleration", "StandstillTimer"]
 
 IMAGENET_MEAN = (0.485, 0.456, 0.406)
 IMAGENET_STD = (0.229, 0.224, 0.225)
@@ -143,6 +143,17 @@ def head_control(acc: float, steer: float) -> tuple[float, float, float]:
     """The control head's (acc, steer) in [-1, 1]² (Beta mode) → (throttle, steer, brake)."""
     acc, steer = float(np.clip(acc, -1.0, 1.0)), float(np.clip(steer, -1.0, 1.0))
     return (acc, steer, 0.0) if acc >= 0.0 else (0.0, steer, -acc)
+
+
+def clean_pid(traj: tuple[float, float, float]) -> tuple[float, float, float]:
+    """TCP's agent on the PID's (throttle, steer, brake): a brake below 0.05, or below the throttle, is none
+    (ThinkTwice's released agent does the same before its own rules)."""
+    tt, st, bt = traj
+    if bt < 0.05:
+        bt = 0.0
+    if tt > bt:
+        bt = 0.0
+    return tt, st, bt
 
 
 def wants_acceleration(head: tuple[float, float, float], pid_throttle: float, pid_brake: float) -> bool:

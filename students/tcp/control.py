@@ -27,20 +27,10 @@ from collections import deque
 
 import numpy as np
 
-from students.common import StandstillTimer, wants_acceleration
+from students.common import StandstillTimer, clean_pid, wants_acceleration
 from students.config import TCPControlConfig
 
-__all__ = ["Fusion", "fuse", "clean_pid"]
-
-
-def clean_pid(traj: tuple[float, float, float]) -> tuple[float, float, float]:
-    """TCP's agent on the PID's (throttle, steer, brake): a brake below 0.05, or below the throttle, is none."""
-    tt, st, bt = traj
-    if bt < 0.05:
-        bt = 0.0
-    if tt > bt:
-        bt = 0.0
-    return tt, st, bt
+__all__ = ["Fusion", "fuse"]
 
 
 def fuse(ctrl: tuple[float, float, float], traj: tuple[float, float, float], cfg: TCPControlConfig,

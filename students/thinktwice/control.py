@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from students.config import ThinkTwiceControlConfig
-from students.common import StandstillTimer, WaypointPID, head_control, wants_acceleration
+from students.common import StandstillTimer, WaypointPID, clean_pid, head_control, wants_acceleration
 
 __all__ = ["ThinkTwiceController"]
 
@@ -30,11 +30,8 @@ class ThinkTwiceController:
         waypoints (4, 2), the speed (m/s) and the target point (ego frame)."""
         c = self.cfg
         throttle_c, steer_c, brake_c = head_control(acc, steer)
-        throttle_t, _, brake_t, dbg = self.pid.step(waypoints, speed, target)
-        if brake_t < 0.05:
-            brake_t = 0.0
-        if throttle_t > brake_t:
-            brake_t = 0.0
+        throttle_t, steer_t, brake_t, dbg = self.pid.step(waypoints, speed, target)
+        throttle_t, _, brake_t = clean_pid((throttle_t, steer_t, brake_t))
         wants_acc = wants_acceleration((throttle_c, steer_c, brake_c), throttle_t, brake_t)
         wants_brake = brake_t > c.brake_threshold or brake_c > c.brake_threshold
         turning = abs(steer_c) > c.turn_steer
