@@ -148,7 +148,9 @@ def test_two_workers_give_the_same_files(serial, tmp_path):
         t.join()
     assert shas(tmp_path / "pool") == shas(serial)  # reporting progress changes no byte
     assert not list((tmp_path / "pool").glob(".*tmp"))
-    assert any(label.startswith("episode 0 (") for label in seen) and max(seen.values()) > 1
+    # a beat is written at an episode's first row and then at most every 0.5 s, so a fast machine may
+    # finish these 30-frame episodes on their first beat: seen, with at least that row counted
+    assert any(label.startswith("episode 0 (") for label in seen) and min(seen.values()) >= 1
     assert read_heartbeats(beats) == {}  # every episode removed its file
 
 

@@ -38,7 +38,11 @@ def test_time_budget_stops_ppo_and_the_run_is_recorded(tmp_path):
     assert run.read_json(run.wall)["elapsed_s"] >= 0.5
     sessions = run.read_json(run.sessions)["sessions"]
     assert len(sessions) == 1 and sessions[0]["seed"] == 0
-    assert 1 <= len(run.step_checkpoints()) <= 5 and run.progress_csv.is_file()
+    # at most one checkpoint per 16 steps trained, plus one (how many steps fit in the 0.5 s budget
+    # depends on the machine)
+    ckpts = run.step_checkpoints()
+    assert 1 <= len(ckpts) <= m.num_timesteps // 16 + 1 and all(s <= m.num_timesteps for s, _ in ckpts)
+    assert run.progress_csv.is_file()
     saved = TeacherConfig.from_dict(run.read_config())  # config.yaml is the config the run trained
     assert saved.ppo.n_timesteps == 5000 and saved.bc.enabled is False and saved.bc.iterations == TeacherConfig().bc.iterations
 
