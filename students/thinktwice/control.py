@@ -30,8 +30,8 @@ class ThinkTwiceController:
         waypoints (4, 2), the speed (m/s) and the target point (ego frame)."""
         c = self.cfg
         throttle_c, steer_c, brake_c = head_control(acc, steer)
-        throttle_t, steer_t, brake_t, dbg = self.pid.step(waypoints, speed, target)
-        throttle_t, _, brake_t = clean_pid((throttle_t, steer_t, brake_t))
+        traj = self.pid.step(waypoints, speed, target)
+        (throttle_t, _, brake_t), dbg = clean_pid(traj[:3]), traj[3]
         wants_acc = wants_acceleration((throttle_c, steer_c, brake_c), throttle_t, brake_t)
         wants_brake = brake_t > c.brake_threshold or brake_c > c.brake_threshold
         turning = abs(steer_c) > c.turn_steer
