@@ -47,8 +47,9 @@ class Heartbeat:
     Write errors are ignored: progress must never fail the job it reports on."""
 
     def __init__(self, folder: str | os.PathLike | None, key: str, label: str, total: float, unit: str,
-                 every_s: float = HEARTBEAT_EVERY_S) -> None:
+                 every_s: float | None = None) -> None:
         self.path = Path(folder) / f"{key}.json" if folder is not None else None
+        every_s = HEARTBEAT_EVERY_S if every_s is None else every_s  # read at construction: tests may patch it
         self.label, self.total, self.unit, self.every_s = label, float(total), unit, float(every_s)
         self._next = 0.0
 
