@@ -25,7 +25,7 @@ from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
 from tt_envs.config import parse_set_options
 from tt_envs.fileio import atomic_write_bytes
-from tt_envs.progress import ProgressCallback
+from tt_envs.progress import ProgressCallback, on_stop
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_leaderboard.runner import run_suite
 
@@ -48,13 +48,17 @@ def train_cmd(
         over.setdefault("ppo", {})["n_envs"] = int(n_envs)
     if no_bc:
         over.setdefault("bc", {})["enabled"] = False
-    with (ProgressCallback("teacher BC warm start (DAgger)", "ticks", close_when_done=False) as bc,
+    phase = "ppo" if no_bc else "bc"  # the phase under way, for the stop line
+    with (on_stop(lambda: train_stop_report(RunDir(out), phase)),
+          ProgressCallback("teacher BC warm start (DAgger)", "ticks", close_when_done=False) as bc,
           ProgressCallback("teacher PPO", "steps", close_when_done=False) as ppo):
 
-        def progress(phase: str, done: float, total: float) -> None:
-            if phase == "ppo":
+        def progress(now: str, done: float, total: float) -> None:
+            nonlocal phase
+            phase = now
+            if now == "ppo":
                 bc.close()
-            (ppo if phase == "ppo" else bc)(done, total)
+            (ppo if now == "ppo" else bc)(done, total)
 
         (ppo if no_bc else bc)(0, None)  # shown now: torch, the config and the envs take seconds to load
         from teacher.pipeline import train  # torch
@@ -62,6 +66,31 @@ def train_cmd(
         best = train(config, out, resume=resume, total_timesteps=total_timesteps, overrides=over or None, log=typer.echo,
                      progress=progress)
     typer.echo(json.dumps({"best": {k: best.get(k) for k in ("tag", "ds", "rc", "is", "checkpoint")}}, indent=1))
+
+
+def train_stop_report(run: RunDir, phase: str) -> str:
+    """What a stopped ``teacher train`` keeps, read from the run folder: the newest PPO checkpoint,
+    else the last finished DAgger iteration (``bc/state.json``), which is where ``--resume`` goes on;
+    the PPO steps or the DAgger iteration under way (``phase``: ``bc`` or ``ppo``) are not saved."""
+    cks = run.step_checkpoints()
+    if cks:
+        steps, path = cks[-1]
+        return f"the newest checkpoint is {path} ({steps:,} PPO steps), --resume goes on from it (the PPO steps since are not saved)"
+    state = run.read_json(run.bc_state) or {}
+    done = int(state.get("done_iterations", 0))
+    if done == 0:
+        if phase == "ppo":
+            return "no PPO checkpoint yet, so nothing is saved: --resume starts PPO again from scratch"
+        return "no DAgger iteration had finished, so nothing is saved yet: --resume starts with iteration 0"
+    warm = run.bc_anneal if "anneal" in state else run.bc_iteration(done - 1)
+    if phase == "ppo":
+        return f"no PPO checkpoint yet, so the PPO steps so far are not saved: --resume starts PPO again from {warm}"
+    bc = (run.read_config() or {}).get("bc") or {}
+    iterations, anneals = int(bc.get("iterations", done + 1)), int(bc.get("anneal_updates", 1)) > 0
+    if "anneal" in state or (done >= iterations and not anneals):
+        return f"the DAgger warm start is saved ({warm}), --resume goes on to PPO"
+    under_way = f"iteration {done}" if done < iterations else "the anneal"
+    return f"DAgger iteration {done - 1} is the last saved ({warm}), --resume goes on with {under_way} (the one under way is not saved)"
 
 
 @teacher_app.command("eval")
@@ -157,6 +186,7 @@ def export_cmd(
     z = np.load(frames)
     res = export_features(t.policy, z["bev"], z["state"])
     maps = res.pop("maps")
+    out.parent.mkdir(parents=True, exist_ok=True)  # np.savez does not make it
     np.savez(out, **res, **{f"map{i}": m for i, m in enumerate(maps)})
     typer.echo(f"wrote {out}: " + ", ".join(f"{k} {tuple(v.shape)}" for k, v in res.items()) + ", maps " + ", ".join(str(tuple(m.shape[1:])) for m in maps))
 

@@ -14,10 +14,11 @@ from rich.table import Table
 from tt_agents.registry import agent_factory
 from tt_envs.envs.dashboard import dashboard
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.progress import LiveProgress
+from tt_envs.progress import LiveProgress, StopReport, on_stop
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
 from tt_leaderboard import evaluate_route, merge_results, preflight_agent, run_suite, suite_jobs
+from tt_leaderboard.records import RECORDS_DIR
 
 console = Console()
 
@@ -46,7 +47,8 @@ def eval_(
     factory = agent_factory(agent, agent_config_option(config))
     load_benchmarks(benchmarks).suite(suite)  # a bad file or suite name fails before the progress bar
     t0 = time.perf_counter()
-    with LiveProgress(f"{agent} on {suite}", None, "routes", watch=True, count_running=True) as live:
+    live = LiveProgress(f"{agent} on {suite}", None, "routes", watch=True, count_running="fraction")
+    with on_stop(lambda: eval_stop_report(live.done, live.total, out)), live:
 
         def progress(k: int, n: int) -> None:
             if live.total is None:  # the first call: the records a --resume kept
@@ -59,6 +61,16 @@ def eval_(
             log=live.log, backend=backend, ray_address=ray_address,
         )
     _print_results(results, time.perf_counter() - t0)
+
+
+def eval_stop_report(done: float, total: float | None, out: Path | None) -> StopReport:
+    """What a stopped ``eval`` keeps: with ``out`` the finished routes' records (``--resume`` runs
+    the rest); without it nothing, as the scores were only to be printed at the end."""
+    routes = f"{done:,.0f} of {total:,.0f} routes" if total is not None else f"{done:,.0f} routes"
+    if out is None:
+        return StopReport(f"{routes} finished but nothing was kept: eval writes records only with --out DIR "
+                          "(a run with it goes on after a stop with --resume)", kept=False)
+    return StopReport(f"{routes} finished, their records kept in {out / RECORDS_DIR} (the running routes are redone)")
 
 
 def agent_config_option(config: str | None):
@@ -97,6 +109,7 @@ def drive(
         agent = state.get("agent")
         frame = dashboard(world, state["suite"], draw=agent.draw if agent is not None else None)
         if writer is None:
+            video.parent.mkdir(parents=True, exist_ok=True)  # OpenCV does not make it (and then writes nothing)
             writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (frame.shape[1], frame.shape[0]))
             if not writer.isOpened():
                 raise RuntimeError(f"video: OpenCV cannot write {video}")

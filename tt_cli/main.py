@@ -33,6 +33,7 @@ from tt_cli.sim import simulate
 from tt_cli.towns import towns_app
 from students.cli import student_app
 from tt_data.cli import collect_cmd, data_app
+from tt_envs.progress import take_stop_report
 
 __all__ = ["app", "main"]
 
@@ -77,8 +78,10 @@ app.add_typer(student_app, name="student")
 
 
 #: Commands whose finished work survives a stop and that go on with ``--resume`` (``student train``
-#: says so itself, with the step it saved).
+#: says so itself, with the step it saved). Each says what it reached (:func:`tt_envs.progress.on_stop`).
 RESUMABLE = (("collect",), ("eval",), ("teacher", "train"))
+#: Of those, the ones that keep their work only with an option: ``eval`` writes no records without ``--out``.
+KEPT_ONLY_WITH = {("eval",): "--out"}
 
 
 #: The stop signal that arrived ("SIGINT", "SIGTERM"), if any: typer turns a KeyboardInterrupt into
@@ -98,18 +101,22 @@ def resume_hint(args: list[str]) -> str | None:
     words = [a for a in args if not a.startswith("-")]
     if not any(tuple(words[: len(c)]) == c for c in RESUMABLE):
         return None
+    for c, option in KEPT_ONLY_WITH.items():
+        if tuple(words[: len(c)]) == c and not any(a == option or a.startswith(option + "=") for a in args):
+            return None  # nothing was kept, so there is nothing to resume
     return shlex.join(["thinktwice", *args] + ([] if "--resume" in args else ["--resume"]))  # quoted: pasteable
 
 
 def main(argv: list[str] | None = None) -> int:
     """The ``thinktwice`` entry point: a failing command prints one ``error: ...`` message and exits 2
     (``--debug``, anywhere on the line, shows the traceback instead). Ctrl-C and SIGTERM stop it with
-    one line that names the ``--resume`` command (exit 130 and 143)."""
+    one line that says what was reached and names the ``--resume`` command (exit 130 and 143)."""
     args = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in args
     args = [a for a in args if a != "--debug"]
     previous = _catch_stops()
     _stop.clear()
+    take_stop_report()  # one a command left without a stop signal of ours (a KeyboardInterrupt raised by hand)
     try:
         code = app(args=args, prog_name="thinktwice", standalone_mode=False)
     except typer.Exit as e:
@@ -145,11 +152,18 @@ def _catch_stops() -> dict[int, object]:
 
 
 def _stopped(name: str, args: list[str]) -> int:
-    """The one line of a stop (Ctrl-C or SIGTERM) and its exit code, 130 or 143."""
+    """The one line of a stop (Ctrl-C or SIGTERM) and its exit code, 130 or 143: what the command
+    reached (its :class:`~tt_envs.progress.StopReport`), then the command that continues it, unless
+    nothing was kept."""
     sigterm = name == "SIGTERM"
-    hint = resume_hint(args)
-    _err.print(f"stopped on {'SIGTERM' if sigterm else 'Ctrl-C'}" + (f"; the finished work is kept; continue with: {hint}" if hint else ""),
-               markup=False, highlight=False, soft_wrap=True)
+    report = take_stop_report()
+    hint = resume_hint(args) if report is None or report.kept else None
+    line = f"stopped on {'SIGTERM' if sigterm else 'Ctrl-C'}"
+    if report is not None:
+        line += f": {report.reached}" + (f"; continue with: {hint}" if hint else "")
+    elif hint:
+        line += f"; the finished work is kept; continue with: {hint}"
+    _err.print(line, markup=False, highlight=False, soft_wrap=True)
     return 143 if sigterm else 130
 
 

@@ -15,12 +15,13 @@ import yaml
 
 from tt_data.collect import collect
 from tt_data.combine import combine
+from tt_data.index import read_index
 from tt_data.minari_export import export_minari
 from tt_data.schema import CollectConfig
 from tt_data.show import draw_frame
 from tt_data.stats import collection_stats, verify_collection
 from tt_envs.config import deep_update, parse_set_options
-from tt_envs.progress import LiveProgress
+from tt_envs.progress import LiveProgress, on_stop
 
 __all__ = ["collect_cmd", "data_app"]
 
@@ -68,21 +69,40 @@ def collect_cmd(
         base["towns"] = [t.strip() for t in towns.split(",") if t.strip()]
     cfg = CollectConfig.from_dict(base)
     t0 = time.perf_counter()
-    with LiveProgress("collect", cfg.frames, "frames", watch=True) as live:
+    # the bar counts every finished episode's kept frames and the running ones' recorded frames, so it
+    # moves per frame; the lines say what the collection holds (episodes 0, 1, ... in order)
+    finished = 0
+    with on_stop(lambda: collect_stop_report(out, cfg.frames)), \
+            LiveProgress("collect", cfg.frames, "frames", watch=True, count_running="units") as live:
 
         def progress(done: int, total: int, e: dict | None) -> None:
+            nonlocal finished
             if e is None:  # before the first new episode: what --resume kept
+                finished = done
                 live.start_at(done)
                 return
-            live.update(done)
+            finished += int(e["frames"])
+            live.update(finished)
             live.log(f"episode {e['episode']:5d} {e['town']} {e['route']:<22} {e['end']:<10} {e['frames']:4d} frames kept "
                      f"({e['wall_s']:.1f} s); the collection (episodes 0, 1, ... in order) now holds {done:,} of {total:,} frames")
 
         doc = collect(cfg, out, workers=workers, resume=resume, backend=backend, ray_address=ray_address, progress=progress,
                       heartbeats=live.folder)
+        live.update(doc["frames"])  # exact: episodes finished past the in-order --frames are not part of it
     dt = time.perf_counter() - t0
     typer.echo(f"{doc['frames']} frames in {len(doc['episodes'])} episodes, {doc['bytes_per_frame'] / 1024:.1f} KiB/frame, "
                f"{dt:.1f} s ({doc['frames'] / max(dt, 1e-9):.1f} frames/s) -> {out}")
+
+
+def collect_stop_report(out: Path, asked: int) -> str:
+    """What a stopped collection keeps, from its index (rewritten after every finished episode): the
+    finished episodes and their frames; the running episodes are lost and redone by ``--resume``."""
+    episodes = (read_index(out) or {}).get("episodes", [])
+    if not episodes:
+        return f"no episode had finished, so {out} holds none yet"
+    frames = sum(int(e["frames"]) for e in episodes)
+    n = len(episodes)
+    return f"{n} finished episode{'' if n == 1 else 's'} ({frames:,} of {asked:,} frames) kept in {out} (the running ones are redone)"
 
 
 @data_app.command("stats")

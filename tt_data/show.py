@@ -54,8 +54,7 @@ def draw_frame(root: str | Path, episode: int, frame: int, out: str | Path) -> P
     ep = EpisodeFile(root / entry["file"])
     if not 0 <= frame < ep.rows:
         raise IndexError(f"--frame: episode {episode} has rows 0..{ep.rows - 1}, got {frame}")
-    if not out.parent.is_dir():
-        raise FileNotFoundError(f"--out: folder {out.parent} does not exist")
+    out.parent.mkdir(parents=True, exist_ok=True)  # made when missing, as towns show and routes show do
     m = ep.meas[frame]
     rgb = ep.read("rgb", frame)
     tiles = []

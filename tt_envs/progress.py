@@ -11,6 +11,9 @@ and one line per running job.
   per heartbeat); otherwise (a log file, a pipe) it prints one plain line at the start and then every
   :data:`PLAIN_EVERY_S`, so a log shows progress too. Both go to stderr, leaving stdout to results.
   :class:`ProgressCallback` wraps one for work that reports ``progress(done, total)`` itself.
+* :func:`on_stop` lets a long command say what it reached when Ctrl-C or SIGTERM ends it (frames
+  kept, routes recorded, the checkpoint a resume starts from); :func:`tt_cli.main.main` prints it in
+  its stop line (:func:`take_stop_report`), before the ``--resume`` command.
 
 Reporting progress never changes what the work computes: a heartbeat only reads the job's counters.
 """
@@ -23,14 +26,18 @@ import shutil
 import tempfile
 import threading
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from rich.console import Console
 from rich.progress import BarColumn, Progress, ProgressColumn, Task, TextColumn, TimeElapsedColumn
 from rich.text import Text
 
-__all__ = ["HEARTBEAT_EVERY_S", "PLAIN_EVERY_S", "Heartbeat", "LiveProgress", "ProgressCallback", "read_heartbeats", "count_text", "format_duration", "rate_text"]
+__all__ = ["HEARTBEAT_EVERY_S", "PLAIN_EVERY_S", "Heartbeat", "LiveProgress", "ProgressCallback", "StopReport", "on_stop",
+           "take_stop_report", "read_heartbeats", "count_text", "format_duration", "rate_text"]
 
 #: Seconds between two writes of one job's heartbeat file.
 HEARTBEAT_EVERY_S = 0.5
@@ -157,14 +164,18 @@ class LiveProgress:
     ``live.update(done)`` as work finishes and ``live.log(line)`` for lines that stay (they print
     above the bars). With ``watch=True`` it makes a heartbeat folder (:attr:`folder`, give it to the
     workers) and shows one line per running job; the folder is removed on exit. With
-    ``count_running=True`` the main count includes the running jobs' fractions (a route 40 % driven
-    counts 0.4 of a route), so it moves between finished jobs.
+    ``count_running`` the main count includes the running jobs, so it moves between finished ones:
+    ``"fraction"`` counts a job's done / total (a route 40 % driven counts 0.4 of a route),
+    ``"units"`` its done in the main count's units (an episode's 57 recorded frames count 57 frames).
+    While the block runs the count stops at ``total`` (work done in whole jobs overshoots, and a job's
+    units may be more than the work keeps); once it ends the count is ``done`` alone, the exact figure.
 
     ``rate`` in :meth:`update` is the work's own throughput figure (e.g. training samples/s); without
     it the rate is done per second of this session. The ETA is the work left at that rate."""
 
     def __init__(self, what: str, total: float | None, unit: str, *, done: float = 0.0, watch: bool = False,
-                 count_running: bool = False, console: Console | None = None, plain_every_s: float = PLAIN_EVERY_S) -> None:
+                 count_running: Literal["fraction", "units"] | None = None, console: Console | None = None,
+                 plain_every_s: float = PLAIN_EVERY_S) -> None:
         self.console = console or Console(stderr=True)
         self.what, self.unit = what, unit
         self.total, self.done, self.note = total, float(done), ""
@@ -174,6 +185,7 @@ class LiveProgress:
         self.folder: str | None = tempfile.mkdtemp(prefix="tt-progress-") if watch else None
         self.count_running = count_running
         self._partial = 0.0
+        self._ended = False
         self._t_enter = self._t0 = time.monotonic()
         self._done0 = float(done)
         self._stop = threading.Event()
@@ -198,8 +210,11 @@ class LiveProgress:
             self._bars.update(self._main, completed=self.shown(), total=self.total, note=self.note, rate=self.rate)
 
     def shown(self) -> float:
-        """The main count: ``done``, plus the running jobs' fractions with ``count_running``."""
-        return self.done + (self._partial if self.count_running else 0.0)
+        """The main count: ``done``, plus the running jobs with ``count_running`` (up to ``total``,
+        and only while the block runs)."""
+        if not self.count_running or self._ended:
+            return self.done
+        return self.done + self._partial if self.total is None else min(self.done + self._partial, self.total)
 
     def start_at(self, done: float) -> None:
         """Set ``done`` as where this session started (work a resumed run already had), so that the
@@ -221,7 +236,7 @@ class LiveProgress:
     def plain_line(self) -> str:
         """The one-line form: what, done/total, percent, rate, ETA, elapsed, note, running jobs."""
         jobs = read_heartbeats(self.folder)
-        self._partial = _fractions(jobs)
+        self._partial = self._running(jobs)
         done = self.shown()
         rate = self.rate if self.rate is not None else self.session_rate()
         left = max(0.0, self.total - done) / rate if rate and self.total is not None else None
@@ -236,7 +251,7 @@ class LiveProgress:
     def _poll_jobs(self) -> None:
         assert self._bars is not None
         jobs = read_heartbeats(self.folder)
-        self._partial = _fractions(jobs)
+        self._partial = self._running(jobs)
         self._bars.update(self._main, completed=self.shown())
         for key in [k for k in self._jobs if k not in jobs]:
             self._bars.remove_task(self._jobs.pop(key))
@@ -244,6 +259,10 @@ class LiveProgress:
             if key not in self._jobs:
                 self._jobs[key] = self._bars.add_task(f"  {j['label']}", total=j["total"], unit=j["unit"], note="", rate=None)
             self._bars.update(self._jobs[key], completed=j["done"], total=j["total"])
+
+    def _running(self, jobs: dict[str, dict[str, Any]]) -> float:
+        """What the running ``jobs`` add to the main count (see ``count_running``)."""
+        return _units(jobs) if self.count_running == "units" else _fractions(jobs)
 
     def _loop(self) -> None:
         next_plain = time.monotonic() + self.plain_every_s
@@ -271,9 +290,11 @@ class LiveProgress:
         self._stop.set()
         if self._thread is not None:
             self._thread.join()
+        self._ended = True  # the work is over: what ran and did not finish counts no more
         if self._bars is not None:
             for task in self._jobs.values():
                 self._bars.remove_task(task)
+            self._bars.update(self._main, completed=self.done)
             self._bars.stop()
         elif not exc or exc[0] is None:  # after an error the error is the last word, not a progress line
             self.log(self.plain_line())
@@ -284,6 +305,11 @@ class LiveProgress:
 def _fractions(jobs: dict[str, dict[str, Any]]) -> float:
     """Sum of the running jobs' done / total."""
     return sum(min(1.0, j["done"] / j["total"]) for j in jobs.values() if j.get("total"))
+
+
+def _units(jobs: dict[str, dict[str, Any]]) -> float:
+    """Sum of the running jobs' done (in their own units)."""
+    return sum(float(j["done"]) for j in jobs.values())
 
 
 def _job_text(j: dict[str, Any]) -> str:
@@ -323,3 +349,40 @@ class ProgressCallback:
 
     def __exit__(self, *exc: Any) -> None:
         self.close(*exc)
+
+
+@dataclass(frozen=True)
+class StopReport:
+    """What a long command reached when a stop signal ended it, for the stop line: ``reached`` ("3
+    finished episodes (180 of 300 frames) kept in DATA"). ``kept=False`` says that nothing survives
+    the stop (``eval`` without ``--out``), so the line offers no ``--resume`` command: ``reached``
+    then says how a run keeps its work."""
+
+    reached: str
+    kept: bool = True
+
+
+#: The report of the stop under way (at most one): :func:`on_stop` leaves it, :func:`take_stop_report` takes it.
+_reports: list[StopReport] = []
+
+
+@contextmanager
+def on_stop(report: Callable[[], StopReport | str]) -> Iterator[None]:
+    """Run the block; when Ctrl-C or SIGTERM ends it (a KeyboardInterrupt), leave ``report()`` for
+    the stop line and re-raise. ``report`` is called then, so it describes what is on disk at the
+    stop; a report that fails is left out, since the stop line and exit code must come regardless."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        try:
+            r = report()
+        except Exception:  # noqa: BLE001 - the stop itself must go on
+            r = None
+        if r is not None:
+            _reports[:] = [r if isinstance(r, StopReport) else StopReport(r)]
+        raise
+
+
+def take_stop_report() -> StopReport | None:
+    """The report :func:`on_stop` left (None if none), and forget it: one stop, one line."""
+    return _reports.pop() if _reports else None

@@ -429,6 +429,9 @@ def test_sigterm_stops_the_collection_with_the_resume_command_and_the_resume_los
     assert proc.returncode == 143, err
     assert time.monotonic() - t0 < 30  # the running episodes are ended, not waited for
     line = next(x for x in err.splitlines() if x.startswith("stopped on SIGTERM"))
+    kept = read_index(out)["episodes"]  # what the line says it keeps
+    n, frames = len(kept), sum(e["frames"] for e in kept)
+    assert f": {n} finished episode{'' if n == 1 else 's'} ({frames:,} of 30 frames) kept in {out} (the running ones are redone)" in line
     assert line.endswith("continue with: thinktwice " + " ".join(argv) + " --resume")
     collect(tiny(frames=30), out, resume=True)
     assert shas(out) == shas(serial)

@@ -57,3 +57,38 @@ def test_every_readme_command_parses_and_takes_its_options(capsys):
 def test_bare_towns_lists_the_presets(capsys):
     assert main(["towns"]) == 0
     assert "town05" in capsys.readouterr().out
+
+
+#: the options through which a README command writes a file or folder
+OUTPUT_OPTIONS = ("--out", "-o", "--video")
+
+
+def _readme_outputs() -> list[str]:
+    """Every path a README command writes through an :data:`OUTPUT_OPTIONS` option."""
+    outs = []
+    for line in _readme_commands():
+        tokens = shlex.split(line)
+        for i, t in enumerate(tokens):
+            name, eq, value = t.partition("=")
+            if name in OUTPUT_OPTIONS:
+                outs.append(value if eq else tokens[i + 1])
+    return outs
+
+
+def test_every_readme_output_lands_where_git_ignores_it():
+    """A README command copied as it stands leaves ``git status`` clean: each output path (a file, or
+    a folder: ``P/``) is ignored by the checkout's .gitignore (``git check-ignore``, index not read)."""
+    import shutil
+    import subprocess
+
+    import pytest
+
+    if shutil.which("git") is None or not (REPO_ROOT / ".git").exists():
+        pytest.skip("not a git checkout")
+    outs = _readme_outputs()
+    assert {"runs/towns.png", "DATA", "RUN2"} <= set(outs)  # the parse finds the files and folders the README writes
+
+    def ignored(path: str) -> bool:
+        return subprocess.run(["git", "check-ignore", "-q", "--no-index", path], cwd=REPO_ROOT).returncode == 0
+
+    assert [p for p in outs if not (ignored(p) or ignored(p + "/"))] == []

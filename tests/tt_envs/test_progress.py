@@ -47,12 +47,35 @@ def test_plain_lines_at_start_every_interval_and_at_the_end(tmp_path):
 
 def test_count_running_adds_the_running_jobs_fractions():
     console, buf = _plain_console()
-    with LiveProgress("eval", 10, "routes", console=console, watch=True, count_running=True, plain_every_s=1e9) as live:
+    with LiveProgress("eval", 10, "routes", console=console, watch=True, count_running="fraction", plain_every_s=1e9) as live:
         live.update(3)
         Heartbeat(live.folder, "00004", "route 4", 100.0, "%").beat(50.0)
         Heartbeat(live.folder, "00005", "route 5", 100.0, "%").beat(25.0)
         assert "eval: 3.8/10.0 routes (37.5 %)" in live.plain_line()
         assert live.shown() == 3.75
+
+
+def test_count_running_units_moves_per_frame_stops_at_the_total_and_ends_exact():
+    """collect's bar: running episodes' recorded frames count while they drive; the count never
+    passes the frames asked before the work ends, and the last line is the exact figure."""
+    console, buf = _plain_console()
+    with LiveProgress("collect", 300, "frames", console=console, watch=True, count_running="units", plain_every_s=1e9) as live:
+        live.update(100)  # finished episodes' kept frames
+        a = Heartbeat(live.folder, "000002", "episode 2 (town01)", 240, "frames", every_s=0.0)
+        a.beat(57)
+        assert "collect: 157/300 frames (52.3 %)" in live.plain_line()
+        a.beat(58)
+        assert live.plain_line().startswith("collect: 158/300 frames")  # one more frame, one more in the count
+        Heartbeat(live.folder, "000003", "episode 3 (town02)", 240, "frames").beat(230)
+        assert live.plain_line().startswith("collect: 300/300 frames (100.0 %)")  # not past what was asked
+        live.update(480)  # the episodes overshoot --frames; still running, the count holds at the total
+        assert live.shown() == 300
+    assert buf.getvalue().splitlines()[-1].startswith("collect: 480 frames (300 asked: done)")  # heartbeats left count no more
+    term = Console(file=io.StringIO(), force_terminal=True, width=200)
+    with LiveProgress("collect", 300, "frames", console=term, watch=True, count_running="units") as bars:
+        Heartbeat(bars.folder, "000004", "episode 4 (town03)", 240, "frames").beat(120)
+        bars.update(480)
+    assert bars._bars.tasks[0].completed == 480  # the bar's last state too
 
 
 def test_rate_given_by_the_work_sets_the_eta():
