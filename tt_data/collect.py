@@ -263,7 +263,7 @@ def collect(cfg: CollectConfig, out: str | Path, *, workers: int = 1, resume: bo
         return None, total
 
     def write(eps: list[dict]) -> dict:
-        return write_index(out, cfg.as_dict(), eps, fields, {"backend": backend, "workers": workers})
+        return write_index(out, {**cfg.plan_dict(), "frames": cfg.frames}, eps, fields, {"backend": backend, "workers": workers})
 
     cfg_dict = cfg.as_dict()
     K, _ = prefix()

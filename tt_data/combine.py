@@ -6,8 +6,10 @@ collection is ~3 GB. The first source's files keep their names, so its train / v
 file name, :func:`tt_data.dataset.split_episodes`) keeps its episodes where they were; every later
 source's files are prefixed with its folder name (``dagger_v1--ep_000003.h5``). ``C/index.json`` lists
 them with each one's sha256 and source, the sources' own configs and index digests under ``sources``,
-and the first source's field list; sources whose fields (names, shapes, dtypes) differ are refused,
-naming the field. A combined folder is read like any collection (``DemoDataset``, ``student train``,
+and the union of the sources' field lists; sources whose fields (names, shapes, dtypes) differ are
+refused, naming the field, except for an optional field one of them lacks
+(:data:`tt_data.schema.OPTIONAL_MEAS`, e.g. ``view_shift``: the reader gives that source's frames its
+default). A combined folder is read like any collection (``DemoDataset``, ``student train``,
 ``data verify``); it is not resumable by ``collect`` (its ``config`` is ``None``). Every source episode is checked
 against its index's sha256 first (:mod:`tt_data.integrity`).
 """
@@ -20,6 +22,7 @@ from pathlib import Path
 from tt_data.episode import sha256_file
 from tt_data.index import INDEX_NAME, read_index, write_index
 from tt_data.integrity import check_episodes
+from tt_data.schema import OPTIONAL_MEAS
 
 __all__ = ["combine", "CombineError", "SEPARATOR"]
 
@@ -54,11 +57,13 @@ def combine(sources: list[str | Path], out: str | Path) -> dict:
     if len(set(names)) != len(names):
         raise CombineError(f"sources: folder names must differ (they prefix the file names), got {names}")
     ref = _fields(docs[0][1])
+    fields = list(docs[0][1]["fields"])
     for p, doc in docs[1:]:
         mine = _fields(doc)
         for name in sorted(set(ref) | set(mine)):
-            if ref.get(name) != mine.get(name):
+            if ref.get(name) != mine.get(name) and not (name in OPTIONAL_MEAS and None in (ref.get(name), mine.get(name))):
                 raise CombineError(f"sources: field {name!r} is {mine.get(name)} in {p} but {ref.get(name)} in {docs[0][0]}")
+        fields += [f for f in doc["fields"] if f["name"] not in {g["name"] for g in fields}]
     out.mkdir(parents=True, exist_ok=True)
     episodes, meta = [], []
     for i, (p, doc) in enumerate(docs):
@@ -71,4 +76,4 @@ def combine(sources: list[str | Path], out: str | Path) -> dict:
             episodes.append({**e, "episode": len(episodes), "file": name, "source": p.name, "source_episode": e["episode"]})
         meta.append({"root": str(p), "index_sha256": sha256_file(p / INDEX_NAME), "frames": doc["frames"],
                      "episodes": len(doc["episodes"]), "config": doc.get("config")})
-    return write_index(out, None, episodes, docs[0][1]["fields"], {"sources": meta})
+    return write_index(out, None, episodes, fields, {"sources": meta})

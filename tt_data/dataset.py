@@ -11,6 +11,11 @@ dict of tensors:
 * ``future_valid`` (4,) and ``future_<name>`` (4, ...) for each name in ``future_fields``: the
   teacher outputs of the frames at +0.5 … +2.0 s, read from those frames' rows (never copied; rows
   past the episode end are zeros with ``future_valid`` False);
+* ``view_shift`` (2,) (zeros for a collection without recovery views, :data:`tt_data.schema.OPTIONAL_MEAS`)
+  and ``future_label_valid`` (4,): ``future_valid`` where neither this frame nor that future frame is a
+  recovery view. A shifted frame's future rows are the teacher along the true path, not the path back
+  from where the frame stands, and a shifted future row labels a pose the ego never took: the waypoints
+  stay labels there (``future_valid``), the future teacher outputs do not;
 * with ``history=True``, ``hist_rgb`` / ``hist_lidar_points`` / ``hist_lidar_count`` / ``hist_pose`` /
   ``hist_speed`` of the frame at t − 0.5 s and ``history_valid`` (False on an episode's first frame, which
   then repeats frame t).
@@ -36,7 +41,7 @@ from torch.utils.data import Dataset
 from tt_data.episode import EpisodeFile, ShardError
 from tt_data.index import read_index
 from tt_data.integrity import check_episodes
-from tt_data.schema import FUTURE_STEPS, MAP_LEVELS
+from tt_data.schema import FUTURE_STEPS, MAP_LEVELS, OPTIONAL_MEAS
 
 __all__ = ["DemoDataset", "split_episodes", "DEFAULT_FUTURE_FIELDS", "BIG_FIELDS"]
 
@@ -117,7 +122,9 @@ class DemoDataset(Dataset):
         if not self.episodes:
             return np.zeros(0)
         offsets = np.cumsum([0] + [len(ep.meas) for ep in self.episodes[:-1]])
-        return np.concatenate([ep.meas[name] for ep in self.episodes])[offsets[self._ep] + self._row]
+        cols = [ep.meas[name] if name in ep.meas.dtype.names or name not in OPTIONAL_MEAS
+                else np.broadcast_to(OPTIONAL_MEAS[name], (len(ep.meas), *OPTIONAL_MEAS[name].shape)) for ep in self.episodes]
+        return np.concatenate(cols)[offsets[self._ep] + self._row]
 
     def field_rms(self, field: str) -> float:
         """Root mean square of big field ``field`` over every kept frame (float64 sums, so it is exact
@@ -142,6 +149,8 @@ class DemoDataset(Dataset):
         m = ep.meas
         rec = m[t]
         out: dict[str, np.ndarray] = {name: np.asarray(rec[name]) for name in m.dtype.names}
+        for name, default in OPTIONAL_MEAS.items():
+            out.setdefault(name, default)
         for f in self.fields:
             if f == "lidar":
                 out["lidar_points"], n = ep.lidar(t)
@@ -153,6 +162,10 @@ class DemoDataset(Dataset):
         valid = fi >= 0
         out["future_valid"] = valid
         nv = int(valid.sum())  # valid futures are a prefix (the episode ends once)
+        label_valid = valid.copy()
+        if "view_shift" in m.dtype.names:
+            label_valid[:nv] &= ~m["view_shift"][t + 1 : t + 1 + nv].any(-1) & (not rec["view_shift"].any())
+        out["future_label_valid"] = label_valid
         for f in self.future_fields:
             if f in m.dtype.names:
                 src = m[f][t + 1 : t + 1 + nv]

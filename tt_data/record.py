@@ -19,18 +19,29 @@ episode's metadata (``dropped``), with ``recorded`` (frames recorded) and ``rows
 A driver with an ``expert_in_control`` flag (DAgger's, :mod:`tt_data.dagger`) adds one rule,
 ``learner_control``: frames whose next 2 s the learner drove in part (:func:`expert_mask`) stay in the
 file, as history and futures, but are not kept.
+
+Recovery views (``view_shift_share`` > 0; TransFuser++'s camera augmentation, which shifts half its
+samples up to ±1 m sideways and ±5°, rendered here exactly instead of warped): on a drawn share of the
+saved frames the ego is moved sideways and turned for that frame's reads only (:func:`shifted_ego`),
+so its sensors, measurements (target point, GNSS, compass) and the teacher's BEV, outputs and action
+labels are the shifted pose's, and its waypoints are the ego's true path seen from there: the way back
+to the lane, labelled by the teacher from its own view, which a demonstration never shows. The drive
+itself (every control, every tick) is the one without shifts, so the unshifted frames are those of the
+same collection made with ``view_shift_share`` 0. The draws come from their own generator, seeded by
+``(seed, episode)``.
 """
 
 from __future__ import annotations
 
 from collections import OrderedDict
+from contextlib import contextmanager
 
 import json
 import math
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 import numpy as np
 
@@ -58,7 +69,8 @@ from tt_envs.towns import GEN_PREFIX
 from tt_envs.world import World, WorldConfig
 from tt_leaderboard.sensor_interface import SensorInterface, global_plans
 
-__all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "expert_mask", "futures_from_poses", "downsample_labels"]
+__all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "expert_mask", "futures_from_poses", "downsample_labels",
+           "shifted_ego", "shift_pose", "view_shifts"]
 
 #: Distance from the route that ends the episode (the envs' ROUTE_DEVIATION_M).
 ROUTE_DEVIATION_M = 30.0
@@ -137,18 +149,60 @@ def expert_mask(row_ticks: np.ndarray, learner_ticks: np.ndarray, horizon_ticks:
     return np.searchsorted(lt, t, "left") == np.searchsorted(lt, t + int(horizon_ticks), "left")
 
 
-def futures_from_poses(pose: np.ndarray, steps: int = FUTURE_STEPS) -> tuple[np.ndarray, np.ndarray]:
+def futures_from_poses(pose: np.ndarray, steps: int = FUTURE_STEPS, origin: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """``(rows, 3)`` world poses -> ``waypoints`` (rows, steps, 2) in each frame's ego frame (x forward,
-    y right) and ``future_index`` (rows, steps) (-1 past the end, waypoints 0 there)."""
+    y right) and ``future_index`` (rows, steps) (-1 past the end, waypoints 0 there). With ``origin``
+    (rows, 3) the waypoints are seen from those poses instead (a recovery view's shifted pose)."""
     n = len(pose)
+    o = pose if origin is None else np.asarray(origin, np.float64)
     idx = np.arange(n)[:, None] + np.arange(1, steps + 1)[None, :]
     valid = idx < n
     fut = pose[np.minimum(idx, n - 1), :2]
-    d = fut - pose[:, None, :2]
-    c, s = np.cos(pose[:, 2])[:, None], np.sin(pose[:, 2])[:, None]
+    d = fut - o[:, None, :2]
+    c, s = np.cos(o[:, 2])[:, None], np.sin(o[:, 2])[:, None]
     wp = np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1]], axis=-1)
     wp[~valid] = 0.0
     return wp.astype(np.float32), np.where(valid, idx, -1).astype(np.int32)
+
+
+def shift_pose(pose: np.ndarray, shift: np.ndarray, sign: float = 1.0) -> np.ndarray:
+    """World poses ``(..., 3)`` moved by ``shift`` ``(..., 2)`` = (lateral m along the ego's right, yaw rad);
+    ``sign=-1`` undoes it (the lateral step is along the unshifted heading either way)."""
+    pose = np.asarray(pose, np.float64)
+    shift = np.asarray(shift, np.float64)
+    yaw = pose[..., 2] - (shift[..., 1] if sign < 0 else 0.0)
+    lat = sign * shift[..., 0]
+    out = pose.copy()
+    out[..., 0] = pose[..., 0] - np.sin(yaw) * lat  # the ego's right is (-sin yaw, cos yaw) (y south, yaw clockwise)
+    out[..., 1] = pose[..., 1] + np.cos(yaw) * lat
+    out[..., 2] = np.remainder(pose[..., 2] + sign * shift[..., 1] + np.pi, 2 * np.pi) - np.pi
+    return out
+
+
+@contextmanager
+def shifted_ego(world, lateral_m: float, yaw_rad: float) -> Iterator[None]:
+    """The world's ego moved ``lateral_m`` to its right and turned ``yaw_rad`` clockwise while inside,
+    for reads (sensors, BEV, measurements) only: the pose is put back on exit, and nothing steps."""
+    e = world.ego
+    x, y, yaw = e.x, e.y, e.yaw
+    p = shift_pose(np.array([x, y, yaw]), np.array([lateral_m, yaw_rad]))
+    e.x, e.y, e.yaw = float(p[0]), float(p[1]), float(p[2])
+    try:
+        yield
+    finally:
+        e.x, e.y, e.yaw = x, y, yaw
+
+
+def view_shifts(cfg: CollectConfig, episode: int, rows: int) -> np.ndarray:
+    """``(rows, 2)`` (lateral m, yaw rad) of an episode's first ``rows`` saved frames: zero but on a
+    ``view_shift_share`` of them, uniform in ±``view_shift_m`` and ±``view_shift_deg`` there. Drawn
+    from ``(seed, episode)`` alone, 3 numbers per frame, so frame ``t``'s shift does not depend on how
+    long the episode runs."""
+    u = np.random.default_rng([int(cfg.seed) & 0xFFFFFFFF, int(episode), 0x5F1F7]).random((rows, 3))
+    on = u[:, 0] < cfg.view_shift_share
+    lat = (2.0 * u[:, 1] - 1.0) * cfg.view_shift_m
+    yaw = (2.0 * u[:, 2] - 1.0) * math.radians(cfg.view_shift_deg)
+    return np.where(on[:, None], np.stack([lat, yaw], -1), 0.0).astype(np.float32)
 
 
 def downsample_labels(depth: np.ndarray, semantic: np.ndarray, stride: int) -> tuple[np.ndarray, np.ndarray]:
@@ -263,6 +317,7 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, hear
     end = None
     writer = EpisodeWriter(path, fields, cfg.compression_level, capacity=cfg.episode_frames)
     beat = Heartbeat(heartbeats, f"{plan.episode:06d}", f"episode {plan.episode} ({plan.town})", cfg.episode_frames, "frames")
+    shifts = view_shifts(cfg, plan.episode, cfg.episode_frames + 1) if cfg.view_shift_share > 0 else None
     try:
         while end is None:
             ctrl = agent(sensors.read(world), float(world.time))
@@ -270,8 +325,16 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, hear
                 lab = getattr(agent, "last_labels", None)
                 if not (isinstance(lab, FrameLabels) and lab.frame == world.frame and lab.episode == world.episode):
                     lab = labels_for(tio, world, False)
-                big, count = _big_row(suite, lab, cfg, lid_tab)
-                rows.append({**_meas_row(world, ctrl, lab, C), "lidar_count": count})
+                if shifts is None:
+                    big, count = _big_row(suite, lab, cfg, lid_tab)
+                    rows.append({**_meas_row(world, ctrl, lab, C), "lidar_count": count})
+                else:
+                    sh = shifts[len(rows)]
+                    with shifted_ego(world, float(sh[0]), float(sh[1])):
+                        if sh.any():  # the teacher labels the pose it sees; an emergency brake stays one
+                            lab = labels_for(tio, world, lab.emergency_brake, (float(lab.label_alpha[0]), float(lab.label_beta[0])))
+                        big, count = _big_row(suite, lab, cfg, lid_tab)
+                        rows.append({**_meas_row(world, ctrl, lab, C), "lidar_count": count, "view_shift": sh})
                 writer.append(big)
             if tracks_control and not agent.expert_in_control:
                 learner_ticks.append(int(world.frame))
@@ -314,7 +377,10 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, hear
         for name in mdt.names:
             if name in rows[0]:
                 meas[name] = np.stack([np.asarray(r[name]) for r in rows[:n]])
-        wp, fi = futures_from_poses(meas["pose"])
+        if shifts is None:
+            wp, fi = futures_from_poses(meas["pose"])
+        else:  # the ego's true path, seen from each frame's (possibly shifted) pose
+            wp, fi = futures_from_poses(shift_pose(meas["pose"], meas["view_shift"], -1.0), origin=meas["pose"])
         meas["waypoints"], meas["future_index"] = wp, fi
         meas["keep"] = keep[:n]
         meta = {

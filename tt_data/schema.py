@@ -58,6 +58,8 @@ __all__ = [
     "MAP_LEVELS",
     "FUTURE_STEPS",
     "SCHEMA_VERSION",
+    "OPTIONAL_MEAS",
+    "VIEW_SHIFT_KEYS",
     "pedestrian_height_px",
 ]
 
@@ -120,6 +122,11 @@ class CollectConfig(ConfigModel):
     stuck_s: float = Field(30.0, gt=0.0, description="standing (< 0.1 m/s) this long ends the episode as stuck")
     stuck_keep_s: float = Field(3.0, ge=0.0, description="of that final standstill, the first seconds are kept")
     compression_level: int = Field(1, ge=1, le=9, description="Blosc zstd level (1: 2 ms less per frame than 3 for ~5 KiB more)")
+    # recovery views (TransFuser++'s camera augmentation, rendered exactly; see tt_data.record)
+    view_shift_share: float = Field(0.0, ge=0.0, le=1.0, description="share of saved frames seen from a shifted pose: "
+                                    "sensors, measurements and teacher labels at the ego moved sideways and turned")
+    view_shift_m: float = Field(1.0, ge=0.0, le=3.0, description="lateral shift drawn uniform in [-m, m] (m, ego y right)")
+    view_shift_deg: float = Field(5.0, ge=0.0, le=30.0, description="yaw shift drawn uniform in [-deg, deg] (clockwise)")
 
     @field_validator("towns", mode="before")
     @classmethod
@@ -173,8 +180,14 @@ class CollectConfig(ConfigModel):
         collections agree on their common episodes iff these agree."""
         d = self.as_dict()
         d.pop("frames")
+        if self.view_shift_share == 0.0:  # no recovery views: the plan (and the files) of a collection made before them
+            for k in VIEW_SHIFT_KEYS:
+                d.pop(k)
         return d
 
+
+#: The recovery-view settings (left out of :meth:`CollectConfig.plan_dict` while ``view_shift_share`` is 0).
+VIEW_SHIFT_KEYS = ("view_shift_share", "view_shift_m", "view_shift_deg")
 
 Codec = Literal["meas", "blosc"]
 
@@ -207,7 +220,8 @@ def frame_fields(cfg: CollectConfig, bev_shape: tuple[int, int, int] = (15, 96, 
         F("tick", "int32", (), "meas", "simulation tick of the frame (10 Hz)"),
         F("time", "float32", (), "meas", "simulation time (s)"),
         F("keep", "bool", (), "meas", "False: dropped by a SPEC §7 rule (still stored as a future of earlier frames)"),
-        F("pose", "float64", (3,), "meas", "ego (x, y, yaw) in the world frame (x east, y south, yaw clockwise, rad)"),
+        F("pose", "float64", (3,), "meas", "ego (x, y, yaw) in the world frame (x east, y south, yaw clockwise, rad); "
+          "a recovery view's shifted pose (see view_shift)"),
         F("speed", "float32", (), "meas", "forward speed (m/s)"),
         F("velocity", "float32", (2,), "meas", "ego-frame velocity (x forward, y right, m/s)"),
         F("target_point", "float32", (2,), "meas", "route target point in the ego frame (planner 4 m / 50 m)"),
@@ -226,6 +240,9 @@ def frame_fields(cfg: CollectConfig, bev_shape: tuple[int, int, int] = (15, 96, 
         F("waypoints", "float32", (FUTURE_STEPS, 2), "meas", "ego position at +0.5 ... +2.0 s in this frame's ego frame (0 where future_index < 0)"),
         F("future_index", "int32", (FUTURE_STEPS,), "meas", "row of the frames at +0.5 ... +2.0 s in this file, -1 past the episode end"),
         F("lidar_count", "int32", (), "meas", "valid LiDAR points"),
+        *([F("view_shift", "float32", (2,), "meas", "recovery view: (lateral m, yaw rad) of this frame's pose from the ego's; "
+             "pose, sensors, measurements and labels are the shifted pose's, waypoints the ego's true path seen from it")]
+          if cfg.view_shift_share > 0 else []),
         # big fields
         F("rgb", "uint8", (n, H, W, 3), "blosc", f"RGB of {', '.join(CAMERAS)} (lossless)"),
         F("depth", "float16", (n, h, w), "blosc", f"depth (m, 1000 = sky) min-pooled over {cfg.label_stride}x{cfg.label_stride} blocks"),
@@ -237,6 +254,11 @@ def frame_fields(cfg: CollectConfig, bev_shape: tuple[int, int, int] = (15, 96, 
     for k in MAP_LEVELS:
         rows.append(F(f"teacher_map{k}", "float16", tuple(maps[k]), "blosc", f"teacher conv map {k} (post-ReLU), distilled by the pyramid"))
     return rows
+
+
+#: ``meas`` fields a collection stores only when its config uses them, and the value a reader gives a
+#: frame of a collection without them (:class:`tt_data.dataset.DemoDataset`, ``data combine``).
+OPTIONAL_MEAS = {"view_shift": np.zeros(2, np.float32)}
 
 
 def meas_dtype(fields: list[FieldSpec]) -> np.dtype:

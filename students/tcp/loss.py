@@ -8,7 +8,9 @@
     future_feature the feature MSE of each future step, averaged                   × 0.05
     waypoint       L1 of the 4 waypoints                                            × 1
 
-Labels past an episode's end (``future_valid`` False) are left out of every term that uses them.
+Labels past an episode's end (``future_valid`` False) are left out of every term that uses them; the
+future teacher labels also where a recovery view is involved (``future_label_valid``,
+:class:`tt_data.dataset.DemoDataset`), the waypoints not.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ def tcp_loss(pred: dict[str, torch.Tensor], batch: dict[str, torch.Tensor], w: T
     valid = batch["future_valid"].bool()
     if "future_alpha" in pred:
         n = pred["future_alpha"].shape[1]
-        fm = valid[:, :n]
+        fm = batch["future_label_valid"].bool()[:, :n]
         one = torch.ones_like(pred["future_alpha"])  # past the episode end the labels are 0: any valid Beta
         fa = torch.where(fm[..., None], batch["future_label_alpha"][:, :n].float(), one)
         fb = torch.where(fm[..., None], batch["future_label_beta"][:, :n].float(), one)

@@ -132,7 +132,7 @@ class ThinkTwiceFrames(Dataset):
         x = self.base[i]
         c = self.cfg
         out: dict[str, torch.Tensor] = {k: x[k] for k in ("speed", "target_point", "label_alpha", "label_beta", "teacher_value",
-                                                          "waypoints", "future_valid", "future_label_alpha", "future_label_beta",
+                                                          "waypoints", "future_valid", "future_label_valid", "future_label_alpha", "future_label_beta",
                                                           "pose", "hist_pose", "history_valid")}
         out["command"] = x["command"].long()
         for k in TEACHER_TARGETS:

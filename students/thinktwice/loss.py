@@ -19,7 +19,8 @@ terms), on a batch of :mod:`students.thinktwice.data` and the model's outputs.
 The parts also report ``wp_l1_layer{i}``, the open-loop waypoint error (m, L1 over x and y) of the
 coarse head (0) and each decoder layer, outside the total: what each layer does to the trajectory.
 "Clamped" is the released ``clamp(smooth_l1, max=5)`` per element. Past an episode's end labels are
-left out (``future_valid``).
+left out (``future_valid``); the future teacher labels (actions, maps) also where a recovery view is
+involved (``future_label_valid``, :class:`tt_data.dataset.DemoDataset`).
 """
 
 from __future__ import annotations
@@ -56,7 +57,8 @@ def thinktwice_loss(pred: dict[str, torch.Tensor], batch: dict[str, torch.Tensor
     la, lb = batch["label_alpha"].float(), batch["label_beta"].float()
     A, B = pred["alpha_layers"], pred["beta_layers"]  # (N, L+1, 4, 2)
     t["action"] = beta_kl(la[:, None].expand_as(A[:, :, 0]), lb[:, None].expand_as(B[:, :, 0]), A[:, :, 0], B[:, :, 0]).mean() * w.action
-    fm = valid[:, :3]
+    label_valid = batch["future_label_valid"].bool()  # (N, 4): future teacher labels (no recovery view involved)
+    fm = label_valid[:, :3]
     one = torch.ones_like(batch["future_label_alpha"][:, :3].float())
     fa = torch.where(fm[..., None], batch["future_label_alpha"][:, :3].float(), one)
     fb = torch.where(fm[..., None], batch["future_label_beta"][:, :3].float(), one)
@@ -91,7 +93,7 @@ def thinktwice_loss(pred: dict[str, torch.Tensor], batch: dict[str, torch.Tensor
             fut = pred["forced_future_maps"]  # (N, L, 4, C, 21, 21)
             tgt = batch["future_teacher_map2"].float()[:, None].expand_as(fut)
             e = _clamped(fut, tgt, w.map_clamp).mean((-3, -2, -1))  # (N, L, 4)
-            t["forced_future_map"] = masked_mean(e, valid[:, None].expand_as(e)) * w.forced_future_map
+            t["forced_future_map"] = masked_mean(e, label_valid[:, None].expand_as(e)) * w.forced_future_map
         R = pred["forced_refine_maps"]
         t["forced_refine_map"] = _clamped(R, m2[:, None].expand_as(R), w.map_clamp).mean() * w.refine_map
         RF = pred["forced_refine_features"]

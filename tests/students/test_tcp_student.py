@@ -66,7 +66,7 @@ def test_tcp_loss_terms_on_hand_made_tensors():
             "future_feature": torch.zeros(N, 3, 256), "waypoints": torch.ones(N, 4, 2)}
     valid = torch.tensor([[True, True, False, False], [True, True, True, True]])
     batch = {"label_alpha": alpha, "label_beta": beta, "speed": torch.tensor([2.0, 2.0]), "teacher_value": torch.tensor([1.0, 1.0]),
-             "teacher_feature": torch.ones(N, 256), "future_valid": valid,
+             "teacher_feature": torch.ones(N, 256), "future_valid": valid, "future_label_valid": valid,
              "future_label_alpha": torch.where(valid[..., None], torch.full((N, 4, 2), 2.0), torch.zeros(N, 4, 2)),
              "future_label_beta": torch.where(valid[..., None], torch.full((N, 4, 2), 3.0), torch.zeros(N, 4, 2)),
              "future_teacher_feature": torch.full((N, 4, 256), 2.0), "waypoints": torch.zeros(N, 4, 2)}
@@ -78,6 +78,14 @@ def test_tcp_loss_terms_on_hand_made_tensors():
     assert t["future_feature"] == pytest.approx(4.0 * 0.05)  # (0-2)² on every valid step
     assert t["waypoint"] == pytest.approx(1.0)  # |1-0| on valid steps only
     assert float(total) == pytest.approx(sum(t.values()), rel=1e-6)
+    # a recovery view (row 0): its future teacher labels leave the future terms, its waypoints stay a label
+    batch["future_label_valid"] = valid & torch.tensor([[False], [True]])
+    batch["future_teacher_feature"][0] = 100.0
+    batch["future_label_alpha"][0] = 50.0
+    pred["waypoints"][0] = 3.0
+    _, t2 = tcp_loss(pred, batch, w)
+    assert t2["future_feature"] == pytest.approx(4.0 * 0.05) and t2["future_action"] == pytest.approx(0.0, abs=1e-6)
+    assert t2["waypoint"] == pytest.approx((2 * 2 * 3.0 + 4 * 2 * 1.0) / 12)  # row 0's 2 valid steps count
 
 
 # --- control ------------------------------------------------------------------------------------

@@ -63,13 +63,14 @@ class SensorSuite:
         c = self.config
         self.cameras = CameraRenderer(static_scene(world.cmap), c.cameras, c.weather) if c.cameras else None
         self.lidar = Lidar(c.lidar) if c.lidar is not None else None
-        self._frame = -1
+        self._frame: tuple = ()
         self._images: dict | None = None
         self._scan: tuple[np.ndarray, int] | None = None
         self._want_outputs = set(c.camera_outputs)
 
     def _fresh(self) -> None:
-        f = (self.world.episode, self.world.frame)
+        w = self.world  # the ego's pose is part of the key: a recovery view reads the same tick from elsewhere
+        f = (w.episode, w.frame, w.ego.x, w.ego.y, w.ego.yaw)
         if f != self._frame:
             self._frame, self._images, self._scan = f, None, None
 
