@@ -124,6 +124,9 @@ class TCPLossConfig(ConfigModel):
     future_action: float = 1.0
     future_feature: float = 0.05
     waypoint: float = 1.0
+    recovery_acc: Literal["teacher", "off"] = Field(
+        "teacher", description="a recovery view's acc label (tt_data view_shift): the teacher's at the shifted pose, or off "
+        "(its steer label and waypoints still supervise)")
 
 
 class TCPControlConfig(ConfigModel):

@@ -100,7 +100,7 @@ class TCPFrames(Dataset):
     def __getitem__(self, i: int) -> dict[str, torch.Tensor]:
         x = self.base[i]
         out = {k: x[k] for k in ("speed", "target_point", "command", "label_alpha", "label_beta", "teacher_value",
-                                 "teacher_feature", "waypoints", "future_valid", "future_label_valid",
+                                 "teacher_feature", "waypoints", "future_valid", "future_label_valid", "view_shift",
                                  *(f"future_{f}" for f in TCP_FUTURES))}
         out["command"] = out["command"].long()
         if self.feature_scale != 1.0:
