@@ -124,8 +124,8 @@ class TCPLossConfig(ConfigModel):
     future_action: float = 1.0
     future_feature: float = 0.05
     waypoint: float = 1.0
-    recovery_acc: Literal["teacher", "off"] = Field(
-        "teacher", description="a recovery view's acc label (tt_data view_shift): the teacher's at the shifted pose, or off "
+    recovery_acc: Literal["teacher", "masked"] = Field(
+        "teacher", description="a recovery view's acc label (tt_data view_shift): the teacher's at the shifted pose, or masked "
         "(its steer label and waypoints still supervise)")
 
 

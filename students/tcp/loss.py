@@ -8,7 +8,7 @@
     future_feature the feature MSE of each future step, averaged                   × 0.05
     waypoint       L1 of the 4 waypoints                                            × 1
 
-With ``recovery_acc: off`` a recovery view's acc label leaves the action term (its steer label stays):
+With ``recovery_acc: masked`` a recovery view's acc label leaves the action term (its steer label stays):
 the teacher's brake at a pose the ego never stood in, 1 m beside a pedestrian it passed, is a weaker
 lesson in braking than the steering back is in steering.
 
@@ -33,7 +33,7 @@ def tcp_loss(pred: dict[str, torch.Tensor], batch: dict[str, torch.Tensor], w: T
     la, lb = batch["label_alpha"].float(), batch["label_beta"].float()
     terms: dict[str, torch.Tensor] = {}
     kl = beta_kl(la, lb, pred["alpha"], pred["beta"])  # (N, 2): acc, steer
-    if w.recovery_acc == "off":
+    if w.recovery_acc == "masked":
         keep = torch.ones_like(kl, dtype=torch.bool)
         keep[:, 0] = ~batch["view_shift"].bool().any(-1)
         terms["action"] = masked_mean(kl, keep) * w.action

@@ -86,11 +86,11 @@ def test_tcp_loss_terms_on_hand_made_tensors():
     _, t2 = tcp_loss(pred, batch, w)
     assert t2["future_feature"] == pytest.approx(4.0 * 0.05) and t2["future_action"] == pytest.approx(0.0, abs=1e-6)
     assert t2["waypoint"] == pytest.approx((2 * 2 * 3.0 + 4 * 2 * 1.0) / 12)  # row 0's 2 valid steps count
-    # recovery_acc off: row 0's acc label leaves the action term, its steer label and the other rows' stay
+    # recovery_acc masked: row 0's acc label leaves the action term, its steer label and the other rows' stay
     batch["view_shift"] = torch.tensor([[0.5, 0.02], [0.0, 0.0]])
     batch["label_alpha"] = torch.tensor([[9.0, 2.0], [2.0, 2.0]])  # only row 0's acc label is off
     assert tcp_loss(pred, batch, w)[1]["action"] > 0.01
-    w_off = w.model_copy(update={"recovery_acc": "off"})
+    w_off = w.model_copy(update={"recovery_acc": "masked"})
     assert tcp_loss(pred, batch, w_off)[1]["action"] == pytest.approx(0.0, abs=1e-6)
     batch["label_alpha"] = torch.tensor([[2.0, 9.0], [2.0, 2.0]])  # row 0's steer label still counts
     assert tcp_loss(pred, batch, w_off)[1]["action"] > 0.01
