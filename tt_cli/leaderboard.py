@@ -14,7 +14,7 @@ from rich.table import Table
 from tt_agents.registry import agent_factory
 from tt_envs.envs.dashboard import dashboard
 from tt_envs.leaderboard.benchmarks import load_benchmarks
-from tt_envs.progress import LiveProgress, StopReport, on_stop
+from tt_envs.progress import LiveProgress, on_stop
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
 from tt_leaderboard import evaluate_route, merge_results, preflight_agent, run_suite, suite_jobs
@@ -63,14 +63,14 @@ def eval_(
     _print_results(results, time.perf_counter() - t0)
 
 
-def eval_stop_report(done: float, total: float | None, out: Path | None) -> StopReport:
+def eval_stop_report(done: float, total: float | None, out: Path | None) -> str:
     """What a stopped ``eval`` keeps: with ``out`` the finished routes' records (``--resume`` runs
     the rest); without it nothing, as the scores were only to be printed at the end."""
     routes = f"{done:,.0f} of {total:,.0f} routes" if total is not None else f"{done:,.0f} routes"
     if out is None:
-        return StopReport(f"{routes} finished but nothing was kept: eval writes records only with --out DIR "
-                          "(a run with it goes on after a stop with --resume)", kept=False)
-    return StopReport(f"{routes} finished, their records kept in {out / RECORDS_DIR} (the running routes are redone)")
+        return (f"{routes} finished but nothing was kept: eval writes records only with --out DIR "
+                "(a run with it goes on after a stop with --resume)")
+    return f"{routes} finished, their records kept in {out / RECORDS_DIR} (the running routes are redone)"
 
 
 def agent_config_option(config: str | None):

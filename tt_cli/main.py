@@ -153,14 +153,14 @@ def _catch_stops() -> dict[int, object]:
 
 def _stopped(name: str, args: list[str]) -> int:
     """The one line of a stop (Ctrl-C or SIGTERM) and its exit code, 130 or 143: what the command
-    reached (its :class:`~tt_envs.progress.StopReport`), then the command that continues it, unless
+    reached (the report :func:`~tt_envs.progress.on_stop` left), then the command that continues it, unless
     nothing was kept."""
     sigterm = name == "SIGTERM"
     report = take_stop_report()
-    hint = resume_hint(args) if report is None or report.kept else None
+    hint = resume_hint(args)  # None where nothing was kept (KEPT_ONLY_WITH)
     line = f"stopped on {'SIGTERM' if sigterm else 'Ctrl-C'}"
     if report is not None:
-        line += f": {report.reached}" + (f"; continue with: {hint}" if hint else "")
+        line += f": {report}" + (f"; continue with: {hint}" if hint else "")
     elif hint:
         line += f"; the finished work is kept; continue with: {hint}"
     _err.print(line, markup=False, highlight=False, soft_wrap=True)

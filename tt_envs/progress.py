@@ -28,7 +28,6 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
@@ -36,7 +35,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, ProgressColumn, Task, TextColumn, TimeElapsedColumn
 from rich.text import Text
 
-__all__ = ["HEARTBEAT_EVERY_S", "PLAIN_EVERY_S", "Heartbeat", "LiveProgress", "ProgressCallback", "StopReport", "on_stop",
+__all__ = ["HEARTBEAT_EVERY_S", "PLAIN_EVERY_S", "Heartbeat", "LiveProgress", "ProgressCallback", "on_stop",
            "take_stop_report", "read_heartbeats", "count_text", "format_duration", "rate_text"]
 
 #: Seconds between two writes of one job's heartbeat file.
@@ -351,23 +350,12 @@ class ProgressCallback:
         self.close(*exc)
 
 
-@dataclass(frozen=True)
-class StopReport:
-    """What a long command reached when a stop signal ended it, for the stop line: ``reached`` ("3
-    finished episodes (180 of 300 frames) kept in DATA"). ``kept=False`` says that nothing survives
-    the stop (``eval`` without ``--out``), so the line offers no ``--resume`` command: ``reached``
-    then says how a run keeps its work."""
-
-    reached: str
-    kept: bool = True
-
-
 #: The report of the stop under way (at most one): :func:`on_stop` leaves it, :func:`take_stop_report` takes it.
-_reports: list[StopReport] = []
+_reports: list[str] = []
 
 
 @contextmanager
-def on_stop(report: Callable[[], StopReport | str]) -> Iterator[None]:
+def on_stop(report: Callable[[], str]) -> Iterator[None]:
     """Run the block; when Ctrl-C or SIGTERM ends it (a KeyboardInterrupt), leave ``report()`` for
     the stop line and re-raise. ``report`` is called then, so it describes what is on disk at the
     stop; a report that fails is left out, since the stop line and exit code must come regardless."""
@@ -379,10 +367,10 @@ def on_stop(report: Callable[[], StopReport | str]) -> Iterator[None]:
         except Exception:  # noqa: BLE001 - the stop itself must go on
             r = None
         if r is not None:
-            _reports[:] = [r if isinstance(r, StopReport) else StopReport(r)]
+            _reports[:] = [r]
         raise
 
 
-def take_stop_report() -> StopReport | None:
+def take_stop_report() -> str | None:
     """The report :func:`on_stop` left (None if none), and forget it: one stop, one line."""
     return _reports.pop() if _reports else None
