@@ -122,7 +122,8 @@ def stats_cmd(data: Path = typer.Argument(..., help="collection folder"),
     for k, v in s["bytes_per_frame_by_field"].items():
         typer.echo(f"  {k:<18} {v / 1024:8.2f} KiB")
     typer.echo(f"episode ends: {s['episode_ends']}; dropped frames: {s['dropped_frames']}; "
-               f"emergency-brake frames: {s['emergency_brake_frames']}")
+               f"emergency-brake frames: {s['emergency_brake_frames']}"
+               + (f"; critical (learner-driven) frames: {s['critical_frames']}" if s["critical_frames"] else ""))
 
 
 @data_app.command("verify")

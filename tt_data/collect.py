@@ -88,7 +88,8 @@ def _entry_from_file(path: Path) -> dict:
         e = {"episode": int(m["episode"]), "file": path.name, "town": m["town"], "town_generator": m.get("town_generator", ""),
              "route": m["route"], "driver": m["driver"],
              "weather": f"{m['weather']}{m['daylight']}", "vehicles": m["vehicles"], "pedestrians": m["pedestrians"],
-             "rows": int(m["rows"]), "frames": int(m["frames"]), "dropped": m["dropped"], "end": m["end"],
+             "rows": int(m["rows"]), "frames": int(m["frames"]), "critical_frames": int(m.get("critical_frames", 0)),
+             "dropped": m["dropped"], "end": m["end"],
              "emergency_brake_frames": m["emergency_brake_frames"], "sha256": sha256_file(path), "bytes": path.stat().st_size}
         _ = ep.rows
         return e

@@ -18,7 +18,10 @@ futures of the last kept frames, read by index), the rest are not stored; each r
 episode's metadata (``dropped``), with ``recorded`` (frames recorded) and ``rows`` (frames stored).
 A driver with an ``expert_in_control`` flag (DAgger's, :mod:`tt_data.dagger`) adds one rule,
 ``learner_control``: frames whose next 2 s the learner drove in part (:func:`expert_mask`) stay in the
-file, as history and futures, but are not kept.
+file, as history and futures, but are not kept, except, with ``critical_acc`` set, Roach's critical frames
+(:func:`critical_mask`): a frame the learner drove whose acc differs from the teacher's by more than
+that. Those keep the teacher's labels of that frame (action, value, feature), and their waypoints and
+future labels are masked (``future_index`` −1: the pose reached next is the learner's, not a label).
 
 Recovery views (``view_shift_share`` > 0; TransFuser++'s camera augmentation, which shifts half its
 samples up to ±1 m sideways and ±5°, rendered here exactly instead of warped): on a drawn share of the
@@ -69,7 +72,7 @@ from tt_envs.towns import GEN_PREFIX
 from tt_envs.world import World, WorldConfig
 from tt_leaderboard.sensor_interface import SensorInterface, global_plans
 
-__all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "expert_mask", "futures_from_poses", "downsample_labels",
+__all__ = ["EpisodePlan", "plan_episode", "record_episode", "drop_rules", "expert_mask", "critical_mask", "futures_from_poses", "downsample_labels",
            "shifted_ego", "shift_pose", "view_shifts"]
 
 #: Distance from the route that ends the episode (the envs' ROUTE_DEVIATION_M).
@@ -147,6 +150,18 @@ def expert_mask(row_ticks: np.ndarray, learner_ticks: np.ndarray, horizon_ticks:
     lt = np.sort(np.asarray(learner_ticks, np.int64))
     t = np.asarray(row_ticks, np.int64)
     return np.searchsorted(lt, t, "left") == np.searchsorted(lt, t + int(horizon_ticks), "left")
+
+
+def critical_mask(row_ticks: np.ndarray, learner_ticks: np.ndarray, control: np.ndarray, teacher_action: np.ndarray,
+                  threshold: float) -> np.ndarray:
+    """Roach's critical frames: rows whose own tick the learner executed and where its acc (``control``
+    (rows, 3) throttle, steer, brake -> −brake when braking, else throttle: ``teacher.env.control_to_acc``) differs from the teacher's
+    (``teacher_action[:, 0]``) by more than ``threshold``. Those states are where the learner goes wrong
+    (drives on where the teacher slows, stands where it goes); the teacher's label there is the lesson."""
+    c = np.asarray(control, np.float64)
+    acc = np.clip(np.where(c[:, 2] > 0.0, -c[:, 2], c[:, 0]), -1.0, 1.0)
+    learner_row = np.isin(np.asarray(row_ticks, np.int64), np.asarray(learner_ticks, np.int64))
+    return learner_row & (np.abs(acc - np.asarray(teacher_action, np.float64)[:, 0]) > float(threshold))
 
 
 def futures_from_poses(pose: np.ndarray, steps: int = FUTURE_STEPS, origin: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -314,6 +329,9 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, hear
     standing, stand_start_tick = 0, None
     learner_ticks: list[int] = []  # ticks a DAgger driver's learner executed (see expert_mask)
     tracks_control = hasattr(agent, "expert_in_control")
+    if cfg.critical_acc is not None and not tracks_control:
+        raise ValueError(f"critical_acc: {cfg.critical_acc} needs a DAgger driver (one with a learner, e.g. student_dagger); "
+                         f"driver {cfg.driver!r} drives every frame itself")
     end = None
     writer = EpisodeWriter(path, fields, cfg.compression_level, capacity=cfg.episode_frames)
     beat = Heartbeat(heartbeats, f"{plan.episode:06d}", f"episode {plan.episode} ({plan.town})", cfg.episode_frames, "frames")
@@ -366,10 +384,15 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, hear
         if end == "stuck" and stand_start_tick is not None:
             stuck_row = int(np.searchsorted(ticks, stand_start_tick))
         keep, dropped = drop_rules(recorded, end, stuck_row, cfg)
+        critical = np.zeros(recorded, bool)
         if tracks_control:
-            expert = expert_mask(ticks, np.asarray(learner_ticks, np.int64), FUTURE_STEPS * every)
-            dropped["learner_control"] = int((keep & ~expert).sum())
-            keep &= expert
+            learner = np.asarray(learner_ticks, np.int64)
+            expert = expert_mask(ticks, learner, FUTURE_STEPS * every)
+            if cfg.critical_acc is not None:
+                critical = keep & critical_mask(ticks, learner, np.stack([r["control"] for r in rows]),
+                                                np.stack([r["teacher_action"] for r in rows]), cfg.critical_acc)
+            dropped["learner_control"] = int((keep & ~expert & ~critical).sum())
+            keep &= expert | critical
         # dropped frames are stored only as far as the kept ones need them as futures
         kept_rows = np.flatnonzero(keep)
         n = min(recorded, (int(kept_rows[-1]) + 1 if len(kept_rows) else 0) + FUTURE_STEPS)
@@ -381,6 +404,8 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, hear
             wp, fi = futures_from_poses(meas["pose"])
         else:  # the ego's true path, seen from each frame's (possibly shifted) pose
             wp, fi = futures_from_poses(shift_pose(meas["pose"], meas["view_shift"], -1.0), origin=meas["pose"])
+        crit = critical[:n]
+        wp[crit], fi[crit] = 0.0, -1  # a learner-driven frame's future is the learner's: no waypoint label
         meas["waypoints"], meas["future_index"] = wp, fi
         meas["keep"] = keep[:n]
         meta = {
@@ -390,7 +415,7 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, hear
             "daylight": plan.daylight, "vehicles": int(world.n_vehicles), "pedestrians": int(world.n_pedestrians),
             "driver": cfg.driver, "teacher_checkpoint": Path(tio.path).name, "bev_layout": tio.bev_layout(),
             "tick_hz": float(cfg.tick_hz), "frame_every": int(cfg.frame_every), "end": end, "rows": n, "recorded": recorded,
-            "frames": int(keep.sum()), "dropped": dropped, "emergency_brake_frames": int(meas["emergency_brake"].sum()),
+            "frames": int(keep.sum()), "critical_frames": int(critical.sum()), "dropped": dropped, "emergency_brake_frames": int(meas["emergency_brake"].sum()),
             "config": cfg.plan_dict(),
         }
         digest, size = writer.finish(meas, tables, meta)
@@ -402,7 +427,8 @@ def record_episode(cfg: CollectConfig, plan: EpisodePlan, path: str | Path, hear
     return {"episode": plan.episode, "file": Path(path).name, "town": plan.town, "town_generator": meta["town_generator"],
             "route": plan.route,
             "driver": cfg.driver, "weather": f"{plan.weather}{plan.daylight}", "vehicles": meta["vehicles"],
-            "pedestrians": meta["pedestrians"], "rows": n, "frames": meta["frames"], "dropped": dropped, "end": end,
+            "pedestrians": meta["pedestrians"], "rows": n, "frames": meta["frames"], "critical_frames": meta["critical_frames"],
+            "dropped": dropped, "end": end,
             "emergency_brake_frames": meta["emergency_brake_frames"], "sha256": digest, "bytes": size,
             "wall_s": round(time.perf_counter() - t_start, 3), "setup_s": round(setup_s, 3)}
 

@@ -127,6 +127,10 @@ class CollectConfig(ConfigModel):
                                     "sensors, measurements and teacher labels at the ego moved sideways and turned")
     view_shift_m: float = Field(1.0, ge=0.0, le=3.0, description="lateral shift drawn uniform in [-m, m] (m, ego y right)")
     view_shift_deg: float = Field(5.0, ge=0.0, le=30.0, description="yaw shift drawn uniform in [-deg, deg] (clockwise)")
+    # Roach's DAgger rule (tt_data.record, SPEC: ROACH_CRITICAL_ACC = 0.2)
+    critical_acc: float | None = Field(None, gt=0.0, le=2.0, description="a DAgger driver: also keep the frames the learner "
+                                       "drove where |acc_learner - acc_teacher| exceeds this (Roach's critical frames: 0.2), "
+                                       "their waypoints and future labels masked; None: only the teacher's frames")
 
     @field_validator("towns", mode="before")
     @classmethod
@@ -183,8 +187,14 @@ class CollectConfig(ConfigModel):
         if self.view_shift_share == 0.0:  # no recovery views: the plan (and the files) of a collection made before them
             for k in VIEW_SHIFT_KEYS:
                 d.pop(k)
+        if self.critical_acc is None:  # likewise for collections made before the critical-frame rule
+            d.pop("critical_acc")
         return d
 
+
+#: Roach's critical-frame threshold (SPEC: its IL student's DAgger keeps the on-policy frames where
+#: |acc_student - acc_teacher| > 0.2), the value ``critical_acc`` is meant to take.
+ROACH_CRITICAL_ACC = 0.2
 
 #: The recovery-view settings (left out of :meth:`CollectConfig.plan_dict` while ``view_shift_share`` is 0).
 VIEW_SHIFT_KEYS = ("view_shift_share", "view_shift_m", "view_shift_deg")
@@ -238,7 +248,8 @@ def frame_fields(cfg: CollectConfig, bev_shape: tuple[int, int, int] = (15, 96, 
         F("label_alpha", "float32", (2,), "meas", "action label alpha: the teacher's, acc = 0.8 on emergency-brake frames"),
         F("label_beta", "float32", (2,), "meas", "action label beta: the teacher's, acc = 5.5 on emergency-brake frames"),
         F("waypoints", "float32", (FUTURE_STEPS, 2), "meas", "ego position at +0.5 ... +2.0 s in this frame's ego frame (0 where future_index < 0)"),
-        F("future_index", "int32", (FUTURE_STEPS,), "meas", "row of the frames at +0.5 ... +2.0 s in this file, -1 past the episode end"),
+        F("future_index", "int32", (FUTURE_STEPS,), "meas", "row of the frames at +0.5 ... +2.0 s in this file, -1 past the episode end "
+          "and on a learner-driven critical frame (its future is the learner's, not a label)"),
         F("lidar_count", "int32", (), "meas", "valid LiDAR points"),
         *([F("view_shift", "float32", (2,), "meas", "recovery view: (lateral m, yaw rad) of this frame's pose from the ego's; "
              "pose, sensors, measurements and labels are the shifted pose's, waypoints the ego's true path seen from it")]

@@ -31,15 +31,17 @@ def collection_stats(root: str | Path, by_field: bool = True) -> dict[str, Any]:
     out["git_commit"] = doc.get("git_commit")
     ends: dict[str, int] = {}
     dropped: dict[str, int] = {}
-    eb = 0
+    eb = critical = 0
     for e in doc["episodes"]:
         ends[e["end"]] = ends.get(e["end"], 0) + 1
+        critical += int(e.get("critical_frames", 0))
         for k, v in e["dropped"].items():
             dropped[k] = dropped.get(k, 0) + int(v)
         eb += int(e.get("emergency_brake_frames", 0))
     out["episode_ends"] = ends
     out["dropped_frames"] = dropped
     out["emergency_brake_frames"] = eb
+    out["critical_frames"] = critical  # kept DAgger frames the learner drove (CollectConfig.critical_acc)
     if by_field:
         sizes: dict[str, int] = {}
         for e in doc["episodes"]:

@@ -9,7 +9,7 @@ import pytest
 from test_data_collect import tiny  # tests/data is on sys.path (pytest's rootdir-less prepend import)
 from tt_agents.registry import register_agent
 from tt_data.episode import EpisodeFile
-from tt_data.record import expert_mask, plan_episode, record_episode
+from tt_data.record import critical_mask, expert_mask, plan_episode, record_episode
 from tt_leaderboard.agent import Agent, Control
 
 #: the scripted student's control: no teacher gives exactly this
@@ -90,6 +90,68 @@ def test_a_hazard_hands_control_back_to_the_teacher(tmp_path, monkeypatch):
     np.testing.assert_array_equal(_swerve_rows(m), np.isin(m["tick"], [20, 45, 50]))
     row25 = m["tick"] == 25
     np.testing.assert_array_equal(m["control"][row25][0, [0, 2]], [0.0, 1.0])
+
+
+def test_critical_mask_keeps_learner_rows_whose_acc_differs_from_the_teachers():
+    ticks = np.array([0, 5, 10, 15, 20])
+    learner = np.array([5, 6, 10, 20])
+    control = np.array([[0.9, 0.0, 0.0],  # the teacher's row: never critical
+                        [0.5, 0.0, 0.0],  # acc 0.5 vs 0.1: critical
+                        [0.0, 0.0, 1.0],  # acc -1.0 vs -0.9: not
+                        [0.0, 0.0, 0.0],  # not the learner's
+                        [0.3, 0.1, 0.5]])  # braking wins: acc -0.5 vs 0.0: critical
+    teacher = np.array([[-1.0, 0.0], [0.1, 0.0], [-0.9, 0.0], [1.0, 0.0], [0.0, 0.0]])
+    np.testing.assert_array_equal(critical_mask(ticks, learner, control, teacher, 0.2), [False, True, False, False, True])
+    np.testing.assert_array_equal(critical_mask(ticks, learner, control, teacher, 0.45), [False, False, False, False, True])
+
+
+def test_critical_frames_are_kept_with_their_futures_masked(tmp_path):
+    base = tiny(frames=5, driver="student_dagger", driver_config=SCHEDULE)
+    record_episode(base, plan_episode(base, 0), tmp_path / "base.h5")
+    m0 = EpisodeFile(tmp_path / "base.h5").meas
+    cfg = tiny(frames=5, driver="student_dagger", driver_config=SCHEDULE, critical_acc=1e-3)
+    e = record_episode(cfg, plan_episode(cfg, 0), tmp_path / "crit.h5")
+    ep = EpisodeFile(tmp_path / "crit.h5")
+    m = ep.meas
+    # the rule changes what is kept, not the drive: the common rows are the same frames
+    k = min(len(m0), len(m))
+    np.testing.assert_array_equal(m["control"][:k], m0["control"][:k])
+    np.testing.assert_array_equal(m["teacher_action"][:k], m0["teacher_action"][:k])
+    student = _swerve_rows(m)  # ticks 20, 25, 50: acc 0.5 against the teacher's
+    crit = student & (np.abs(SWERVE[0] - m["teacher_action"][:, 0]) > 1e-3)
+    assert crit.sum() >= 2
+    np.testing.assert_array_equal(m["keep"], np.isin(m["tick"], [0, 30]) | crit)
+    assert e["frames"] == 2 + crit.sum() and ep.meta["critical_frames"] == crit.sum()
+    assert e["dropped"]["learner_control"] == 10 - crit.sum()
+    # a critical frame has no waypoint or future label; the teacher's frames keep theirs
+    assert (m["future_index"][crit] == -1).all() and (m["waypoints"][crit] == 0).all()
+    np.testing.assert_array_equal(m["future_index"][:1], m0["future_index"][:1])
+    np.testing.assert_array_equal(m["label_alpha"], m["teacher_alpha"])
+    # the threshold 2.0 cannot be exceeded (both accs lie in [-1, 1]): the base collection's keep
+    top = tiny(frames=5, driver="student_dagger", driver_config=SCHEDULE, critical_acc=2.0)
+    record_episode(top, plan_episode(top, 0), tmp_path / "top.h5")
+    np.testing.assert_array_equal(EpisodeFile(tmp_path / "top.h5").meas["keep"], m0["keep"])
+
+
+def test_critical_frames_reach_the_reader_without_futures(tmp_path):
+    from tt_data.collect import collect
+    from tt_data.dataset import DemoDataset
+
+    collect(tiny(frames=5, driver="student_dagger", driver_config=SCHEDULE, critical_acc=1e-3, episode_frames=24), tmp_path)
+    ds = DemoDataset(tmp_path, split="all", fields=(), future_fields=("label_alpha",))
+    items = [ds[i] for i in range(len(ds))]
+    blind = [it for it in items if not it["future_valid"].any()]
+    assert blind and all(not it["future_label_valid"].any() and (it["waypoints"] == 0).all() for it in blind)
+    assert any(it["future_valid"].all() for it in items)  # the teacher's frames keep theirs
+    from tt_data.stats import collection_stats
+
+    assert collection_stats(tmp_path)["critical_frames"] == len(blind)
+
+
+def test_critical_acc_needs_a_learner(tmp_path):
+    cfg = tiny(frames=5, critical_acc=0.2)
+    with pytest.raises(ValueError, match="critical_acc: 0.2 needs a DAgger driver"):
+        record_episode(cfg, plan_episode(cfg, 0), tmp_path / "ep.h5")
 
 
 def test_a_privileged_student_is_refused():
