@@ -29,7 +29,10 @@ def train_cmd(
     out: Path = typer.Option(..., "--out", "-o", help="the run folder"),
     preset: str = typer.Option("cpu", "--preset", "-p", help="cpu (this 2-core machine) or paper (SPEC sizes, a GPU)"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="override a config value, e.g. --set train.epochs=3"),
-    resume: bool = typer.Option(False, "--resume", help="continue the run in --out with its stored config (--set only for train.closed_loop_every, wall_budget_s, num_workers, ...)"),
+    resume: bool = typer.Option(False, "--resume", help="continue the run in --out with its stored config (--preset is ignored; "
+                                "a --set equal to the stored value is a no-op, so the original command may be repeated; "
+                                "only train.closed_loop_every, closed_loop_suite, wall_budget_s, num_workers, torch_threads, "
+                                "log_every_steps, checkpoint_every_steps may change)"),
     steps: Optional[int] = typer.Option(None, "--steps", help="stop this session after N optimizer steps (resume later)"),
     trust_data: bool = typer.Option(False, "--trust-data", help="skip the sha256 check of every episode file before "
                                     "the first step (after `thinktwice data verify DATA`)"),
@@ -48,12 +51,8 @@ def train_cmd(
         from students.train import train  # torch
 
         over = parse_set_options(set_)
-        if resume:
-            extra = sorted(k for k in over if k != "train")
-            if extra:
-                raise ValueError(f"--resume: {extra[0]}.* cannot change on resume (the run's stored config is used)")
-            train(model, config_for(model, preset), data, out, resume=True, resume_overrides=over.get("train"),
-                  session_steps=steps, **kw)
+        if resume:  # the run's stored config; students.train.resume_config checks every --set against it
+            train(model, config_for(model, preset), data, out, resume=True, resume_overrides=over, session_steps=steps, **kw)
         else:
             train(model, config_for(model, preset, over), data, out, session_steps=steps, **kw)
 

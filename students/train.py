@@ -40,7 +40,7 @@ import threading
 import time
 from contextlib import nullcontext
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any, Callable, Iterator, Mapping
 
 import numpy as np
 import torch
@@ -55,12 +55,13 @@ from teacher.val_suites import TEACHER_BENCHMARKS
 from tt_agents.registry import agent_factory
 from tt_data import integrity
 from tt_data.episode import ShardError
+from tt_envs.config import deep_update
 from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json, sha256_file
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_leaderboard.runner import run_suite
 from tt_envs.provenance import git_commit, machine
 
-__all__ = ["train", "RunFolder", "EpochSampler", "frames_for", "loss_for", "lr_at", "ResumeError"]
+__all__ = ["train", "RunFolder", "EpochSampler", "frames_for", "loss_for", "lr_at", "ResumeError", "resume_config"]
 
 
 class ResumeError(ValueError):
@@ -70,6 +71,37 @@ class ResumeError(ValueError):
 #: train keys a ``--resume`` may change: how the run is executed and checked, never what it computes
 RESUMABLE_KEYS = ("closed_loop_every", "closed_loop_suite", "wall_budget_s", "num_workers", "torch_threads",
                   "log_every_steps", "checkpoint_every_steps")
+
+
+def _leaves(d: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """``{"a": {"b": 1}}`` → ``{"a.b": 1}``."""
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        out.update(_leaves(v, f"{prefix}{k}.") if isinstance(v, Mapping) else {f"{prefix}{k}": v})
+    return out
+
+
+def resume_config(stored: ConfigModel, overrides: Mapping[str, Any] | None) -> ConfigModel:
+    """The config a ``--resume`` trains with: the run's ``stored`` config with ``overrides`` (the
+    nested ``--set`` form of :func:`tt_envs.config.parse_set_options`, any section) on top.
+
+    The overrides are validated by the config class on top of the stored config, then compared with
+    it value by value as the config holds them (``1`` = ``1.0`` for a float, a list = a tuple): one
+    equal to the stored value changes nothing, so the run's original ``--set`` options may be
+    repeated; a differing one is applied for ``train.`` :data:`RESUMABLE_KEYS` and otherwise refused
+    with a :class:`ResumeError` naming the key, the stored value and the given one."""
+    if not overrides:
+        return stored
+    given = type(stored).from_dict(deep_update(stored.model_dump(), overrides))  # a ConfigError names a bad key or value
+    was, now = _leaves(stored.as_dict()), _leaves(given.as_dict())
+    allowed = {f"train.{k}" for k in RESUMABLE_KEYS}
+    bad = sorted(k for k in set(was) | set(now) if was.get(k) != now.get(k) and k not in allowed)
+    if bad:
+        k = bad[0]
+        more = f"; {', '.join(bad[1:])} differ too" if len(bad) > 1 else ""
+        raise ResumeError(f"--resume: {k} cannot change on resume (the run has {was.get(k)!r}, --set gave {now.get(k)!r}{more}; "
+                          f"only train.{', train.'.join(RESUMABLE_KEYS)} may)")
+    return given
 
 
 def frames_for(name: str, cfg: ConfigModel, data: str | Path):
@@ -300,8 +332,11 @@ def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, A
 def open_run(name: str, cfg: ConfigModel, rf: RunFolder, data: Path, index_sha: str | None, resume: bool,
              resume_overrides: dict[str, Any] | None) -> ConfigModel:
     """The config this session trains with: ``cfg`` for a new run (refused where ``rf`` already holds
-    one); on ``resume`` the run's stored config with ``resume_overrides`` of :data:`RESUMABLE_KEYS`
-    applied (refused for another model, another data index, or a key outside that list)."""
+    one); on ``resume`` the run's stored config with ``resume_overrides`` (every ``--set``, nested as
+    :func:`~tt_envs.config.parse_set_options` gives them) checked and applied by :func:`resume_config`:
+    a value equal to the stored one is a no-op, a differing one is applied for ``train.``
+    :data:`RESUMABLE_KEYS` only. Refused for another model, another data index, or a differing key
+    outside that list."""
     if not resume:
         if rf.state.is_file() or rf.config.is_file():
             raise ResumeError(f"--out: {rf.root} already holds a run; pass --resume to continue it or choose another folder")
@@ -311,12 +346,7 @@ def open_run(name: str, cfg: ConfigModel, rf: RunFolder, data: Path, index_sha: 
     doc = json.loads(rf.config.read_text())
     if doc["model"] != name:
         raise ResumeError(f"--resume: {rf.root} trains {doc['model']!r}, not {name!r}")
-    stored = student(name).config.from_dict(doc["config"])
-    if resume_overrides:
-        bad = sorted(set(resume_overrides) - set(RESUMABLE_KEYS))
-        if bad:
-            raise ResumeError(f"--resume: train.{bad[0]} cannot change on resume (only train.{', train.'.join(RESUMABLE_KEYS)})")
-        stored = stored.replace(train=stored.train.replace(**resume_overrides))  # type: ignore[attr-defined]
+    stored = resume_config(student(name).config.from_dict(doc["config"]), resume_overrides)
     if index_sha != doc.get("data_index_sha256"):
         raise ResumeError(f"--resume: the index of {data} differs from the run's ({doc.get('data')})")
     return stored
@@ -510,9 +540,10 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
           data_progress: Callable[[int, int], None] | None = None,
           progress: Callable[[int, int, float, str], None] | None = None) -> dict[str, Any]:
     """Train (or with ``resume`` continue) student ``name`` on the collection ``data`` into ``out``;
-    ``resume`` uses the run's stored config (``cfg`` is ignored) with ``resume_overrides`` of
-    :data:`RESUMABLE_KEYS` applied; ``session_steps`` stops this session after that many optimizer
-    steps (state saved). Returns the last metrics row.
+    ``resume`` uses the run's stored config (``cfg`` is ignored) with ``resume_overrides`` (the nested
+    ``--set`` form, e.g. ``{"train": {"wall_budget_s": 600}}``) checked by :func:`resume_config`: equal
+    values are no-ops, differing ones allowed for :data:`RESUMABLE_KEYS` only; ``session_steps`` stops
+    this session after that many optimizer steps (state saved). Returns the last metrics row.
 
     Every episode file of ``data`` is checked against its index's sha256 before the first step
     (:mod:`tt_data.integrity`; ``data_progress(bytes_done, bytes_total)`` follows it) unless

@@ -267,7 +267,68 @@ def test_resume_equals_an_uninterrupted_run(demo, tmp_path):
     with pytest.raises(ValueError, match="already holds a run"):
         train("tcp", cfg, demo, tmp_path / "a", log=lambda m: None)
     with pytest.raises(ValueError, match="train.lr cannot change on resume"):
-        train("tcp", cfg, demo, tmp_path / "a", resume=True, resume_overrides={"lr": 1.0}, log=lambda m: None)
+        train("tcp", cfg, demo, tmp_path / "a", resume=True, resume_overrides={"train": {"lr": 1.0}}, log=lambda m: None)
+
+
+def test_resume_takes_a_set_equal_to_the_stored_value_and_refuses_a_differing_one_outside_the_list():
+    from students.train import ResumeError, resume_config
+    from tt_envs.config import parse_set_options
+
+    stored = tiny_cfg(epochs=1)
+    # the run's own --set options, as the shell gives them: ints for floats, lists for tuples, a quoted "off"
+    same = parse_set_options(["train.epochs=1", "train.lr=0.001", "train.wall_budget_s=7200", 'train.teacher_init="off"',
+                              "model.image.crop=[0,0,64,128]", "model.image.source_hw=[64,128]", "loss.feature_norm=rms",
+                              "loss.action=1", "control.turn_n=40"])
+    assert resume_config(stored, same) == stored and resume_config(stored, {}) == stored
+    for sets, key, was, gave in ((["loss.recovery_acc=masked"], "loss.recovery_acc", "'teacher'", "'masked'"),
+                                 (["train.lr=0.01"], "train.lr", "0.001", "0.01"),
+                                 (["model.image.crop=[0,0,64,96]"], "model.image.crop", "[0, 0, 64, 128]", "[0, 0, 64, 96]")):
+        with pytest.raises(ResumeError) as e:
+            resume_config(stored, parse_set_options(sets + ["train.epochs=1"]))
+        assert str(e.value).startswith(f"--resume: {key} cannot change on resume (the run has {was}, --set gave {gave}; "
+                                       "only train.closed_loop_every, train.closed_loop_suite, train.wall_budget_s, ")
+    with pytest.raises(ResumeError, match=r"loss.recovery_acc cannot .*; train.epochs differ too;"):
+        resume_config(stored, parse_set_options(["loss.recovery_acc=masked", "train.epochs=3"]))
+    # a differing train key of the list is applied, nothing else moves
+    new = resume_config(stored, parse_set_options(["train.wall_budget_s=60", "train.num_workers=0", "loss.feature_norm=rms"]))
+    assert new.train.wall_budget_s == 60.0 and new == stored.replace(train=stored.train.replace(wall_budget_s=60.0))
+    with pytest.raises(ConfigError, match="loss.recovery_acc"):
+        resume_config(stored, parse_set_options(["loss.recovery_acc=bogus"]))
+    with pytest.raises(ConfigError, match="unknown key"):
+        resume_config(stored, parse_set_options(["loss.bogus=1"]))
+
+
+def test_the_original_command_with_resume_appended_continues_the_run(demo, tmp_path, capsys):
+    from tt_cli.main import main
+
+    run = tmp_path / "run"
+    sets = ["model.backbone_depth=18", "model.backbone_width=8", "model.norm=group", "model.image_embed=32",
+            "model.measurement_hidden=16", "model.dropout=0.0", "model.image.source_hw=[64,128]", "model.image.crop=[0,0,64,128]",
+            "train.batch_size=8", "train.epochs=3", "train.num_workers=0", "train.torch_threads=1", "train.log_every_steps=1",
+            'train.teacher_init="off"', "train.val_fraction=0.2", "loss.feature_norm=rms"]
+    cmd = ["student", "train", "--model", "tcp", "--data", str(demo), "--out", str(run), "--trust-data"]
+    for x in sets:
+        cmd += ["--set", x]
+
+    def step() -> int:
+        return int(torch.load(run / "state.pt", map_location="cpu", weights_only=False)["progress"]["step"])
+
+    assert main(cmd + ["--steps", "2"]) == 0
+    stored = (run / "config.json").read_text()
+    capsys.readouterr()
+    assert main(cmd + ["--resume", "--steps", "1"]) == 0, capsys.readouterr().err
+    assert step() == 3 and (run / "config.json").read_text() == stored
+    assert "stopped after --steps 1 at step 3 " in capsys.readouterr().out
+    for extra, msg in ((["--set", "loss.recovery_acc=masked"], "loss.recovery_acc cannot change on resume (the run has 'teacher', "
+                        "--set gave 'masked'; only train.closed_loop_every"),
+                       (["--set", "train.lr=0.01"], "train.lr cannot change on resume (the run has 0.0003, --set gave 0.01;")):
+        assert main(cmd + extra + ["--resume", "--steps", "1"]) == 2
+        assert msg in " ".join(capsys.readouterr().err.split())
+    assert step() == 3
+    # a differing key of the list is applied: a spent wall budget stops the session after one step
+    assert main(cmd + ["--set", "train.wall_budget_s=1e-9", "--resume"]) == 0
+    assert "stopped at the wall budget (train.wall_budget_s = 1e-09) at step 4 " in capsys.readouterr().out
+    assert step() == 4 and (run / "config.json").read_text() == stored
 
 
 def test_init_from_starts_at_the_checkpoints_weights_and_refuses_another_model_config(demo, tmp_path):
