@@ -124,9 +124,6 @@ class TCPLossConfig(ConfigModel):
     future_action: float = 1.0
     future_feature: float = 0.05
     waypoint: float = 1.0
-    recovery_acc: Literal["teacher", "masked"] = Field(
-        "teacher", description="a recovery view's acc label (tt_data view_shift): the teacher's at the shifted pose, or masked "
-        "(its steer label and waypoints still supervise)")
 
 
 class TCPControlConfig(ConfigModel):

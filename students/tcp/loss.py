@@ -8,10 +8,6 @@
     future_feature the feature MSE of each future step, averaged                   × 0.05
     waypoint       L1 of the 4 waypoints                                            × 1
 
-With ``recovery_acc: masked`` a recovery view's acc label leaves the action term (its steer label stays):
-the teacher's brake at a pose the ego never stood in, 1 m beside a pedestrian it passed, is a weaker
-lesson in braking than the steering back is in steering.
-
 Labels past an episode's end (``future_valid`` False) are left out of every term that uses them; the
 future teacher labels also where a recovery view is involved (``future_label_valid``,
 :class:`tt_data.dataset.DemoDataset`), the waypoints not.
@@ -32,13 +28,7 @@ def tcp_loss(pred: dict[str, torch.Tensor], batch: dict[str, torch.Tensor], w: T
     """(total, {term: weighted value}) for one batch."""
     la, lb = batch["label_alpha"].float(), batch["label_beta"].float()
     terms: dict[str, torch.Tensor] = {}
-    kl = beta_kl(la, lb, pred["alpha"], pred["beta"])  # (N, 2): acc, steer
-    if w.recovery_acc == "masked":
-        keep = torch.ones_like(kl, dtype=torch.bool)
-        keep[:, 0] = ~batch["view_shift"].bool().any(-1)
-        terms["action"] = masked_mean(kl, keep) * w.action
-    else:
-        terms["action"] = kl.mean() * w.action
+    terms["action"] = beta_kl(la, lb, pred["alpha"], pred["beta"]).mean() * w.action  # acc and steer
     terms["speed"] = F.l1_loss(pred["speed"], batch["speed"].float()) * w.speed
     v = batch["teacher_value"].float()
     terms["value"] = (F.mse_loss(pred["value_traj"], v) + F.mse_loss(pred["value_ctrl"], v)) * w.value

@@ -86,14 +86,6 @@ def test_tcp_loss_terms_on_hand_made_tensors():
     _, t2 = tcp_loss(pred, batch, w)
     assert t2["future_feature"] == pytest.approx(4.0 * 0.05) and t2["future_action"] == pytest.approx(0.0, abs=1e-6)
     assert t2["waypoint"] == pytest.approx((2 * 2 * 3.0 + 4 * 2 * 1.0) / 12)  # row 0's 2 valid steps count
-    # recovery_acc masked: row 0's acc label leaves the action term, its steer label and the other rows' stay
-    batch["view_shift"] = torch.tensor([[0.5, 0.02], [0.0, 0.0]])
-    batch["label_alpha"] = torch.tensor([[9.0, 2.0], [2.0, 2.0]])  # only row 0's acc label is off
-    assert tcp_loss(pred, batch, w)[1]["action"] > 0.01
-    w_off = w.model_copy(update={"recovery_acc": "masked"})
-    assert tcp_loss(pred, batch, w_off)[1]["action"] == pytest.approx(0.0, abs=1e-6)
-    batch["label_alpha"] = torch.tensor([[2.0, 9.0], [2.0, 2.0]])  # row 0's steer label still counts
-    assert tcp_loss(pred, batch, w_off)[1]["action"] > 0.01
 
 
 # --- control ------------------------------------------------------------------------------------
@@ -280,20 +272,20 @@ def test_resume_takes_a_set_equal_to_the_stored_value_and_refuses_a_differing_on
                               "model.image.crop=[0,0,64,128]", "model.image.source_hw=[64,128]", "loss.feature_norm=rms",
                               "loss.action=1", "control.turn_n=40"])
     assert resume_config(stored, same) == stored and resume_config(stored, {}) == stored
-    for sets, key, was, gave in ((["loss.recovery_acc=masked"], "loss.recovery_acc", "'teacher'", "'masked'"),
+    for sets, key, was, gave in ((["loss.feature_norm=none"], "loss.feature_norm", "'rms'", "'none'"),
                                  (["train.lr=0.01"], "train.lr", "0.001", "0.01"),
                                  (["model.image.crop=[0,0,64,96]"], "model.image.crop", "[0, 0, 64, 128]", "[0, 0, 64, 96]")):
         with pytest.raises(ResumeError) as e:
             resume_config(stored, parse_set_options(sets + ["train.epochs=1"]))
         assert str(e.value).startswith(f"--resume: {key} cannot change on resume (the run has {was}, --set gave {gave}; "
                                        "only train.closed_loop_every, train.closed_loop_suite, train.wall_budget_s, ")
-    with pytest.raises(ResumeError, match=r"loss.recovery_acc cannot .*; train.epochs differ too;"):
-        resume_config(stored, parse_set_options(["loss.recovery_acc=masked", "train.epochs=3"]))
+    with pytest.raises(ResumeError, match=r"loss.feature_norm cannot .*; train.epochs differ too;"):
+        resume_config(stored, parse_set_options(["loss.feature_norm=none", "train.epochs=3"]))
     # a differing train key of the list is applied, nothing else moves
     new = resume_config(stored, parse_set_options(["train.wall_budget_s=60", "train.num_workers=0", "loss.feature_norm=rms"]))
     assert new.train.wall_budget_s == 60.0 and new == stored.replace(train=stored.train.replace(wall_budget_s=60.0))
-    with pytest.raises(ConfigError, match="loss.recovery_acc"):
-        resume_config(stored, parse_set_options(["loss.recovery_acc=bogus"]))
+    with pytest.raises(ConfigError, match="loss.feature_norm"):
+        resume_config(stored, parse_set_options(["loss.feature_norm=bogus"]))
     with pytest.raises(ConfigError, match="unknown key"):
         resume_config(stored, parse_set_options(["loss.bogus=1"]))
 
@@ -319,8 +311,8 @@ def test_the_original_command_with_resume_appended_continues_the_run(demo, tmp_p
     assert main(cmd + ["--resume", "--steps", "1"]) == 0, capsys.readouterr().err
     assert step() == 3 and (run / "config.json").read_text() == stored
     assert "stopped after --steps 1 at step 3 " in capsys.readouterr().out
-    for extra, msg in ((["--set", "loss.recovery_acc=masked"], "loss.recovery_acc cannot change on resume (the run has 'teacher', "
-                        "--set gave 'masked'; only train.closed_loop_every"),
+    for extra, msg in ((["--set", "loss.feature_norm=none"], "loss.feature_norm cannot change on resume (the run has 'rms', "
+                        "--set gave 'none'; only train.closed_loop_every"),
                        (["--set", "train.lr=0.01"], "train.lr cannot change on resume (the run has 0.0003, --set gave 0.01;")):
         assert main(cmd + extra + ["--resume", "--steps", "1"]) == 2
         assert msg in " ".join(capsys.readouterr().err.split())
