@@ -11,6 +11,8 @@ Modules (importing the package imports nothing; torch only where a network runs)
 * :mod:`teacher.policy` — :class:`~teacher.policy.RoachPolicy` and :func:`~teacher.policy.export_features`;
 * :mod:`teacher.dagger` — the DAgger warm start (store, labels, collect, update, loop);
 * :mod:`teacher.ppo` — SB3 PPO: model, env workers, callbacks;
+* :mod:`teacher.finetune` — :class:`~teacher.finetune.FinetunePPO`: PPO from the clone with a critic warm-up
+  and an annealed KL toward the clone;
 * :mod:`teacher.pipeline` — the whole recipe within a time budget, resumable;
 * :mod:`teacher.run_dir` — :class:`~teacher.run_dir.RunDir`, the paths of a run folder;
 * :mod:`teacher.checkpoint` — the one checkpoint loader;

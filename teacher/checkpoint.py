@@ -21,7 +21,7 @@ from teacher.bev import TeacherBevSpec, make_renderer, render_bev, roach_state
 from tt_envs.sensors.bev import BevRenderer
 from teacher.config import EnvConfig, RewardConfig, TeacherConfig, drop_removed
 
-__all__ = ["PACKAGED_CHECKPOINT", "Teacher", "load_teacher", "read_checkpoint", "policy_state", "load_policy_weights", "load_model",
+__all__ = ["PACKAGED_CHECKPOINT", "Teacher", "load_teacher", "read_checkpoint", "policy_state", "load_policy_weights", "load_model", "saved_by_finetune",
            "checkpoint_meta", "parse_meta"]
 
 #: the shipped teacher (``thinktwice teacher ship`` writes it, the ``roach`` agent's default)
@@ -94,14 +94,30 @@ def load_policy_weights(policy, path: str | os.PathLike) -> None:
     policy.load_state_dict(policy_state(path))
 
 
+def saved_by_finetune(path: str | os.PathLike) -> bool:
+    """Was the zip at ``path`` saved by :class:`teacher.finetune.FinetunePPO` (its data has the marker key)?"""
+    import json
+    import zipfile
+
+    from teacher.finetune import FINETUNE_MARKER
+
+    with zipfile.ZipFile(path) as z:
+        return FINETUNE_MARKER in json.loads(z.read("data"))
+
+
 def load_model(path: str | os.PathLike, env=None):
-    """The whole PPO model (optimizer, step count, ``teacher_meta``) to go on training or to re-save."""
+    """The whole PPO model (optimizer, step count, ``teacher_meta``) to go on training or to re-save:
+    a :class:`teacher.finetune.FinetunePPO` (its clone and schedule included) when that class saved it,
+    else SB3's ``PPO``."""
     from stable_baselines3 import PPO
+
+    from teacher.finetune import FinetunePPO
 
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"checkpoint: {p} does not exist")
-    return PPO.load(p, env=env, device="cpu")
+    cls = FinetunePPO if saved_by_finetune(p) else PPO
+    return cls.load(p, env=env, device="cpu")
 
 
 def load_teacher(path: str | os.PathLike, *, torch_threads: int | None = 1, device: str = "cpu") -> Teacher:

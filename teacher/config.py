@@ -35,8 +35,8 @@ from tt_envs import constants as C
 from tt_envs.config import ConfigError, ConfigModel, deep_update
 from tt_envs.towns import HELDOUT_TOWNS, TRAINING_TOWNS, check_town_name, heldout_of
 
-__all__ = ["TRAIN_TOWNS", "HELDOUT_TOWNS", "DEFAULT_CONFIG", "REMOVED_KEYS", "PPOConfig", "PolicyConfig",
-           "RewardConfig", "EnvConfig", "BCConfig", "TrainConfig", "TeacherConfig", "load_config", "drop_removed", "from_legacy", "LEGACY_ENV_ID"]
+__all__ = ["TRAIN_TOWNS", "HELDOUT_TOWNS", "DEFAULT_CONFIG", "REMOVED_KEYS", "FINETUNE_KEYS", "PPOConfig",
+           "PolicyConfig", "RewardConfig", "EnvConfig", "BCConfig", "TrainConfig", "TeacherConfig", "load_config", "drop_removed", "from_legacy", "LEGACY_ENV_ID"]
 
 #: the towns the teacher trains in and the held-out test town (the benchmark's own lists)
 TRAIN_TOWNS = TRAINING_TOWNS
@@ -60,8 +60,14 @@ NonNegFloat = Annotated[float, Field(strict=True, ge=0.0, allow_inf_nan=False)]
 Share = Annotated[float, Field(strict=True, ge=0.0, le=1.0)]
 
 
+#: the keys of PPOConfig that :class:`teacher.finetune.FinetunePPO` takes (not plain PPO's arguments)
+FINETUNE_KEYS = ("critic_warmup_ev", "critic_warmup_max_steps", "clone_kl_coef", "clone_kl_anneal_steps")
+
+
 class PPOConfig(ConfigModel):
-    """SB3 PPO's arguments (their SB3 names) plus the run length and the number of env workers."""
+    """SB3 PPO's arguments (their SB3 names) plus the run length, the number of env workers and the
+    fine-tuning from the warm start (:data:`FINETUNE_KEYS`, :mod:`teacher.finetune`: a critic warm-up and
+    an annealed KL toward the clone; with both off the model is plain SB3 ``PPO``)."""
 
     n_envs: PosCount = 2
     n_timesteps: Count = 0
@@ -79,10 +85,37 @@ class PPOConfig(ConfigModel):
     max_grad_norm: PosFloat = 0.5
     target_kl: PosFloat | None = 0.01
     stats_window_size: PosCount = 100
+    # value-only updates on the clone's rollouts until their explained variance reaches critic_warmup_ev,
+    # for at most critic_warmup_max_steps env steps (0: no warm-up)
+    critic_warmup_ev: Annotated[float, Field(strict=True, gt=0.0, le=1.0)] = 0.5
+    critic_warmup_max_steps: Count = 0
+    # weight of KL(clone || policy) in the loss at the warm-up's end (0: off), falling linearly to 0
+    # over clone_kl_anneal_steps env steps
+    clone_kl_coef: NonNegFloat = 0.0
+    clone_kl_anneal_steps: PosCount = 1_000_000
+
+    @model_validator(mode="after")
+    def _warmup_of_whole_rollouts(self) -> "PPOConfig":
+        rollout = self.n_steps * self.n_envs
+        if 0 < self.critic_warmup_max_steps < rollout:
+            raise ValueError(f"critic_warmup_max_steps: {self.critic_warmup_max_steps} is less than one rollout "
+                             f"(n_steps x n_envs = {rollout}), so no update would be a warm-up; "
+                             f"give 0 (no warm-up) or at least {rollout}")
+        return self
+
+    @property
+    def finetunes(self) -> bool:
+        """Is either fine-tuning mechanism on (then the model is :class:`teacher.finetune.FinetunePPO`)?"""
+        return self.critic_warmup_max_steps > 0 or self.clone_kl_coef > 0
 
     def sb3_kwargs(self) -> dict[str, Any]:
-        """The arguments of :class:`stable_baselines3.PPO` (all but ``n_envs`` / ``n_timesteps``)."""
-        return self.model_dump(exclude={"n_envs", "n_timesteps"})
+        """The arguments of :class:`stable_baselines3.PPO` (all but ``n_envs`` / ``n_timesteps`` and the
+        fine-tuning keys)."""
+        return self.model_dump(exclude={"n_envs", "n_timesteps", *FINETUNE_KEYS})
+
+    def finetune_kwargs(self) -> dict[str, Any]:
+        """The extra arguments of :class:`teacher.finetune.FinetunePPO`."""
+        return {k: getattr(self, k) for k in FINETUNE_KEYS}
 
 
 class PolicyConfig(ConfigModel):

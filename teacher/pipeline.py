@@ -5,7 +5,8 @@
 1. the DAgger warm start (:mod:`teacher.dagger`, when ``bc.enabled``) on one in-process env, every
    iteration (and the anneal) scored on ``train.eval_suite``;
 2. SB3 PPO (:mod:`teacher.ppo`) for ``ppo.n_timesteps`` steps on ``ppo.n_envs`` workers, warm-started
-   from the DAgger policy, with step checkpoints and an evaluation every ``train.eval_freq`` steps;
+   from the DAgger policy (with the ``ppo`` fine-tuning keys: a critic warm-up and a KL toward that
+   policy, :mod:`teacher.finetune`), with step checkpoints and an evaluation every ``train.eval_freq`` steps;
 3. ``final.zip``: PPO's last policy, or the warm start's when PPO has no steps or no time left.
 
 Every evaluation is a row of ``evals.csv``; the best by DS is copied to ``best.zip`` (``best.json``).
@@ -170,7 +171,7 @@ def train(config: str | Path | Mapping | TeacherConfig | None = None, out: str |
     bc_final: Path | None = None
     if ck is None and bc_cfg.enabled:
         env = make_single_env(cfg.replace(reward=cfg.reward.replace(blocked_s=bc_cfg.blocked_s)))
-        model = build_model(cfg, spaces_env(env), verbose=0, source=source)
+        model = build_model(cfg, spaces_env(env), verbose=0, source=source, finetune=False)
 
         def after(k: int, _m) -> dict:
             if not t.eval_after_bc_iterations and k != bc_cfg.iterations - 1:

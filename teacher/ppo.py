@@ -2,7 +2,9 @@
 
 :func:`build_model` builds ``PPO`` with :class:`~teacher.policy.RoachPolicy` from a
 :class:`~teacher.config.TeacherConfig` and attaches ``teacher_meta`` (:func:`teacher.checkpoint.checkpoint_meta`)
-so every saved zip carries the raster it was trained on. The callbacks are plain classes that get the
+so every saved zip carries the raster it was trained on. With a fine-tuning key of ``ppo`` on (a critic
+warm-up or a KL toward the clone, :attr:`~teacher.config.PPOConfig.finetunes`) the model is
+:class:`~teacher.finetune.FinetunePPO`, otherwise plain SB3 ``PPO``. The callbacks are plain classes that get the
 run folder, the evaluation book and the clock from :mod:`teacher.pipeline`.
 """
 
@@ -23,6 +25,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 from teacher.checkpoint import checkpoint_meta
 from teacher.config import TeacherConfig
 from teacher.env import MultiTownEnv, make_env_fn
+from teacher.finetune import FinetunePPO
 from teacher.run_dir import RunDir
 
 __all__ = ["policy_class", "build_model", "make_single_env", "make_vec_env", "spaces_env", "run_logger",
@@ -36,9 +39,12 @@ def policy_class(path: str) -> type:
 
 
 def build_model(cfg: TeacherConfig, env, *, seed: int | None = None, verbose: int | None = None,
-                source: str | None = None) -> PPO:
-    """A fresh PPO on ``env`` with the config's policy and arguments, ``teacher_meta`` attached."""
-    model = PPO(
+                source: str | None = None, finetune: bool = True) -> PPO:
+    """A fresh PPO on ``env`` with the config's policy and arguments, ``teacher_meta`` attached:
+    :class:`~teacher.finetune.FinetunePPO` when ``cfg.ppo.finetunes`` (and ``finetune``), else SB3's ``PPO``
+    (``finetune=False``: the DAgger phase's model, which only holds the weights)."""
+    cls, extra = (FinetunePPO, cfg.ppo.finetune_kwargs()) if finetune and cfg.ppo.finetunes else (PPO, {})
+    model = cls(
         policy_class(cfg.policy.cls),
         env,
         policy_kwargs=cfg.policy.sb3_kwargs(),
@@ -46,6 +52,7 @@ def build_model(cfg: TeacherConfig, env, *, seed: int | None = None, verbose: in
         verbose=int(verbose if verbose is not None else cfg.train.verbose),
         device="cpu",
         **cfg.ppo.sb3_kwargs(),
+        **extra,
     )
     model.teacher_meta = checkpoint_meta(cfg, source)
     return model

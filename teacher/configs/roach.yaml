@@ -18,6 +18,10 @@ ppo:
   max_grad_norm: 0.5
   target_kl: 0.01
   stats_window_size: 100
+  critic_warmup_ev: 0.5          # critic warm-up (teacher.finetune): value-only updates until this EV,
+  critic_warmup_max_steps: 0     #   for at most this many env steps (0: no warm-up)
+  clone_kl_coef: 0.0             # KL toward the clone at the warm-up's end (0: off),
+  clone_kl_anneal_steps: 1000000 #   falling linearly to 0 over this many env steps
 
 policy:
   cls: teacher.policy:RoachPolicy
