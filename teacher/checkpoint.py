@@ -10,7 +10,9 @@ torch / stable-baselines3 are imported on first use: the ``roach`` agent imports
 
 from __future__ import annotations
 
+import json
 import os
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -96,9 +98,6 @@ def load_policy_weights(policy, path: str | os.PathLike) -> None:
 
 def saved_by_finetune(path: str | os.PathLike) -> bool:
     """Was the zip at ``path`` saved by :class:`teacher.finetune.FinetunePPO` (its data has the marker key)?"""
-    import json
-    import zipfile
-
     from teacher.finetune import FINETUNE_MARKER
 
     with zipfile.ZipFile(path) as z:
