@@ -1,4 +1,4 @@
-"""``thinktwice eval | drive | merge``: score agents under CARLA Leaderboard 1.0 rules."""
+"""``thinktwice eval | drive | merge | compare``: score agents under CARLA Leaderboard 1.0 rules, and compare two runs."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.progress import LiveProgress, on_stop
 from tt_envs.sensors.suite import SensorSuite, SuiteConfig
 from tt_envs.sensors.weather import WeatherSpec
-from tt_leaderboard import evaluate_route, merge_results, preflight_agent, run_suite, suite_jobs
+from tt_leaderboard import compare_results, evaluate_route, merge_results, preflight_agent, run_suite, suite_jobs
 from tt_leaderboard.records import RECORDS_DIR
 
 console = Console()
@@ -144,6 +144,62 @@ def drive(
 def merge(out: Path = typer.Argument(..., help="merged output folder"), inputs: list[Path] = typer.Argument(..., help="shard folders"), total: int | None = typer.Option(None, help="records in the full suite")) -> None:
     """Merge the record folders of sharded runs into one result."""
     _print_results(merge_results(out, list(inputs), total), None)
+
+
+def compare(
+    a: Path = typer.Argument(..., metavar="A", help="run A: a folder of thinktwice eval --out, its results.json, or a teacher diagnose --out JSON"),
+    b: Path = typer.Argument(..., metavar="B", help="run B, of the same suite"),
+    common: bool = typer.Option(False, "--common", help="compare the records both runs hold (default: refuse runs whose records differ)"),
+    per_route: bool = typer.Option(False, "--per-route", help="add one line per pair: route, rep, DS A, DS B, B - A"),
+    as_json: bool = typer.Option(False, "--json", help="print the comparison as one JSON document"),
+) -> None:
+    """Compare two runs of one suite route by route: the paired B - A differences of DS, RC and IS
+    (mean, standard error, 95 % t interval, records better / worse / equal) and the infraction totals."""
+    res = compare_results(a, b, common=common)
+    for w in res["warnings"]:
+        typer.echo(f"warning: {w}", err=True)
+    if not per_route:
+        res.pop("pairs")
+    typer.echo(json.dumps(res, indent=1) if as_json else "\n".join(compare_lines(res)))
+
+
+def compare_lines(res: dict) -> list[str]:
+    """The text of :func:`compare` (``res`` from :func:`~tt_leaderboard.records.compare_results`)."""
+
+    def who(side: str) -> str:
+        r = res[side]
+        fmt = {"eval": "eval folder", "results": "results.json", "diagnose": "diagnose report"}[r["format"]]
+        cfg = f" (config {r['agent_config_digest']})" if r.get("agent_config_digest") else ""
+        return f"{side.upper()}: {r['path']}  {fmt}, agent {r['agent']}{cfg}, suite {r['suite']}, {r['records']} records"
+
+    n, iv = res["paired"], res["interval"]
+    ci_head = f"95% CI (t, {iv['df']} df)" if iv["df"] is not None else "95% CI"
+    lines = [who("a"), who("b"), f"paired records: {n} (by route, repetition)", "",
+             f"{'':4}{'mean A':>9}{'mean B':>9}{'B - A':>9}{'SE':>8}   {ci_head:<22}better / worse / equal (B vs A)"]
+    for name, m in res["metrics"].items():
+        f = "{:+.3f}" if name == "IS" else "{:+.2f}"
+        g = "{:.3f}" if name == "IS" else "{:.2f}"
+        ci = "[" + ", ".join(f.format(v) for v in m["ci95"]) + "]" if m["ci95"] is not None else "- (one pair)"
+        se = g.format(m["se"]) if m["se"] is not None else "-"
+        lines.append(f"{name:<4}{g.format(m['mean_a']):>9}{g.format(m['mean_b']):>9}{f.format(m['mean_diff']):>9}{se:>8}   "
+                     f"{ci:<22}{m['b_better']} / {m['b_worse']} / {m['equal']}")
+    inf = res["infractions"]
+    lines.append("")
+    if inf is None:
+        lines.append(f"infractions: {res['infractions_note']}")
+    else:
+        width = max([len(k) for k in inf["kinds"]] + [len("infractions (totals)")])
+        per_km = inf["driven_km_a"] is not None and inf["driven_km_b"] is not None
+        lines.append(f"{'infractions (totals)':<{width}}{'A':>7}{'B':>7}{'B - A':>7}" + (f"{'A /km':>9}{'B /km':>9}" if per_km else ""))
+        for k, v in inf["kinds"].items():
+            diff = f"{v['diff']:+d}" if v["diff"] else "0"
+            lines.append(f"{k:<{width}}{v['a']:>7}{v['b']:>7}{diff:>7}" + (f"{v['a_per_km']:>9.3f}{v['b_per_km']:>9.3f}" if per_km else ""))
+        if per_km:
+            lines.append(f"driven km: A {inf['driven_km_a']:.3f}, B {inf['driven_km_b']:.3f} (sum of RC/100 x route length)")
+    if "pairs" in res:
+        lines += ["", f"{'route':<12}{'rep':>4}{'DS A':>9}{'DS B':>9}{'B - A':>9}"]
+        lines += [f"{p['route']:<12}{p['repetition']:>4}{p['ds_a']:>9.2f}{p['ds_b']:>9.2f}{p['diff']:>+9.2f}" for p in res["pairs"]]
+    return lines
 
 
 def _print_results(results: dict, wall: float | None) -> None:

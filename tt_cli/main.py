@@ -6,6 +6,7 @@
 ``eval``                    score an agent on a suite under CARLA Leaderboard 1.0 rules
 ``drive``                   drive one route of a suite (optionally to a dashboard video)
 ``merge``                   join the record folders of sharded ``eval`` runs
+``compare A B``             two runs of a suite, route by route: paired B − A of DS / RC / IS
 ``routes generate|show|…``  the benchmark route / scenario files
 ``teacher train|select|…``  the Roach-like privileged teacher
 ``collect``                 the demonstration dataset (teacher + emergency brake)
@@ -27,7 +28,7 @@ from typer.exceptions import TyperException
 from rich.console import Console
 
 from teacher.cli import teacher_app
-from tt_cli.leaderboard import drive, eval_, merge
+from tt_cli.leaderboard import compare, drive, eval_, merge
 from tt_cli.routes import routes_app
 from tt_cli.sim import simulate
 from tt_cli.towns import towns_app
@@ -70,6 +71,7 @@ app.command()(simulate)
 app.command("eval")(eval_)
 app.command()(drive)
 app.command()(merge)
+app.command()(compare)
 app.add_typer(routes_app, name="routes")
 app.add_typer(teacher_app, name="teacher")
 app.command("collect")(collect_cmd)

@@ -9,7 +9,8 @@ Module map (CARLA Leaderboard 1.0 semantics, SPEC §2–§5):
   :func:`global_plans`.
 - ``route``: one record: :class:`Job`, :func:`world_for`, :func:`drive_record` (the one driving loop),
   :func:`evaluate_route`, :func:`preflight_agent`.
-- ``records``: the records folder: atomic writes, resume checks, :func:`merge_results`.
+- ``records``: the records folder: atomic writes, resume checks, :func:`merge_results`, and
+  :func:`compare_results` (two runs of a suite, paired record by record).
 - ``workers``: the process and Ray worker pools.
 - ``runner``: :func:`run_suite`, the parallel, resumable, shardable suite runner.
 
@@ -19,7 +20,8 @@ The rules, scoring, benchmark suites and route files the runner reads stay in
 """
 
 from tt_leaderboard.agent import Agent, AgentFactory, Control, SensorConfigError, validate_sensors
-from tt_leaderboard.records import RECORD_KEYS, RECORDS_DIR, UNREADABLE_DIR, RecordMismatchError, merge_results, write_results
+from tt_leaderboard.records import (RECORD_KEYS, RECORDS_DIR, UNREADABLE_DIR, RecordMismatchError, compare_results, load_run,
+                                    merge_results, write_record, write_results)
 from tt_leaderboard.route import (FAIL_SIMULATION, FAIL_STEP_LIMIT, AgentSetupError, Job, agent_config_digest,
                                   crashed_record, drive_record, evaluate_route, preflight_agent, suite_jobs, world_for)
 from tt_leaderboard.runner import check_suite, run_suite
@@ -41,10 +43,12 @@ __all__ = [
     "SensorInterface",
     "agent_config_digest",
     "check_suite",
+    "compare_results",
     "crashed_record",
     "drive_record",
     "evaluate_route",
     "global_plans",
+    "load_run",
     "merge_results",
     "preflight_agent",
     "register_sensor_provider",
@@ -52,5 +56,6 @@ __all__ = [
     "suite_jobs",
     "validate_sensors",
     "world_for",
+    "write_record",
     "write_results",
 ]

@@ -25,16 +25,15 @@ returns the LB 1.0 record. Everything else is plumbing, which :func:`run_suite` 
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Callable
 
-from tt_envs.fileio import atomic_write_bytes
 from tt_envs.leaderboard.benchmarks import Suite, load_benchmarks
 from tt_envs.leaderboard.routes_io import check_planned_route
 from tt_envs.leaderboard.scoring import aggregate
 from tt_leaderboard.agent import AgentFactory
-from tt_leaderboard.records import RECORDS_DIR, check_writable, entry_hint, record_files, resumable_records, write_results
+from tt_leaderboard.records import (RECORDS_DIR, check_writable, entry_hint, record_files, resumable_records, write_record,
+                                    write_results)
 from tt_leaderboard.route import (FAIL_SIMULATION, Job, agent_config_digest, crashed_record, evaluate_route, plain,
                                   preflight_agent, suite_jobs)
 from tt_leaderboard.workers import RayWorkers, Workers
@@ -100,7 +99,7 @@ def run_suite(
         done[job.index] = rec
         count += 1
         if out_dir is not None:
-            atomic_write_bytes(out_dir / RECORDS_DIR / job.filename, json.dumps(rec, indent=1).encode())
+            write_record(out_dir, job.filename, rec)
         if progress:
             progress(count, len(jobs))
 
