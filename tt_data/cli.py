@@ -19,7 +19,7 @@ from tt_data.index import read_index
 from tt_data.minari_export import export_minari
 from tt_data.schema import CollectConfig
 from tt_data.show import draw_frame
-from tt_data.stats import collection_stats, verify_collection
+from tt_data.stats import beta_concentration, collection_stats, verify_collection
 from tt_envs.config import deep_update, parse_set_options
 from tt_envs.progress import LiveProgress, on_stop
 
@@ -107,10 +107,14 @@ def collect_stop_report(out: Path, asked: int) -> str:
 
 @data_app.command("stats")
 def stats_cmd(data: Path = typer.Argument(..., help="collection folder"),
-              as_json: bool = typer.Option(False, "--json", help="print JSON")) -> None:
+              as_json: bool = typer.Option(False, "--json", help="print JSON"),
+              betas: bool = typer.Option(False, "--betas", help="also the median alpha + beta of the teacher's acc and "
+                                         "steer Betas over the kept frames (reads every episode's measurements)")) -> None:
     """Frames, episodes, bytes per frame (by field), towns, drivers, drop counts."""
 
     s = collection_stats(data)
+    if betas:
+        s["teacher_beta_concentration"] = beta_concentration(data)
     if as_json:
         typer.echo(json.dumps(s, indent=1))
         return
@@ -124,6 +128,10 @@ def stats_cmd(data: Path = typer.Argument(..., help="collection folder"),
     typer.echo(f"episode ends: {s['episode_ends']}; dropped frames: {s['dropped_frames']}; "
                f"emergency-brake frames: {s['emergency_brake_frames']}"
                + (f"; critical (learner-driven) frames: {s['critical_frames']}" if s["critical_frames"] else ""))
+    if betas:
+        c = s["teacher_beta_concentration"]
+        typer.echo(f"teacher Beta concentration (median alpha + beta over {c['frames']:,} kept frames): "
+                   f"acc {c['acc']:.1f}, steer {c['steer']:.1f}")
 
 
 @data_app.command("verify")

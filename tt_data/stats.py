@@ -6,12 +6,13 @@ from pathlib import Path
 from typing import Any
 
 import h5py
+import numpy as np
 import hdf5plugin  # noqa: F401 - registers the Blosc filter for reading
 
 from tt_data.episode import EpisodeFile, ShardError, sha256_file
 from tt_data.index import read_index
 
-__all__ = ["collection_stats", "verify_collection"]
+__all__ = ["collection_stats", "beta_concentration", "verify_collection"]
 
 
 def _index(root: Path) -> dict:
@@ -55,6 +56,26 @@ def collection_stats(root: str | Path, by_field: bool = True) -> dict[str, Any]:
         sizes["hdf5_overhead"] = int(doc["bytes"]) - total
         out["bytes_per_frame_by_field"] = {k: round(v / max(frames, 1), 1) for k, v in sorted(sizes.items(), key=lambda kv: -kv[1])}
     return out
+
+
+def beta_concentration(root: str | Path) -> dict[str, Any]:
+    """Median α + β of the teacher's acc and steer Betas (``teacher_alpha`` + ``teacher_beta``, the
+    network's, before any emergency-brake label) over the kept frames of a collection. The
+    concentration says how sharp the distillation targets are: Roach's are soft (tens), a clone of
+    a deterministic expert's can be in the thousands, and the students' action KL to a sharp Beta is
+    ill-conditioned."""
+    root = Path(root)
+    sums = []
+    for e in _index(root)["episodes"]:
+        ep = EpisodeFile(root / e["file"])
+        try:
+            m = ep.meas
+            sums.append((m["teacher_alpha"] + m["teacher_beta"])[m["keep"]].astype(np.float64))
+        finally:
+            ep.close()
+    a = np.concatenate(sums) if sums else np.zeros((0, 2))
+    med = np.median(a, axis=0) if len(a) else np.full(2, np.nan)
+    return {"frames": int(len(a)), "acc": float(med[0]), "steer": float(med[1])}
 
 
 def verify_collection(root: str | Path, deep: bool = False) -> list[str]:

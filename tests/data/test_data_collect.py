@@ -52,6 +52,15 @@ def test_collection_index_and_stats(serial):
     assert s["episodes"] == 3 and s["frames"] == doc["frames"] and s["bytes_per_frame"] > 0
     assert {"rgb", "lidar", "bev", "teacher_map2", "meas"} <= set(s["bytes_per_frame_by_field"])
     assert verify_collection(serial, deep=True) == []
+    # the teacher's Beta concentration: the median of alpha + beta over the kept frames, per action
+    from tt_data.stats import beta_concentration
+
+    ms = [EpisodeFile(serial / e["file"]).meas for e in doc["episodes"]]
+    conc = np.concatenate([(m["teacher_alpha"] + m["teacher_beta"])[m["keep"]] for m in ms])
+    c = beta_concentration(serial)
+    assert c["frames"] == doc["frames"] == len(conc)
+    assert c["acc"] == pytest.approx(float(np.median(conc[:, 0]))) and c["steer"] == pytest.approx(float(np.median(conc[:, 1])))
+    assert c["acc"] > 2.0 and c["steer"] > 2.0  # Betas with an interior mode
 
 
 def test_futures_equal_recorded_poses_in_the_ego_frame(serial):
@@ -237,6 +246,8 @@ def test_cli_errors_and_stats(serial, tmp_path, capsys):
     assert code == 0, output
     s = json.loads(output)
     assert {"frames", "episodes", "bytes_per_frame"} <= set(s) and s["episodes"] == 3
+    code, output = run(["data", "stats", str(serial), "--betas"])
+    assert code == 0 and f"teacher Beta concentration (median alpha + beta over {s['frames']:,} kept frames): acc " in output
     code, output = run(["data", "verify", str(serial)])
     assert code == 0 and "intact" in output
 
