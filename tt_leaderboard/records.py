@@ -27,6 +27,8 @@ from tt_envs.leaderboard.scoring import INFRACTION_KEYS, aggregate, summary_mark
 from tt_leaderboard.route import FAIL_SIMULATION, Job, agent_config_digest
 
 RECORDS_DIR = "records"
+#: The ``meta`` fields every record of one run shares (merge and compare refuse a mix).
+RUN_KEYS = ("agent", "agent_config_digest", "suite", "suite_digest")
 UNREADABLE_DIR = "records_unreadable"
 #: top-level keys every record has (anything else in ``records/`` is not a record)
 RECORD_KEYS = ("index", "route_id", "status", "infractions", "scores", "meta")
@@ -127,26 +129,18 @@ def merge_results(out: str | Path, inputs: list[str | Path], total: int | None =
         if not (d / RECORDS_DIR).is_dir():
             problems.append(f"{d}: no {RECORDS_DIR}/ folder")
             continue
-        for f in record_files(d / RECORDS_DIR):
-            rec = _read_record(f)
-            if rec is None:
-                problems.append(f"{f}: not a readable record")
+        found, expect = _folder_records(d / RECORDS_DIR, expect, problems)
+        for rec, f in found:
+            i = int(rec["index"])
+            if i in records and _strip_timing(records[i][0]) != _strip_timing(rec):
+                problems.append(f"{f}: it differs from {records[i][1]}, which holds the same record")
                 continue
-            if expect is None:
-                expect = {k: rec["meta"].get(k) for k in ("agent", "agent_config_digest", "suite", "suite_digest")}
-            why = _record_problem(rec, expect, f.name)
-            if why is None and int(rec["index"]) in records and _strip_timing(records[int(rec["index"])][0]) != _strip_timing(rec):
-                why = f"it differs from {records[int(rec['index'])][1]}, which holds the same record"
-            if why is not None:
-                problems.append(f"{f}: {why}")
-                continue
-            records.setdefault(int(rec["index"]), (rec, f))
+            records.setdefault(i, (rec, f))
         res = d / "results.json"
         if meta is None and res.exists():
             meta = json.loads(res.read_text()).get("meta")
     if problems:
-        raise RecordMismatchError("merge: these records cannot be merged:\n  " + "\n  ".join(problems[:5])
-                                  + (f"\n  ... and {len(problems) - 5} more" if len(problems) > 5 else ""))
+        raise RecordMismatchError("merge: these records cannot be merged:" + _listing(problems))
     if not records:
         raise ValueError(f"merge: no records found under {', '.join(map(str, inputs))}")
     out_dir = Path(out)
@@ -158,6 +152,37 @@ def merge_results(out: str | Path, inputs: list[str | Path], total: int | None =
     results["meta"] = {**(meta or {}), **(expect or {}), "shard": None, "merged_from": [str(p) for p in inputs]}
     write_results(out_dir, results)
     return results
+
+
+def _run_identity(rec: dict) -> dict[str, Any]:
+    """What every record of one run shares (:data:`RUN_KEYS` of its ``meta``)."""
+    return {k: rec["meta"].get(k) for k in RUN_KEYS}
+
+
+def _folder_records(records_dir: Path, expect: dict[str, Any] | None, problems: list[str]) -> tuple[list[tuple[dict, Path]], dict[str, Any] | None]:
+    """(the readable records of ``records_dir`` that lie under their own file name and match ``expect``,
+    with their files, in file order; ``expect``, the first record's :func:`_run_identity` when given
+    None). Each other file is a line appended to ``problems``."""
+    found = []
+    for f in record_files(records_dir):
+        rec = _read_record(f)
+        if rec is None:
+            problems.append(f"{f}: not a readable record")
+            continue
+        if expect is None:
+            expect = _run_identity(rec)
+        why = _record_problem(rec, expect, f.name)
+        if why is not None:
+            problems.append(f"{f}: {why}")
+            continue
+        found.append((rec, f))
+    return found, expect
+
+
+def _listing(problems: list[str], shown: int = 5) -> str:
+    """``problems`` as indented lines, the first ``shown`` of them and a count of the rest."""
+    more = f"\n  ... and {len(problems) - shown} more" if len(problems) > shown else ""
+    return "\n  " + "\n  ".join(problems[:shown]) + more
 
 
 def entry_hint(records: list[dict]) -> str | None:
@@ -230,25 +255,13 @@ def _load_eval_folder(path: Path) -> dict:
     records_dir = path / RECORDS_DIR
     if not records_dir.is_dir():
         raise ValueError(f"compare: {path}: no {RECORDS_DIR}/ folder (not a folder written by thinktwice eval --out)")
-    recs, problems, expect = [], [], None
-    for f in record_files(records_dir):
-        rec = _read_record(f)
-        if rec is None:
-            problems.append(f"{f}: not a readable record")
-            continue
-        if expect is None:
-            expect = {k: rec["meta"].get(k) for k in ("agent", "agent_config_digest", "suite", "suite_digest")}
-        why = _record_problem(rec, expect, f.name)
-        if why is not None:
-            problems.append(f"{f}: {why}")
-            continue
-        recs.append((rec, str(f)))
+    problems: list[str] = []
+    recs, expect = _folder_records(records_dir, None, problems)
     if problems:
-        raise RecordMismatchError(f"compare: {path} does not hold the records of one run:\n  " + "\n  ".join(problems[:5])
-                                  + (f"\n  ... and {len(problems) - 5} more" if len(problems) > 5 else ""))
+        raise RecordMismatchError(f"compare: {path} does not hold the records of one run:" + _listing(problems))
     if not recs:
         raise ValueError(f"compare: {path}: no records in {records_dir}")
-    return _run(path, "eval", expect or {}, [_lb_entry(rec, where) for rec, where in recs])
+    return _run(path, "eval", expect or {}, [_lb_entry(rec, str(f)) for rec, f in recs])
 
 
 def _load_results_json(path: Path, doc: dict) -> dict:
@@ -260,7 +273,7 @@ def _load_results_json(path: Path, doc: dict) -> dict:
         if not isinstance(rec, dict) or any(k not in rec for k in RECORD_KEYS) or not isinstance(rec.get("meta"), dict):
             raise ValueError(f"compare: {path}: _checkpoint.records[{i}] is not a record")
         recs.append(rec)
-    expect = {k: recs[0]["meta"].get(k) for k in ("agent", "agent_config_digest", "suite", "suite_digest")}
+    expect = _run_identity(recs[0])
     for i, rec in enumerate(recs):
         why = _record_problem(rec, expect)
         if why is not None:
@@ -314,7 +327,7 @@ def _run(path: Path, fmt: str, expect: dict, records: list[dict]) -> dict:
         if key in seen:
             raise ValueError(f"compare: {path} holds route {key[0]} repetition {key[1]} twice (records {seen[key]} and {i})")
         seen[key] = i
-    return {"path": str(path), "format": fmt, **{k: expect.get(k) for k in ("agent", "agent_config_digest", "suite", "suite_digest")},
+    return {"path": str(path), "format": fmt, **{k: expect.get(k) for k in RUN_KEYS},
             "records": records}
 
 
