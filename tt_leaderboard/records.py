@@ -23,7 +23,7 @@ from typing import Any, Callable
 import numpy as np
 
 from tt_envs.fileio import atomic_write_bytes
-from tt_envs.leaderboard.scoring import INFRACTION_KEYS, aggregate, summary_markdown
+from tt_envs.leaderboard.scoring import INFRACTION_KEYS, MIN_DRIVEN_KM, aggregate, driven_km, summary_markdown
 from tt_leaderboard.route import FAIL_SIMULATION, Job, agent_config_digest
 
 RECORDS_DIR = "records"
@@ -439,7 +439,7 @@ def _infraction_totals(pairs: list[tuple[dict, dict]], ra: dict, rb: dict) -> tu
         recs = [p[side] for p in pairs]
         if any(r["length_m"] is None for r in recs):
             return None
-        return sum(r["scores"]["score_route"] / 100.0 * r["length_m"] / 1000.0 for r in recs)
+        return driven_km((r["scores"]["score_route"], r["length_m"]) for r in recs)
 
     km_a, km_b = km(0), km(1)
     out: dict[str, Any] = {"driven_km_a": km_a, "driven_km_b": km_b, "kinds": {}}
@@ -447,6 +447,6 @@ def _infraction_totals(pairs: list[tuple[dict, dict]], ra: dict, rb: dict) -> tu
         ta = sum(x["infractions"].get(k, 0) for x, _ in pairs)
         tb = sum(y["infractions"].get(k, 0) for _, y in pairs)
         out["kinds"][k] = {"a": ta, "b": tb, "diff": tb - ta,
-                           "a_per_km": ta / max(km_a, 0.001) if km_a is not None else None,
-                           "b_per_km": tb / max(km_b, 0.001) if km_b is not None else None}
+                           "a_per_km": ta / max(km_a, MIN_DRIVEN_KM) if km_a is not None else None,
+                           "b_per_km": tb / max(km_b, MIN_DRIVEN_KM) if km_b is not None else None}
     return out, None

@@ -36,6 +36,8 @@ from tt_envs.route.planning import DenseRoute
 
 __all__ = [
     "INFRACTION_KEYS",
+    "driven_km",
+    "MIN_DRIVEN_KM",
     "COMFORT_BOUNDS",
     "COMFORT_WINDOW",
     "ENTRY_STATUSES",
@@ -530,6 +532,16 @@ def _entry_status(records: Sequence[dict], total: int, hint: str | None) -> tupl
     return status, eligible
 
 
+#: The driven distance an infraction rate divides by at least (LB 1.0's 0.001 km).
+MIN_DRIVEN_KM = 0.001
+
+
+def driven_km(routes: Iterable[tuple[float, float]]) -> float:
+    """Σ RC_i/100 · length_i in km over ``(score_route in %, route length in m)`` pairs: the distance
+    the infractions per km of :func:`aggregate` (and ``thinktwice compare``) divide by."""
+    return sum(float(rc) / 100.0 * float(length_m) / 1000.0 for rc, length_m in routes)
+
+
 def aggregate(records: Iterable[dict], total: int, entry_status_hint: str | None = None) -> dict[str, Any]:
     """The LB 1.0 results JSON from route records (:meth:`RouteScorer.finish`).
 
@@ -563,8 +575,8 @@ def aggregate(records: Iterable[dict], total: int, entry_status_hint: str | None
     for key in ("score_composed", "score_route", "score_penalty"):
         scores[key], scores_std[key] = _mean_std(col("scores", key))
 
-    driven_km = sum(float(r["scores"]["score_route"]) / 100.0 * float(r["meta"]["route_length"]) / 1000.0 for r in recs)
-    denom = max(driven_km, 0.001)
+    driven = driven_km((r["scores"]["score_route"], r["meta"]["route_length"]) for r in recs)
+    denom = max(driven, MIN_DRIVEN_KM)
     counts = {k: sum(len(r["infractions"].get(k, [])) for r in recs) for k in INFRACTION_KEYS}
     per_km = {k: counts[k] / denom for k in INFRACTION_KEYS}
 
@@ -579,7 +591,7 @@ def aggregate(records: Iterable[dict], total: int, entry_status_hint: str | None
         "meta": {
             "exceptions": exceptions,
             "total_length_km": sum(float(r["meta"]["route_length"]) for r in recs) / 1000.0,
-            "driven_km": driven_km,
+            "driven_km": driven,
             "infraction_counts": counts,
         },
     }
