@@ -95,15 +95,15 @@ def layers_cmd(
     typer.echo(format_layer_errors(layer_errors(checkpoint, data, split=split, frames=frames or None)))
 
 
-@student_app.command("restarts")
-def restarts_cmd(
+@student_app.command("decisions")
+def decisions_cmd(
     checkpoint: Path = typer.Argument(..., help="a student checkpoint (RUN/best.pt)"),
     data: Path = typer.Option(..., "--data", "-d", help="the collection it was trained on"),
     split: str = typer.Option("val", "--split", help="val | train (the checkpoint's own split)"),
-    frames: int = typer.Option(0, "--frames", help="at most this many standing frames, spread evenly (0: all)"),
+    frames: int = typer.Option(0, "--frames", help="at most this many frames of each kind, spread evenly (0: all)"),
 ) -> None:
-    """The go / stay decision at standstill, head and waypoints, against the teacher's."""
-    from students.restarts import format_restart_report, restart_report  # torch
+    """The restart at standstill and the brake in motion, head and waypoints, against the teacher's."""
+    from students.decisions import decision_report, format_decision_report  # torch
 
     check_collection(data, progress=hash_progress())
-    typer.echo(format_restart_report(restart_report(checkpoint, data, split=split, frames=frames or None)))
+    typer.echo(format_decision_report(decision_report(checkpoint, data, split=split, frames=frames or None)))

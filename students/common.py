@@ -31,7 +31,7 @@ from students.config import TCPControlConfig
 from teacher.distributions import beta_mode
 
 __all__ = ["mlp", "BetaHead", "LOG_CONCENTRATION_MAX", "beta_mode", "IMAGENET_MEAN", "IMAGENET_STD", "image_stats", "normalise_image",
-           "PIDController", "WaypointPID", "head_control", "clean_pid", "wants_acceleration", "StandstillTimer"]
+           "PIDController", "WaypointPID", "waypoint_speed", "pid_brakes", "head_control", "clean_pid", "wants_acceleration", "StandstillTimer"]
 
 IMAGENET_MEAN = (0.485, 0.456, 0.406)
 IMAGENET_STD = (0.229, 0.224, 0.225)
@@ -112,6 +112,21 @@ def _angle(v: np.ndarray) -> float:
     return math.degrees(math.atan2(float(v[1]), float(v[0]))) / 90.0
 
 
+def waypoint_speed(waypoints: np.ndarray) -> np.ndarray:
+    """The PID's desired speed (m/s) of waypoints (..., K, 2), 0.5 s apart: the mean spacing × 2 (from the
+    ego's origin when K is 1)."""
+    wp = np.asarray(waypoints, np.float64)
+    if wp.shape[-2] == 1:
+        wp = np.concatenate([np.zeros_like(wp), wp], axis=-2)
+    return np.linalg.norm(np.diff(wp, axis=-2), axis=-1).mean(axis=-1) * 2.0
+
+
+def pid_brakes(desired: np.ndarray | float, speed: np.ndarray | float, cfg: TCPControlConfig) -> np.ndarray:
+    """The PID's brake rule: the desired speed below ``brake_speed``, or the speed above it by ``brake_ratio``."""
+    d = np.asarray(desired, np.float64)
+    return (d < cfg.brake_speed) | (np.asarray(speed, np.float64) / np.maximum(d, 1e-9) > cfg.brake_ratio)
+
+
 class WaypointPID:
     def __init__(self, cfg: TCPControlConfig) -> None:
         self.cfg = cfg
@@ -125,13 +140,13 @@ class WaypointPID:
         target = np.asarray(target, np.float64).reshape(2)
         pts = np.concatenate([np.zeros((1, 2)), wp]) if len(wp) == 1 else wp
         seg = np.diff(pts, axis=0)
-        desired = float(np.linalg.norm(seg, axis=1).mean() * 2.0)  # waypoints 0.5 s apart
+        desired = float(waypoint_speed(wp))
         mids = np.linalg.norm((pts[1:] + pts[:-1]) / 2.0, axis=1)
         aim = pts[int(np.argmin(np.abs(c.aim_dist - mids)))]
         angle, angle_last, angle_target = _angle(aim), _angle(seg[-1]), _angle(target)
         use_target = abs(angle_target) < abs(angle) or (abs(angle_target - angle_last) > c.angle_thresh and target[0] < c.dist_thresh)
         steer = float(np.clip(self.turn.step(angle_target if use_target else angle), -1.0, 1.0))
-        brake = desired < c.brake_speed or (speed / max(desired, 1e-9)) > c.brake_ratio
+        brake = bool(pid_brakes(desired, speed, c))
         delta = float(np.clip(desired - speed, 0.0, c.clip_delta))
         throttle = float(np.clip(self.speed.step(delta), 0.0, c.max_throttle))
         if brake:

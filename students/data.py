@@ -48,6 +48,16 @@ def restart_mask(base: DemoDataset, speed_below: float) -> np.ndarray:
     return (base.column("speed") < speed_below) & (a[:, 0] > b[:, 0])
 
 
+def brake_mask(base: DemoDataset, speed_at_least: float, acc_below: float) -> np.ndarray:
+    """Items where the ego moves (speed at least ``speed_at_least`` m/s) and the teacher's acc label
+    brakes hard (Beta mean in [-1, 1] below ``-acc_below``). About 1 % of a collection (the hazard and red
+    light stops), they are the only frames that teach a student to brake before it stands."""
+    if not base.episodes:
+        return np.zeros(0, bool)
+    a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]
+    return (base.column("speed") >= speed_at_least) & (2.0 * a / (a + b) - 1.0 < -acc_below)
+
+
 def check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> None:
     if not ds.episodes:
         return

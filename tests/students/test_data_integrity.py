@@ -105,7 +105,7 @@ def test_every_reader_refuses_a_changed_file_naming_it_and_both_hashes(bad, demo
         "student train": ["student", "train", "--model", "tcp", "--data", str(root), "--out", str(tmp_path / "run"), "--steps", "1"],
         "data combine": ["data", "combine", str(demo), str(root), "--out", str(tmp_path / "agg")],
         "student layers": ["student", "layers", "students/checkpoints/thinktwice.pt", "--data", str(root)],
-        "student restarts": ["student", "restarts", "students/checkpoints/tcp.pt", "--data", str(root)],
+        "student decisions": ["student", "decisions", "students/checkpoints/tcp.pt", "--data", str(root)],
     }
     for what, argv in checks.items():
         code, out = _cli(argv, capsys)

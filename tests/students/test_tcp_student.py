@@ -198,25 +198,30 @@ def test_save_load_gives_identical_outputs_and_actions(demo, tmp_path):
 
 
 # --- training -----------------------------------------------------------------------------------
-def test_restart_frames_are_repeated_and_features_scaled_by_the_training_rms(demo):
-    from students.data import TCPFrames, restart_mask
+def test_restart_and_brake_frames_are_repeated_and_features_scaled_by_the_training_rms(demo):
+    from students.data import TCPFrames, brake_mask, restart_mask
     from students.train import EpochSampler, epoch_pool, frames_for
     from students.distributed import DistInfo
 
-    cfg = tiny_cfg(restart_repeat=3)
+    cfg = tiny_cfg(restart_repeat=3, brake_repeat=2, brake_acc=0.15)
     tr, va, facts = frames_for("tcp", cfg.replace(loss=cfg.loss.replace(feature_norm="rms")), demo)
     base = tr.base
-    # the mask: standing and the acc label's mean above 0, item by item
-    want = []
+    # the masks, item by item: standing and the acc label's mean above 0; moving (>= 1 m/s) and its mean
+    # (2 alpha / (alpha + beta) - 1) below -0.15
+    want, want_brake = [], []
     for i in range(len(base)):
         ep, row = base.locate(i)
         m = next(e for e in base.episodes if e.path == ep).meas[row]
-        want.append(m["speed"] < 0.5 and m["label_alpha"][0] > m["label_beta"][0])
-    mask = restart_mask(base, 0.5)
+        a, b = float(m["label_alpha"][0]), float(m["label_beta"][0])
+        want.append(m["speed"] < 0.5 and a > b)
+        want_brake.append(m["speed"] >= 1.0 and 2 * a / (a + b) - 1 < -0.15)
+    mask, brakes = restart_mask(base, 0.5), brake_mask(base, 1.0, 0.15)
     assert mask.tolist() == want and mask.any()
+    assert brakes.tolist() == want_brake and brakes.any() and not (mask & brakes).any()
     pool = epoch_pool(tr, cfg.train)
     counts = np.bincount(pool, minlength=len(tr))
-    assert (counts == np.where(mask, 3, 1)).all()
+    assert (counts == np.where(mask, 3, np.where(brakes, 2, 1))).all()
+    assert (np.bincount(epoch_pool(tr, cfg.train.replace(brake_repeat=1)), minlength=len(tr)) == np.where(mask, 3, 1)).all()
     info = DistInfo(rank=0, world=1, local_rank=0, device="cpu")
     s = list(EpochSampler(pool, 4, 0, 0, 0, info))
     assert len(s) == len(pool) // 4 * 4 and s == list(EpochSampler(pool, 4, 0, 0, 0, info))

@@ -128,27 +128,49 @@ def test_released_blend_gives_the_pid_0_7_and_the_head_0_7_while_turning():
     assert np.isclose(Fusion(cfg, tick_hz=20.0).steers.maxlen, 20)
 
 
-def test_restart_report_counts_a_student_that_always_goes(demo, tmp_path):
-    """A TCP whose Beta head says full throttle and whose waypoints advance 1.5 m per step goes at every
-    standing frame: it agrees with every teacher restart and with none of the teacher's stops."""
-    from students.checkpoint import save_model
-    from students.restarts import restart_report
+def _constant_tcp(cfg, alpha_bias: float, beta_bias: float, step_m: float):
+    """A TCP whose Beta head gives one acc everywhere and whose waypoints advance ``step_m`` per step."""
     from students.tcp.model import TCP
 
-    cfg = tiny_cfg({"beta_head": "exp"}, restart_repeat=1)
     net = TCP(cfg.model)
     with torch.no_grad():
-        for lin, bias in ((net.dist.alpha, 5.0), (net.dist.beta, 0.0), (net.output_traj[-1], None)):
+        for lin, bias in ((net.dist.alpha, alpha_bias), (net.dist.beta, beta_bias), (net.output_traj[-1], None)):
             lin.weight.zero_()
             if bias is None:
-                lin.bias.copy_(torch.tensor([1.5, 0.0]))
+                lin.bias.copy_(torch.tensor([step_m, 0.0]))
             else:
                 lin.bias.fill_(bias)
-    ck = save_model(tmp_path / "go.pt", "tcp", cfg.replace(train=cfg.train.replace(val_fraction=0.5)), net)
-    r = restart_report(ck, demo, split="train")
+    return net
+
+
+def test_decision_report_counts_a_student_that_always_goes_and_one_that_always_brakes(demo, tmp_path):
+    """A TCP whose Beta head says full throttle and whose waypoints advance 1.5 m per step goes at every
+    standing frame (it agrees with every teacher restart and with none of the teacher's stops) and never
+    brakes in motion by its head; its PID (desired 3 m/s) brakes exactly where the ego moves faster than
+    3 × brake_ratio. The same TCP with the head's Beta flipped brakes at every moving frame."""
+    from students.checkpoint import save_model
+    from students.data import TCPFrames
+    from students.decisions import decision_report
+
+    cfg = tiny_cfg({"beta_head": "exp"}, restart_repeat=1, brake_acc=0.15)
+    cfg = cfg.replace(train=cfg.train.replace(val_fraction=0.5))
+    r = decision_report(save_model(tmp_path / "go.pt", "tcp", cfg, _constant_tcp(cfg, 5.0, 0.0, 1.5)), demo, split="train")
     assert r["standing_frames"] > 0 and 0 < r["teacher_go"] < r["standing_frames"]
     assert r["head_go_when_teacher_go"] == 1.0 and r["head_stop_when_teacher_stop"] == 0.0
     assert r["waypoints_go_when_teacher_go"] == 1.0 and r["both_go_when_teacher_go"] == 1.0
+    assert r["teacher_brakes_moving"] > 0 and r["teacher_goes_moving"] > 0
+    assert r["head_brakes_when_teacher_brakes"] == 0.0 and r["head_brakes_when_teacher_goes"] == 0.0
+    base = TCPFrames(demo, "train", cfg.model.image, val_fraction=0.5).base
+    a, b, v = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0], base.column("speed")
+    mean = 2 * a / (a + b) - 1
+    fast = v > 3.0 * cfg.control.brake_ratio
+    hard, goes = (v >= 1.0) & (mean < -0.15), (v >= 1.0) & (a > b)
+    assert r["teacher_brakes_moving"] == hard.sum() and r["teacher_goes_moving"] == goes.sum()
+    assert r["waypoints_brake_when_teacher_brakes"] == pytest.approx(fast[hard].mean(), abs=1e-4)
+    assert r["waypoints_brake_when_teacher_goes"] == pytest.approx(fast[goes].mean(), abs=1e-4)
+    r = decision_report(save_model(tmp_path / "stop.pt", "tcp", cfg, _constant_tcp(cfg, 0.0, 5.0, 1.5)), demo, split="train")
+    assert r["head_brakes_when_teacher_brakes"] == 1.0 and r["head_brakes_when_teacher_goes"] == 1.0
+    assert r["either_brakes_when_teacher_brakes"] == 1.0 and r["head_go_when_teacher_go"] == 0.0
 
 
 def test_thinktwice_pyramid_gives_the_teachers_maps_in_scaled_units():

@@ -1,0 +1,118 @@
+"""``thinktwice student decisions``: the two rare go / stop decisions, each a failure that no val loss shows.
+
+* **restart** (the one that stalled TCP): on the frames of a split where the ego stands (speed below
+  ``train.restart_speed``), split by what the teacher's acc label says (Beta mean above 0: go), the
+  share where the student agrees;
+* **brake in motion** (the one behind the collisions where the teacher braked and the student did
+  not): on the frames where the ego moves (speed at least ``train.brake_speed``), the share of the
+  teacher's hard brakes (acc label Beta mean below ``-train.brake_acc``, :func:`students.data.brake_mask`)
+  where the student brakes, and of the teacher's go frames (mean above 0) where it brakes anyway.
+
+Each for the branch that decides it in closed loop:
+
+* ``head``: the control head's Beta-mode acceleration (go: positive; brake: negative);
+* ``waypoints``: the waypoint PID's rule (:func:`students.common.pid_brakes`: desired speed = mean
+  waypoint spacing × 2 below ``brake_speed``, or the speed above it by ``brake_ratio``).
+
+A student that says stop at most of the teacher's restarts stalls in closed loop, and one that drives on
+through most of its hard brakes collides, whatever its val loss; this separates those failures from the
+others without a closed-loop run. Any student whose forward gives ``alpha`` / ``beta`` and ``waypoints``
+works (its registry entry's frames and forward are used).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from students.checkpoint import load_model
+from students.common import beta_mode, pid_brakes, waypoint_speed
+from students.config import TCPControlConfig
+from students.data import brake_mask
+from students.registry import student
+
+__all__ = ["decision_report", "format_decision_report"]
+
+
+def _spread(idx: np.ndarray, frames: int | None) -> np.ndarray:
+    if frames is not None and len(idx) > frames:
+        return idx[np.unique(np.linspace(0, len(idx) - 1, frames).round().astype(int))]
+    return idx
+
+
+def _share(x: np.ndarray, m: np.ndarray) -> float | None:
+    return round(float(x[m].mean()), 4) if m.any() else None
+
+
+def decision_report(checkpoint: str | Path, data: str | Path, *, split: str = "val", batch_size: int = 32,
+                    frames: int | None = None) -> dict[str, Any]:
+    """The shares of the module doc over ``split`` (the checkpoint's own split; ``frames``: at most this
+    many frames of each of the three kinds (standing, teacher brakes moving, teacher goes moving),
+    spread evenly). The thresholds are the checkpoint's ``train`` keys, the PID's its ``control``'s (ThinkTwice:
+    ``control.pid``)."""
+    name, cfg, net, _ = load_model(checkpoint)
+    spec = student(name)
+    train_set, val_set, _ = spec.frames_for(cfg, data)
+    ds = {"train": train_set, "val": val_set}.get(split)
+    if ds is None:
+        raise ValueError(f"--split: expected train or val, got {split!r}")
+    t = cfg.train
+    control = getattr(cfg, "control", None)
+    pid = getattr(control, "pid", control) or TCPControlConfig()  # ThinkTwice's control holds TCP's PID
+    a, b, speed = ds.base.column("label_alpha")[:, 0], ds.base.column("label_beta")[:, 0], ds.base.column("speed")
+    standing = _spread(np.flatnonzero(speed < t.restart_speed), frames)
+    if len(standing) == 0:
+        raise ValueError(f"data: split {split!r} of {data} has no standing frames")
+    moving = speed >= t.brake_speed
+    hard = _spread(np.flatnonzero(brake_mask(ds.base, t.brake_speed, t.brake_acc)), frames)
+    going = _spread(np.flatnonzero(moving & (a > b)), frames)
+    idx = np.concatenate([standing, hard, going])
+    forward = spec.forward_fn()
+    acc, desired = [], []
+    net.eval()
+    with torch.inference_mode():
+        for s in range(0, len(idx), batch_size):
+            batch = torch.utils.data.default_collate([ds[int(i)] for i in idx[s : s + batch_size]])
+            out = forward(net, batch)
+            acc.append(beta_mode(out["alpha"][:, 0], out["beta"][:, 0]).double().numpy() * 2.0 - 1.0)
+            desired.append(waypoint_speed(out["waypoints"].double().numpy()))
+    acc_all, des_all = np.concatenate(acc), np.concatenate(desired)
+    head_brake = acc_all < 0.0
+    wp_brake = pid_brakes(des_all, speed[idx], pid)
+    n_s, n_h = len(standing), len(hard)
+    st, hd, go = slice(0, n_s), slice(n_s, n_s + n_h), slice(n_s + n_h, len(idx))
+    # restart: "go" is the PID not braking at standstill (speed 0: only the desired-speed clause)
+    teacher_go = a[standing] > b[standing]
+    h_go, w_go = ~head_brake[st], des_all[st] >= pid.brake_speed
+    every = lambda x: np.ones(len(x), bool)  # noqa: E731
+    return {"checkpoint": str(checkpoint), "split": split,
+            "standing_frames": int(n_s), "teacher_go": int(teacher_go.sum()),
+            "head_go_when_teacher_go": _share(h_go, teacher_go), "head_stop_when_teacher_stop": _share(~h_go, ~teacher_go),
+            "waypoints_go_when_teacher_go": _share(w_go, teacher_go), "waypoints_stop_when_teacher_stop": _share(~w_go, ~teacher_go),
+            "both_go_when_teacher_go": _share(h_go & w_go, teacher_go),
+            "teacher_brakes_moving": int(n_h), "teacher_goes_moving": int(len(idx) - n_s - n_h),
+            "head_brakes_when_teacher_brakes": _share(head_brake[hd], every(hard)),
+            "waypoints_brake_when_teacher_brakes": _share(wp_brake[hd], every(hard)),
+            "either_brakes_when_teacher_brakes": _share(head_brake[hd] | wp_brake[hd], every(hard)),
+            "head_brakes_when_teacher_goes": _share(head_brake[go], every(going)),
+            "waypoints_brake_when_teacher_goes": _share(wp_brake[go], every(going))}
+
+
+def format_decision_report(r: dict[str, Any]) -> str:
+    rows = [("restart: standing frames", r["standing_frames"]), ("teacher says go", r["teacher_go"]),
+            ("head goes when the teacher goes", r["head_go_when_teacher_go"]),
+            ("head stays when the teacher stays", r["head_stop_when_teacher_stop"]),
+            ("waypoints go when the teacher goes", r["waypoints_go_when_teacher_go"]),
+            ("waypoints stay when the teacher stays", r["waypoints_stop_when_teacher_stop"]),
+            ("both go when the teacher goes", r["both_go_when_teacher_go"]),
+            ("brake in motion: teacher brakes hard", r["teacher_brakes_moving"]),
+            ("head brakes when the teacher brakes", r["head_brakes_when_teacher_brakes"]),
+            ("waypoints brake when the teacher brakes", r["waypoints_brake_when_teacher_brakes"]),
+            ("either brakes when the teacher brakes", r["either_brakes_when_teacher_brakes"]),
+            ("teacher goes (moving)", r["teacher_goes_moving"]),
+            ("head brakes when the teacher goes", r["head_brakes_when_teacher_goes"]),
+            ("waypoints brake when the teacher goes", r["waypoints_brake_when_teacher_goes"])]
+    return "\n".join(f"{k:<42} {v}" for k, v in rows)
