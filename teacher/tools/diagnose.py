@@ -35,12 +35,12 @@ import numpy as np
 
 from teacher.config import BCConfig
 from teacher.env import control_to_acc
-from tt_agents.registry import load_agent
+from tt_agents.registry import agent_factory, load_agent
 from tt_envs.geometry import world_to_ego
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.scoring import KIND_KEY, FAIL_BLOCKED
 from tt_leaderboard.agent import Agent, Control
-from tt_leaderboard.route import world_for, drive_record, suite_jobs
+from tt_leaderboard.route import world_for, drive_record, preflight_agent, suite_jobs
 
 __all__ = ["ShadowedAgent", "diagnose_route", "diagnose_suite", "brake_lead_s", "stall_reports", "summarize",
            "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S", "MIN_GO_S", "MIN_GO_SPEED_MS"]
@@ -293,6 +293,9 @@ def diagnose_suite(agent_name: str, suite_name: str, *, agent_config: Any = None
         if unknown:
             raise ValueError(f"route_ids: {unknown} not in suite {suite_name!r}")
         jobs = [j for j in jobs if j.route_id in want]
+    # as the runner does: an agent that cannot be built is one AgentSetupError before any route, not a
+    # worker's crash after the leaderboard has scored it "Agent couldn't be set up"
+    preflight_agent(agent_factory(agent_name, agent_config))
     if workers <= 1 or len(jobs) <= 1:
         routes = [diagnose_route(agent_name, agent_config, suite, j, expert_config, window_s, stall_s) for j in jobs]
     else:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tt_leaderboard.route import AgentSetupError
 from teacher.tools.diagnose import BRAKE_ACC, MIN_GO_SPEED_MS, _Tick, brake_lead_s, diagnose_suite, stall_reports
 
 #: an autopilot whose perception box holds no other actor's centre: it drives into whatever is there,
@@ -115,6 +116,8 @@ def test_bad_inputs_name_the_field():
         diagnose_suite("autopilot", "smoke", window_s=0.0)
     with pytest.raises(ValueError, match="stall_s"):
         diagnose_suite("autopilot", "smoke", stall_s=float("nan"))
+    with pytest.raises(AgentSetupError, match="no-such.pt"):  # before any route: not a KeyError in a worker
+        diagnose_suite("tcp", "smoke", agent_config={"checkpoint": "no-such.pt"}, workers=2)
     res = CliRunner().invoke(teacher_app, ["diagnose", "x.zip", "--suite", "smoke", "--expert", "{max_speed: 4"])
     assert res.exit_code != 0 and "--expert" in res.output
     for cmd in (["diagnose", "no-such.zip", "--suite", "smoke"], ["eval", "no-such.zip", "--suite", "smoke"]):
