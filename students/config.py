@@ -50,11 +50,6 @@ class TrainConfig(ConfigModel):
     max_val_batches: int | None = Field(None, ge=1)
     restart_repeat: int = Field(1, ge=1, description="frames where the teacher starts from standstill appear this many times per epoch")
     restart_speed: float = Field(0.5, gt=0.0, description="'standstill' for restart_repeat: speed below this (m/s)")
-    brake_repeat: int = Field(1, ge=1, description="frames where the ego moves and the teacher brakes hard appear this many times "
-                              "per epoch (the brake in motion: the other rare decision)")
-    brake_speed: float = Field(1.0, gt=0.0, description="'moving' for brake_repeat: speed at least this (m/s)")
-    brake_acc: float = Field(0.3, gt=0.0, lt=1.0, description="'brakes hard' for brake_repeat: the teacher's acc label "
-                             "(Beta mean, in [-1, 1]) below minus this")
     closed_loop_every: int = Field(0, ge=0, description="closed-loop check every K epochs (0: never)")
     closed_loop_suite: str = Field("teacher_val", description="a suite in the training towns (never town05)")
     amp: Literal["auto", "off", "bf16", "fp16"] = Field("auto", description="auto: fp16 on CUDA, off on CPU")

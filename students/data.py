@@ -51,7 +51,8 @@ def restart_mask(base: DemoDataset, speed_below: float) -> np.ndarray:
 def brake_mask(base: DemoDataset, speed_at_least: float, acc_below: float) -> np.ndarray:
     """Items where the ego moves (speed at least ``speed_at_least`` m/s) and the teacher's acc label
     brakes hard (Beta mean in [-1, 1] below ``-acc_below``). About 1 % of a collection (the hazard and red
-    light stops), they are the only frames that teach a student to brake before it stands."""
+    light stops), they are the frames that show whether a student brakes before it stands
+    (:mod:`students.decisions`)."""
     if not base.episodes:
         return np.zeros(0, bool)
     a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]

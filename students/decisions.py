@@ -4,9 +4,11 @@
   ``train.restart_speed``), split by what the teacher's acc label says (Beta mean above 0: go), the
   share where the student agrees;
 * **brake in motion** (the one behind the collisions where the teacher braked and the student did
-  not): on the frames where the ego moves (speed at least ``train.brake_speed``), the share of the
-  teacher's hard brakes (acc label Beta mean below ``-train.brake_acc``, :func:`students.data.brake_mask`)
-  where the student brakes, and of the teacher's go frames (mean above 0) where it brakes anyway.
+  not): on the frames where the ego moves (speed at least ``brake_speed``, 1 m/s), the share of the
+  teacher's hard brakes (acc label Beta mean below ``-brake_acc``, −0.3; :func:`students.data.brake_mask`)
+  where the student brakes, and of the teacher's go frames (mean above 0) where it brakes anyway, and
+  the head's AUC between the two (threshold-free: a sampling change that only moves the head's
+  threshold leaves it where it was).
 
 Each for the branch that decides it in closed loop:
 
@@ -47,12 +49,22 @@ def _share(x: np.ndarray, m: np.ndarray) -> float | None:
     return round(float(x[m].mean()), 4) if m.any() else None
 
 
+def _auc(brakes: np.ndarray, goes: np.ndarray) -> float | None:
+    """P(a hard-brake frame's acc < a go frame's acc), ties half: how well the head tells the two apart
+    whatever its threshold (0.5: not at all). A change in the sampling that only moves the threshold
+    trades false brakes for missed ones and leaves this where it was."""
+    if not len(brakes) or not len(goes):
+        return None
+    d = brakes[:, None] - goes[None, :]
+    return round(float((d < 0).mean() + 0.5 * (d == 0).mean()), 4)
+
+
 def decision_report(checkpoint: str | Path, data: str | Path, *, split: str = "val", batch_size: int = 32,
-                    frames: int | None = None) -> dict[str, Any]:
+                    frames: int | None = None, brake_speed: float = 1.0, brake_acc: float = 0.3) -> dict[str, Any]:
     """The shares of the module doc over ``split`` (the checkpoint's own split; ``frames``: at most this
     many frames of each of the three kinds (standing, teacher brakes moving, teacher goes moving),
-    spread evenly). The thresholds are the checkpoint's ``train`` keys, the PID's its ``control``'s (ThinkTwice:
-    ``control.pid``)."""
+    spread evenly). Standstill is the checkpoint's ``train.restart_speed``, the PID its ``control``'s
+    (ThinkTwice: ``control.pid``)."""
     name, cfg, net, _ = load_model(checkpoint)
     spec = student(name)
     train_set, val_set, _ = spec.frames_for(cfg, data)
@@ -66,8 +78,8 @@ def decision_report(checkpoint: str | Path, data: str | Path, *, split: str = "v
     standing = _spread(np.flatnonzero(speed < t.restart_speed), frames)
     if len(standing) == 0:
         raise ValueError(f"data: split {split!r} of {data} has no standing frames")
-    moving = speed >= t.brake_speed
-    hard = _spread(np.flatnonzero(brake_mask(ds.base, t.brake_speed, t.brake_acc)), frames)
+    moving = speed >= brake_speed
+    hard = _spread(np.flatnonzero(brake_mask(ds.base, brake_speed, brake_acc)), frames)
     going = _spread(np.flatnonzero(moving & (a > b)), frames)
     idx = np.concatenate([standing, hard, going])
     forward = spec.forward_fn()
@@ -98,6 +110,7 @@ def decision_report(checkpoint: str | Path, data: str | Path, *, split: str = "v
             "waypoints_brake_when_teacher_brakes": _share(wp_brake[hd], every(hard)),
             "either_brakes_when_teacher_brakes": _share(head_brake[hd] | wp_brake[hd], every(hard)),
             "head_brakes_when_teacher_goes": _share(head_brake[go], every(going)),
+            "head_brake_auc": _auc(acc_all[hd], acc_all[go]),
             "waypoints_brake_when_teacher_goes": _share(wp_brake[go], every(going))}
 
 
@@ -114,5 +127,6 @@ def format_decision_report(r: dict[str, Any]) -> str:
             ("either brakes when the teacher brakes", r["either_brakes_when_teacher_brakes"]),
             ("teacher goes (moving)", r["teacher_goes_moving"]),
             ("head brakes when the teacher goes", r["head_brakes_when_teacher_goes"]),
+            ("head tells brake from go (AUC)", r["head_brake_auc"]),
             ("waypoints brake when the teacher goes", r["waypoints_brake_when_teacher_goes"])]
     return "\n".join(f"{k:<42} {v}" for k, v in rows)

@@ -48,7 +48,7 @@ from torch.utils.data import DataLoader, Sampler
 
 from students.checkpoint import build_model, load_backbone, load_model, save_model
 from students.config import ConfigModel
-from students.data import brake_mask, restart_mask
+from students.data import restart_mask
 from students.registry import student
 from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
 from students.teacher_init import frozen_now, load_teacher_layers, teacher_checkpoint_for, teacher_parameters
@@ -121,15 +121,12 @@ def target_scales(facts: dict) -> dict[str, float]:
 
 def epoch_pool(train_set, t) -> np.ndarray:
     """The indices an epoch permutes: every frame once, the teacher's restarts from standstill
-    (:func:`students.data.restart_mask`) ``restart_repeat`` times and its hard brakes in motion
-    (:func:`students.data.brake_mask`) ``brake_repeat`` times (the two masks are disjoint: standing
-    below ``restart_speed``, moving at ``brake_speed`` or more)."""
-    pool = [np.arange(len(train_set))]
+    (:func:`students.data.restart_mask`) ``restart_repeat`` times."""
+    pool = np.arange(len(train_set))
     if t.restart_repeat > 1:
-        pool.append(np.tile(np.flatnonzero(restart_mask(train_set.base, t.restart_speed)), t.restart_repeat - 1))
-    if t.brake_repeat > 1:
-        pool.append(np.tile(np.flatnonzero(brake_mask(train_set.base, t.brake_speed, t.brake_acc)), t.brake_repeat - 1))
-    return np.concatenate(pool)
+        extra = np.flatnonzero(restart_mask(train_set.base, t.restart_speed))
+        pool = np.concatenate([pool, np.tile(extra, t.restart_repeat - 1)])
+    return pool
 
 
 #: ``model`` keys an ``init_from`` checkpoint may differ in: they change what a layer is fed, not its

@@ -198,12 +198,12 @@ def test_save_load_gives_identical_outputs_and_actions(demo, tmp_path):
 
 
 # --- training -----------------------------------------------------------------------------------
-def test_restart_and_brake_frames_are_repeated_and_features_scaled_by_the_training_rms(demo):
+def test_restart_frames_are_repeated_brake_frames_masked_and_features_scaled_by_the_training_rms(demo):
     from students.data import TCPFrames, brake_mask, restart_mask
     from students.train import EpochSampler, epoch_pool, frames_for
     from students.distributed import DistInfo
 
-    cfg = tiny_cfg(restart_repeat=3, brake_repeat=2, brake_acc=0.15)
+    cfg = tiny_cfg(restart_repeat=3)
     tr, va, facts = frames_for("tcp", cfg.replace(loss=cfg.loss.replace(feature_norm="rms")), demo)
     base = tr.base
     # the masks, item by item: standing and the acc label's mean above 0; moving (>= 1 m/s) and its mean
@@ -220,8 +220,7 @@ def test_restart_and_brake_frames_are_repeated_and_features_scaled_by_the_traini
     assert brakes.tolist() == want_brake and brakes.any() and not (mask & brakes).any()
     pool = epoch_pool(tr, cfg.train)
     counts = np.bincount(pool, minlength=len(tr))
-    assert (counts == np.where(mask, 3, np.where(brakes, 2, 1))).all()
-    assert (np.bincount(epoch_pool(tr, cfg.train.replace(brake_repeat=1)), minlength=len(tr)) == np.where(mask, 3, 1)).all()
+    assert (counts == np.where(mask, 3, 1)).all()
     info = DistInfo(rank=0, world=1, local_rank=0, device="cpu")
     s = list(EpochSampler(pool, 4, 0, 0, 0, info))
     assert len(s) == len(pool) // 4 * 4 and s == list(EpochSampler(pool, 4, 0, 0, 0, info))

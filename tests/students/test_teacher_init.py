@@ -152,14 +152,16 @@ def test_decision_report_counts_a_student_that_always_goes_and_one_that_always_b
     from students.data import TCPFrames
     from students.decisions import decision_report
 
-    cfg = tiny_cfg({"beta_head": "exp"}, restart_repeat=1, brake_acc=0.15)
+    cfg = tiny_cfg({"beta_head": "exp"}, restart_repeat=1)
     cfg = cfg.replace(train=cfg.train.replace(val_fraction=0.5))
-    r = decision_report(save_model(tmp_path / "go.pt", "tcp", cfg, _constant_tcp(cfg, 5.0, 0.0, 1.5)), demo, split="train")
+    r = decision_report(save_model(tmp_path / "go.pt", "tcp", cfg, _constant_tcp(cfg, 5.0, 0.0, 1.5)), demo, split="train",
+                        brake_acc=0.15)
     assert r["standing_frames"] > 0 and 0 < r["teacher_go"] < r["standing_frames"]
     assert r["head_go_when_teacher_go"] == 1.0 and r["head_stop_when_teacher_stop"] == 0.0
     assert r["waypoints_go_when_teacher_go"] == 1.0 and r["both_go_when_teacher_go"] == 1.0
     assert r["teacher_brakes_moving"] > 0 and r["teacher_goes_moving"] > 0
     assert r["head_brakes_when_teacher_brakes"] == 0.0 and r["head_brakes_when_teacher_goes"] == 0.0
+    assert r["head_brake_auc"] == 0.5  # one acc everywhere: every pair ties
     base = TCPFrames(demo, "train", cfg.model.image, val_fraction=0.5).base
     a, b, v = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0], base.column("speed")
     mean = 2 * a / (a + b) - 1
@@ -168,7 +170,8 @@ def test_decision_report_counts_a_student_that_always_goes_and_one_that_always_b
     assert r["teacher_brakes_moving"] == hard.sum() and r["teacher_goes_moving"] == goes.sum()
     assert r["waypoints_brake_when_teacher_brakes"] == pytest.approx(fast[hard].mean(), abs=1e-4)
     assert r["waypoints_brake_when_teacher_goes"] == pytest.approx(fast[goes].mean(), abs=1e-4)
-    r = decision_report(save_model(tmp_path / "stop.pt", "tcp", cfg, _constant_tcp(cfg, 0.0, 5.0, 1.5)), demo, split="train")
+    r = decision_report(save_model(tmp_path / "stop.pt", "tcp", cfg, _constant_tcp(cfg, 0.0, 5.0, 1.5)), demo, split="train",
+                        brake_acc=0.15)
     assert r["head_brakes_when_teacher_brakes"] == 1.0 and r["head_brakes_when_teacher_goes"] == 1.0
     assert r["either_brakes_when_teacher_brakes"] == 1.0 and r["head_go_when_teacher_go"] == 0.0
 
@@ -215,3 +218,13 @@ def test_creep_drives_on_after_standing_when_a_branch_asks_for_any_acceleration(
     assert f.step((0.0, 0.1, 1.0), pid_stop, 0.0)[2] == pytest.approx(1.0) and not f.creeping  # nobody asks to go
     f.step(weak, pid_stop, 0.6)  # moving: the count restarts
     assert f.step(weak, pid_stop, 0.0)[0] == 0.0 and not f.creeping
+
+
+def test_brake_auc_is_the_share_of_pairs_the_head_orders_right():
+    from students.decisions import _auc
+
+    assert _auc(np.array([-1.0, 0.0]), np.array([0.5, 1.0])) == 1.0
+    assert _auc(np.array([0.5]), np.array([-0.5])) == 0.0
+    assert _auc(np.array([-1.0, 1.0]), np.array([0.0])) == 0.5
+    assert _auc(np.array([0.0, 0.2]), np.array([0.2, 0.4])) == 0.875  # 3 of 4 right, one tie
+    assert _auc(np.array([]), np.array([0.0])) is None
