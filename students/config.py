@@ -111,9 +111,6 @@ class TCPModelConfig(ConfigModel):
     min_concentration: float = Field(1e-3, ge=0.0, description="added to the Beta head's alpha, beta")
     beta_head: Literal["exp", "softplus"] = Field("exp", description="softplus: TCP's and the teacher's head (train.teacher_init needs it)")
     speed_input: bool = Field(True, description="False: the measurement encoder sees speed 0 (copycat cure); the speed head stays")
-    bev_aux: bool = Field(False, description="an auxiliary head on the image map predicts the teacher BEV's vehicle / pedestrian / "
-                          "stop occupancy ahead (students.bev_aux), trained by loss.bev_aux; unused at drive time")
-    bev_aux_px: int = Field(96, ge=12, description="side of the collection's teacher BEV (its bev field) for bev_aux")
 
 
 class TCPLossConfig(ConfigModel):
@@ -127,7 +124,6 @@ class TCPLossConfig(ConfigModel):
     future_action: float = 1.0
     future_feature: float = 0.05
     waypoint: float = 1.0
-    bev_aux: float = Field(1.0, ge=0.0, description="BCE of the BEV occupancy cells (model.bev_aux; ours, TransFuser's and LAV's BEV losses)")
 
 
 class TCPControlConfig(ConfigModel):

@@ -17,7 +17,6 @@ import torch
 from torch.utils.data import Dataset
 
 from students.augment import augment
-from students.bev_aux import bev_targets
 from students.config import ImageConfig
 from tt_data.dataset import DemoDataset
 
@@ -76,31 +75,26 @@ def check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> No
 
 
 class TCPFrames(Dataset):
-    """Item ``i``: ``image`` (3, h, w) uint8, ``bev_target`` (3, rows, cols) with ``bev_aux_px``
-    (:func:`students.bev_aux.bev_targets` of the stored teacher BEV), ``speed``, ``target_point``, ``command``, the labels
+    """Item ``i``: ``image`` (3, h, w) uint8, ``speed``, ``target_point``, ``command``, the labels
     (``label_alpha`` / ``label_beta`` (2,), ``teacher_value``, ``teacher_feature`` (256,), ``waypoints``
     (4, 2)), ``future_valid`` (4,) and ``future_label_alpha`` / ``future_label_beta`` / ``future_teacher_feature``.
     Both teacher features are divided by ``feature_scale``. With ``augment="tcp"`` the image gets TCP's
     augmentation (:mod:`students.augment`), drawn from ``(seed, epoch, i)``."""
 
     def __init__(self, root: str | Path, split: str, image: ImageConfig, *, val_fraction: float = 0.1, split_seed: int = 0,
-                 feature_scale: float = 1.0, augment: str = "off", seed: int = 0, bev_aux_px: int | None = None) -> None:
+                 feature_scale: float = 1.0, augment: str = "off", seed: int = 0) -> None:
         root = Path(root)
         if not root.is_dir():
             raise FileNotFoundError(f"--data: {root} is not a folder (collect one with `thinktwice collect --out {root}`)")
-        big = ("rgb", "teacher_feature", *(("bev",) if bev_aux_px else ()))
         self.base = DemoDataset(root, split, val_fraction=val_fraction, split_seed=split_seed,  # type: ignore[arg-type]
-                                fields=big, future_fields=TCP_FUTURES)
-        check_fields(self.base, TCP_MEAS, big)
+                                fields=("rgb", "teacher_feature"), future_fields=TCP_FUTURES)
+        check_fields(self.base, TCP_MEAS, ("rgb", "teacher_feature"))
         if self.base.episodes:
             ep = self.base.episodes[0]
             hw = tuple(ep.dataset("rgb").shape[2:4])
             if hw != tuple(image.source_hw):
                 raise ValueError(f"model.image.source_hw: {tuple(image.source_hw)} but {ep.path} stores {hw[1]}x{hw[0]} cameras "
                                  f"(--set model.image.source_hw=[{hw[0]},{hw[1]}] and a crop inside it)")
-            if bev_aux_px and tuple(ep.dataset("bev").shape[-2:]) != (bev_aux_px, bev_aux_px):
-                raise ValueError(f"model.bev_aux_px: {bev_aux_px} but {ep.path} stores a {tuple(ep.dataset('bev').shape[-2:])} teacher BEV")
-        self.bev_aux = bool(bev_aux_px)
         self.image = image
         self.feature_scale = float(feature_scale)
         if augment not in ("off", "tcp"):
@@ -127,8 +121,6 @@ class TCPFrames(Dataset):
         if self.augment == "tcp":
             img = augment(img, self.seed, self.epoch, i)
         out["image"] = torch.from_numpy(img)
-        if self.bev_aux:
-            out["bev_target"] = torch.from_numpy(bev_targets(x["bev"].numpy()))
         return out
 
 
@@ -138,7 +130,6 @@ def tcp_frames(cfg, data: str | Path) -> tuple[TCPFrames, TCPFrames, dict]:
     (the val split must not set its own scale)."""
     t = cfg.train
     kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
-    kw["bev_aux_px"] = cfg.model.bev_aux_px if cfg.model.bev_aux else None
     train_set = TCPFrames(data, "train", cfg.model.image, augment=t.augment, seed=t.seed, **kw)
     scale = train_set.base.field_rms("teacher_feature") if cfg.loss.feature_norm == "rms" else 1.0
     train_set.feature_scale = scale

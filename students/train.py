@@ -131,12 +131,8 @@ def epoch_pool(train_set, t) -> np.ndarray:
 
 #: ``model`` keys an ``init_from`` checkpoint may differ in: they change what a layer is fed, not its
 #: shape (``speed_input: false`` zeroes the speed slot of the measurement vector), so the weights load
-#: one to one and training adapts them (a copycat fine-tune of a student trained with its speed); or
-#: they add or drop a training-only head (``bev_aux``: the head of :data:`AUX_HEADS` starts fresh or is
-#: left out, every other layer loads one to one)
-INIT_FROM_MAY_DIFFER = ("speed_input", "bev_aux")
-#: state-dict prefixes of the training-only heads an ``init_from`` may lack or carry
-AUX_HEADS = ("bev_head.",)
+#: one to one and training adapts them (a copycat fine-tune of a student trained with its speed)
+INIT_FROM_MAY_DIFFER = ("speed_input",)
 
 
 def init_state(name: str, cfg: ConfigModel, path: Path) -> dict[str, torch.Tensor]:
@@ -379,12 +375,7 @@ def build_student(name: str, cfg: ConfigModel, device: str, init: dict[str, torc
     torch.manual_seed(t.seed)
     net = build_model(name, cfg).to(device)
     if init is not None:
-        missing, unexpected = net.load_state_dict(init, strict=False)
-        other = [k for k in (*missing, *unexpected) if not k.startswith(AUX_HEADS)]
-        if other:
-            raise ValueError(f"train.init_from: the checkpoint's weights do not fit this model: {other[:5]}")
-        if missing:
-            say(f"init_from: {len(missing)} tensors of the new head(s) {sorted({k.split('.')[0] for k in missing})} start fresh")
+        net.load_state_dict(init)
     elif fresh:
         if t.backbone_from:
             say(f"backbone_from: {load_backbone(net, t.backbone_from)} tensors from {t.backbone_from}")

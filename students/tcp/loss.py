@@ -7,7 +7,6 @@
     future_action  the action KL of each future step, averaged over the steps      × 1
     future_feature the feature MSE of each future step, averaged                   × 0.05
     waypoint       L1 of the 4 waypoints                                            × 1
-    bev_aux        BCE of the BEV hazard cells, summed per map (model.bev_aux)      × 1
 
 Labels past an episode's end (``future_valid`` False) are left out of every term that uses them; the
 future teacher labels also where a recovery view is involved (``future_label_valid``,
@@ -19,7 +18,6 @@ from __future__ import annotations
 import torch
 from torch.nn import functional as F
 
-from students.bev_aux import bev_aux_loss
 from students.config import TCPLossConfig
 from students.losses import beta_kl, masked_mean
 
@@ -49,7 +47,5 @@ def tcp_loss(pred: dict[str, torch.Tensor], batch: dict[str, torch.Tensor], w: T
         terms["future_feature"] = torch.stack([masked_mean(se[:, i], fm[:, i]) for i in range(n)]).mean() * w.future_feature
     k = pred["waypoints"].shape[1]
     terms["waypoint"] = masked_mean((pred["waypoints"] - batch["waypoints"][:, :k].float()).abs(), valid[:, :k]) * w.waypoint
-    if "bev" in pred:
-        terms["bev_aux"] = bev_aux_loss(pred["bev"], batch["bev_target"]) * w.bev_aux
     total = torch.stack(list(terms.values())).sum()
     return total, {name: float(t.detach()) for name, t in terms.items()}

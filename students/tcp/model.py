@@ -23,7 +23,6 @@ from torch import nn
 from torch.nn import functional as F
 
 from students.backbone import ResNet
-from students.bev_aux import BevAuxHead
 from students.common import BetaHead, image_stats, mlp, normalise_image
 from students.config import TCPModelConfig
 from students.teacher_init import Counterpart
@@ -54,8 +53,6 @@ class TCP(nn.Module):
         self.register_buffer("mean", mean, persistent=False)
         self.register_buffer("std", std, persistent=False)
         self.image_fc = nn.Linear(C, cfg.image_embed)
-        if cfg.bev_aux:
-            self.bev_head = BevAuxHead(C, S, cfg.bev_aux_px)
         self.measurements = mlp(1 + 2 + N_COMMANDS, m, m)
         # trajectory branch
         self.join_traj = mlp(cfg.image_embed + m, 512, 512, h)
@@ -107,8 +104,6 @@ class TCP(nn.Module):
         tp = target_point.float()
         meas = self.measurements(self.measurement_vector(speed, tp, command))
         out: dict[str, torch.Tensor] = {"speed": self.speed_branch(emb).squeeze(1)}
-        if self.cfg.bev_aux:
-            out["bev"] = self.bev_head(fmap)
 
         # --- trajectory branch
         j_traj = self.join_traj(torch.cat([emb, meas], 1))
