@@ -53,16 +53,21 @@ class Counterpart:
 
 def teacher_checkpoint_for(data: str | Path, explicit: str | None) -> Path:
     """The teacher whose layers a student starts from: ``explicit``, else the one that labelled the
-    collection (its index's ``config.checkpoint``), else the shipped ``roach.zip``: the student must
-    start from the network whose features and Betas it is trained on."""
+    collection (its index's ``config.checkpoint``; a combined collection's, ``data combine``, from its
+    ``sources``, which must agree), else the shipped ``roach.zip``: the student must start from the
+    network whose features and Betas it is trained on."""
     if explicit:
         return Path(explicit)
     index = Path(data) / "index.json"
-    if index.is_file():
-        ck = json.loads(index.read_text()).get("config", {}).get("checkpoint")
-        if ck:
-            return Path(ck)
-    return PACKAGED_CHECKPOINT
+    if not index.is_file():
+        return PACKAGED_CHECKPOINT
+    doc = json.loads(index.read_text())
+    configs = [doc.get("config")] if doc.get("config") is not None else [s.get("config") or {} for s in doc.get("sources") or []]
+    found = {str((c or {}).get("checkpoint") or PACKAGED_CHECKPOINT) for c in configs}
+    if len(found) > 1:
+        raise ValueError(f"train.teacher_checkpoint: {data} combines collections labelled by different teachers "
+                         f"({', '.join(sorted(found))}); name the one to start from")
+    return Path(found.pop()) if found else PACKAGED_CHECKPOINT
 
 
 def _counterparts(net: nn.Module) -> list[Counterpart]:

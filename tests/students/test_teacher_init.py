@@ -4,6 +4,7 @@ teacher-initialised heads, the speed-free measurement encoder, the released blen
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -85,6 +86,27 @@ def test_frozen_heads_keep_the_teachers_weights_through_training(demo, tmp_path,
     same = [torch.equal(sd[n], ref_sd[n]) for n in sorted(names)]
     assert (not any(same)) if moved else all(same)
     assert not torch.equal(sd["backbone.conv1.weight"], ref_sd["backbone.conv1.weight"])
+
+
+def test_the_teacher_of_a_combined_collection_is_its_sources_one(tmp_path):
+    from students.teacher_init import PACKAGED_CHECKPOINT, teacher_checkpoint_for
+
+    def index(doc: dict) -> Path:
+        d = tmp_path / str(len(list(tmp_path.iterdir())))
+        d.mkdir()
+        (d / "index.json").write_text(json.dumps(doc))
+        return d
+
+    assert teacher_checkpoint_for(index({"config": {"checkpoint": "t.zip"}}), None) == Path("t.zip")
+    assert teacher_checkpoint_for(index({"config": {"checkpoint": None}}), None) == PACKAGED_CHECKPOINT
+    same = index({"config": None, "sources": [{"config": {"checkpoint": "t.zip"}}, {"config": {"checkpoint": "t.zip"}}]})
+    assert teacher_checkpoint_for(same, None) == Path("t.zip")
+    assert teacher_checkpoint_for(index({"config": None, "sources": [{"config": {}}, {"config": None}]}), None) == PACKAGED_CHECKPOINT
+    mixed = index({"config": None, "sources": [{"config": {"checkpoint": "a.zip"}}, {"config": {}}]})
+    with pytest.raises(ValueError, match="train.teacher_checkpoint: .* different teachers .*a.zip"):
+        teacher_checkpoint_for(mixed, None)
+    assert teacher_checkpoint_for(mixed, "b.zip") == Path("b.zip")
+    assert teacher_checkpoint_for(tmp_path / "none", None) == PACKAGED_CHECKPOINT
 
 
 def test_speed_input_off_hides_the_speed_from_the_planner_only():
