@@ -20,7 +20,7 @@ from students.augment import augment
 from students.config import ImageConfig
 from tt_data.dataset import DemoDataset
 
-__all__ = ["TCPFrames", "tcp_frames", "front_image", "restart_mask", "check_fields", "TCP_MEAS", "TCP_FUTURES"]
+__all__ = ["TCPFrames", "tcp_frames", "front_image", "restart_mask", "brake_mask", "check_fields", "TCP_MEAS", "TCP_FUTURES"]
 
 #: per-frame values TCP trains on (``meas`` fields of tt_data.schema)
 TCP_MEAS = ("speed", "target_point", "command", "label_alpha", "label_beta", "teacher_value", "waypoints", "future_index")
