@@ -33,7 +33,7 @@ import torch
 from students.checkpoint import load_model
 from students.common import beta_mode, pid_brakes, waypoint_speed
 from students.config import TCPControlConfig
-from students.data import brake_mask
+from students.data import brake_mask, restart_mask
 from students.registry import student
 
 __all__ = ["decision_report", "format_decision_report"]
@@ -45,8 +45,10 @@ def _spread(idx: np.ndarray, frames: int | None) -> np.ndarray:
     return idx
 
 
-def _share(x: np.ndarray, m: np.ndarray) -> float | None:
-    return round(float(x[m].mean()), 4) if m.any() else None
+def _share(x: np.ndarray, m: np.ndarray | None = None) -> float | None:
+    """The share of True in ``x`` (over ``m`` when given); None over no frames."""
+    x = x if m is None else x[m]
+    return round(float(x.mean()), 4) if len(x) else None
 
 
 def _auc(brakes: np.ndarray, goes: np.ndarray) -> float | None:
@@ -97,21 +99,20 @@ def decision_report(checkpoint: str | Path, data: str | Path, *, split: str = "v
     n_s, n_h = len(standing), len(hard)
     st, hd, go = slice(0, n_s), slice(n_s, n_s + n_h), slice(n_s + n_h, len(idx))
     # restart: "go" is the PID not braking at standstill (speed 0: only the desired-speed clause)
-    teacher_go = a[standing] > b[standing]
+    teacher_go = restart_mask(ds.base, t.restart_speed)[standing]
     h_go, w_go = ~head_brake[st], des_all[st] >= pid.brake_speed
-    every = lambda x: np.ones(len(x), bool)  # noqa: E731
     return {"checkpoint": str(checkpoint), "split": split,
             "standing_frames": int(n_s), "teacher_go": int(teacher_go.sum()),
             "head_go_when_teacher_go": _share(h_go, teacher_go), "head_stop_when_teacher_stop": _share(~h_go, ~teacher_go),
             "waypoints_go_when_teacher_go": _share(w_go, teacher_go), "waypoints_stop_when_teacher_stop": _share(~w_go, ~teacher_go),
             "both_go_when_teacher_go": _share(h_go & w_go, teacher_go),
             "teacher_brakes_moving": int(n_h), "teacher_goes_moving": int(len(idx) - n_s - n_h),
-            "head_brakes_when_teacher_brakes": _share(head_brake[hd], every(hard)),
-            "waypoints_brake_when_teacher_brakes": _share(wp_brake[hd], every(hard)),
-            "either_brakes_when_teacher_brakes": _share(head_brake[hd] | wp_brake[hd], every(hard)),
-            "head_brakes_when_teacher_goes": _share(head_brake[go], every(going)),
+            "head_brakes_when_teacher_brakes": _share(head_brake[hd]),
+            "waypoints_brake_when_teacher_brakes": _share(wp_brake[hd]),
+            "either_brakes_when_teacher_brakes": _share(head_brake[hd] | wp_brake[hd]),
+            "head_brakes_when_teacher_goes": _share(head_brake[go]),
             "head_brake_auc": _auc(acc_all[hd], acc_all[go]),
-            "waypoints_brake_when_teacher_goes": _share(wp_brake[go], every(going))}
+            "waypoints_brake_when_teacher_goes": _share(wp_brake[go])}
 
 
 def format_decision_report(r: dict[str, Any]) -> str:
