@@ -111,9 +111,6 @@ class TCPModelConfig(ConfigModel):
     min_concentration: float = Field(1e-3, ge=0.0, description="added to the Beta head's alpha, beta")
     beta_head: Literal["exp", "softplus"] = Field("exp", description="softplus: TCP's and the teacher's head (train.teacher_init needs it)")
     speed_input: bool = Field(True, description="False: the measurement encoder sees speed 0 (copycat cure); the speed head stays")
-    history: bool = Field(False, description="True: the front image of t - 0.5 s is stacked on the current one's channels "
-                                             "(a 6-channel stem), so the network sees motion: a lead car standing or "
-                                             "driving, a pedestrian walking into the lane")
 
 
 class TCPLossConfig(ConfigModel):

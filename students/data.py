@@ -79,18 +79,15 @@ class TCPFrames(Dataset):
     (``label_alpha`` / ``label_beta`` (2,), ``teacher_value``, ``teacher_feature`` (256,), ``waypoints``
     (4, 2)), ``future_valid`` (4,) and ``future_label_alpha`` / ``future_label_beta`` / ``future_teacher_feature``.
     Both teacher features are divided by ``feature_scale``. With ``augment="tcp"`` the image gets TCP's
-    augmentation (:mod:`students.augment`), drawn from ``(seed, epoch, i)``. With ``history`` the item also
-    holds ``hist_image``, the front image of the episode's previous frame (t - 0.5 s; the frame itself on
-    an episode's first), cropped and augmented with the same draws as ``image``."""
+    augmentation (:mod:`students.augment`), drawn from ``(seed, epoch, i)``."""
 
     def __init__(self, root: str | Path, split: str, image: ImageConfig, *, val_fraction: float = 0.1, split_seed: int = 0,
-                 feature_scale: float = 1.0, augment: str = "off", seed: int = 0, history: bool = False) -> None:
+                 feature_scale: float = 1.0, augment: str = "off", seed: int = 0) -> None:
         root = Path(root)
         if not root.is_dir():
             raise FileNotFoundError(f"--data: {root} is not a folder (collect one with `thinktwice collect --out {root}`)")
-        self.history = bool(history)
         self.base = DemoDataset(root, split, val_fraction=val_fraction, split_seed=split_seed,  # type: ignore[arg-type]
-                                fields=("rgb", "teacher_feature"), future_fields=TCP_FUTURES, history=self.history)
+                                fields=("rgb", "teacher_feature"), future_fields=TCP_FUTURES)
         check_fields(self.base, TCP_MEAS, ("rgb", "teacher_feature"))
         if self.base.episodes:
             ep = self.base.episodes[0]
@@ -120,12 +117,10 @@ class TCPFrames(Dataset):
         if self.feature_scale != 1.0:
             for k in ("teacher_feature", "future_teacher_feature"):
                 out[k] = out[k].float() / self.feature_scale
-        keys = ("image", "hist_image") if self.history else ("image",)
-        for key, rgb in zip(keys, ("rgb", "hist_rgb")):
-            img = front_image(x[rgb][0].numpy(), self.image)
-            if self.augment == "tcp":
-                img = augment(img, self.seed, self.epoch, i)  # the same draws for both frames
-            out[key] = torch.from_numpy(img)
+        img = front_image(x["rgb"][0].numpy(), self.image)
+        if self.augment == "tcp":
+            img = augment(img, self.seed, self.epoch, i)
+        out["image"] = torch.from_numpy(img)
         return out
 
 
@@ -135,7 +130,6 @@ def tcp_frames(cfg, data: str | Path) -> tuple[TCPFrames, TCPFrames, dict]:
     (the val split must not set its own scale)."""
     t = cfg.train
     kw = {"val_fraction": t.val_fraction, "split_seed": t.split_seed}
-    kw = {**kw, "history": cfg.model.history}
     train_set = TCPFrames(data, "train", cfg.model.image, augment=t.augment, seed=t.seed, **kw)
     scale = train_set.base.field_rms("teacher_feature") if cfg.loss.feature_norm == "rms" else 1.0
     train_set.feature_scale = scale

@@ -131,20 +131,8 @@ def epoch_pool(train_set, t) -> np.ndarray:
 
 #: ``model`` keys an ``init_from`` checkpoint may differ in: they change what a layer is fed, not its
 #: shape (``speed_input: false`` zeroes the speed slot of the measurement vector), so the weights load
-#: one to one and training adapts them (a copycat fine-tune of a student trained with its speed).
-#: ``history`` may be turned on (not off): :func:`widen_history_stem` gives the new input channels zero
-#: weights, so the run starts from the checkpoint's function exactly
-INIT_FROM_MAY_DIFFER = ("speed_input", "history")
-#: the first convolution, the one layer whose shape ``history`` changes
-STEM = "backbone.conv1.weight"
-
-
-def widen_history_stem(state: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """A single-frame TCP's weights for a ``model.history`` TCP: the stem's (C, 3, k, k) kernel becomes
-    (C, 6, k, k) with zeros on the t - 0.5 s frame's channels, so the widened network computes what the
-    original does and its gradients start teaching it the second frame."""
-    w = state[STEM]
-    return {**state, STEM: torch.cat([w, torch.zeros_like(w)], 1)}
+#: one to one and training adapts them (a copycat fine-tune of a student trained with its speed)
+INIT_FROM_MAY_DIFFER = ("speed_input",)
 
 
 def init_state(name: str, cfg: ConfigModel, path: Path) -> dict[str, torch.Tensor]:
@@ -158,11 +146,7 @@ def init_state(name: str, cfg: ConfigModel, path: Path) -> dict[str, torch.Tenso
     diff = sorted(k for k in set(mine) | set(theirs) if mine.get(k) != theirs.get(k) and k not in INIT_FROM_MAY_DIFFER)
     if diff:
         raise ValueError(f"train.init_from: {path} was trained with another model config; differing keys: model.{', model.'.join(diff)}")
-    if mine.get("history", False) == theirs.get("history", False):
-        return net.state_dict()
-    if theirs.get("history", False):
-        raise ValueError(f"train.init_from: {path} sees the t - 0.5 s frame (model.history true); this run's model does not")
-    return widen_history_stem(net.state_dict())
+    return net.state_dict()
 
 
 def loss_for(name: str) -> Callable:

@@ -5,17 +5,13 @@ collection stored (the checkpoint's ``model.image.source_hw``, default 384 × 19
 local position and compass → yaw; two route planners over the GNSS global plan give the target point
 (4 m / 50 m) and the command (7.5 m / 25 m); the network sees the cropped front image
 (:func:`students.data.front_image`, the training crop), speed, target point and command; the control
-head's Beta mode and the waypoint PID are fused (:mod:`students.tcp.control`). A ``model.history``
-network also sees the cropped image of 0.5 s ago: the agent keeps the last ``HISTORY_TICKS`` crops and
-feeds the oldest, and before 0.5 s have passed the current one (as a collection's first frame).
+head's Beta mode and the waypoint PID are fused (:mod:`students.tcp.control`).
 
 Config: as every student agent (:mod:`students.agent`); ``None`` loads ``students/checkpoints/tcp.pt``.
 ``self.debug`` holds the last tick's waypoints, head and PID controls (for videos and diagnosis).
 """
 
 from __future__ import annotations
-
-from collections import deque
 
 import numpy as np
 
@@ -27,11 +23,9 @@ from tt_envs import constants as C
 from tt_envs.sensors.rig import default_rig
 from tt_leaderboard.agent import Control
 
-__all__ = ["TCPAgent", "DEFAULT_CHECKPOINT", "front_camera", "HISTORY_TICKS"]
+__all__ = ["TCPAgent", "DEFAULT_CHECKPOINT", "front_camera"]
 
 DEFAULT_CHECKPOINT = PACKAGED_DIR / "tcp.pt"
-#: the t - 0.5 s frame's age in ticks (a collection's frames are 0.5 s apart: SPEC §6's t and t - 0.5 s)
-HISTORY_TICKS = round(0.5 * C.DEFAULT_TICK_HZ)
 #: the front camera of SPEC §6 at the stored resolution
 
 
@@ -48,7 +42,6 @@ class TCPAgent(StudentAgent):
     def _reset_control(self) -> None:
         self.pid = WaypointPID(self.control_cfg)
         self.fusion = Fusion(self.control_cfg, C.DEFAULT_TICK_HZ)
-        self.frames: deque = deque(maxlen=HISTORY_TICKS)  # the crops of the last HISTORY_TICKS ticks
 
     def sensors(self) -> list[dict]:
         return [front_camera(*self.cfg.model.image.source_hw), *self.measurement_sensors()]
@@ -60,22 +53,20 @@ class TCPAgent(StudentAgent):
         bgra = input_data["rgb_front"][1]
         rgb = np.ascontiguousarray(bgra[..., 2::-1])
         loc = self.localise(input_data)
-        image = front_image(rgb, self.cfg.model.image)
-        obs = {"image": image, "speed": np.float32(loc["speed"]), "target_point": loc["target_point"],
-               "command": np.int64(loc["command"])}
-        if self.cfg.model.history:
-            obs["hist_image"] = self.frames[0] if len(self.frames) == self.frames.maxlen else image
-            self.frames.append(image)
-        return obs
+        return {
+            "image": front_image(rgb, self.cfg.model.image),
+            "speed": np.float32(loc["speed"]),
+            "target_point": loc["target_point"],
+            "command": np.int64(loc["command"]),
+        }
 
     def run_step(self, input_data, timestamp) -> Control:
         import torch
 
         obs = self.observe(input_data)
         with torch.inference_mode():
-            hist = torch.from_numpy(obs["hist_image"])[None] if "hist_image" in obs else None
             out = self.net(torch.from_numpy(obs["image"])[None], torch.tensor([float(obs["speed"])]),
-                           torch.from_numpy(obs["target_point"])[None], torch.tensor([int(obs["command"])]), hist)
+                           torch.from_numpy(obs["target_point"])[None], torch.tensor([int(obs["command"])]))
             acc, steer = (beta_mode(out["alpha"], out["beta"])[0] * 2.0 - 1.0).tolist()
             wp = out["waypoints"][0].numpy()
         ctrl = head_control(acc, steer)

@@ -2,11 +2,7 @@
 
 Inputs: the front camera ``image`` (N, 3, H, W) uint8 (RGB, cropped as :class:`~students.config.ImageConfig`
 says), ``speed`` (N,) m/s, ``target_point`` (N, 2) in the ego frame (x forward, y right, m) and
-``command`` (N,) int in 0..5; with ``model.history`` also ``hist_image``, the same camera 0.5 s earlier,
-stacked on the channels before the first convolution (early fusion: the stem sees the motion between
-the two frames, which one frame cannot show — whether the car ahead stands or drives, whether a
-pedestrian walks into the lane — for the cost of 3 more input channels in one layer). Outputs
-(:meth:`TCP.forward`, a dict):
+``command`` (N,) int in 0..5. Outputs (:meth:`TCP.forward`, a dict):
 
 * trajectory branch: ``waypoints`` (N, 4, 2) — a GRUCell unrolled over the 4 waypoints (0.5 s apart),
   each step fed the previous waypoint and the target point —, ``value_traj`` and ``feature_traj``;
@@ -48,7 +44,7 @@ class TCP(nn.Module):
         super().__init__()
         self.cfg = cfg
         h, m = cfg.hidden, cfg.measurement_hidden
-        self.backbone = ResNet(cfg.backbone_depth, cfg.backbone_width, cfg.norm, in_channels=6 if cfg.history else 3)
+        self.backbone = ResNet(cfg.backbone_depth, cfg.backbone_width, cfg.norm)
         C = self.backbone.channels
         H, W = cfg.image.out_hw
         self.map_hw = (H // 32, W // 32)
@@ -97,14 +93,8 @@ class TCP(nn.Module):
                 Counterpart("dist.alpha", "action_net.linear", rows=(0, 2)), Counterpart("dist.beta", "action_net.linear", rows=(2, 4))]
 
     def forward(self, image: torch.Tensor, speed: torch.Tensor, target_point: torch.Tensor,
-                command: torch.Tensor, hist_image: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+                command: torch.Tensor) -> dict[str, torch.Tensor]:
         x = normalise_image(image, self.mean, self.std)
-        if self.cfg.history:
-            if hist_image is None:
-                raise ValueError("TCP: model.history is on but no hist_image (the front image of t - 0.5 s) was given")
-            x = torch.cat([x, normalise_image(hist_image, self.mean, self.std)], 1)
-        elif hist_image is not None:
-            raise ValueError("TCP: a hist_image was given to a model with model.history off")
         fmap = self.backbone(x)  # (N, C, h, w)
         N = fmap.shape[0]
         if tuple(fmap.shape[2:]) != self.map_hw:
@@ -152,4 +142,4 @@ class TCP(nn.Module):
 
 def forward_batch(net: nn.Module, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     """TCP's forward on a training batch (the student interface's ``forward``; ``net`` may be a DDP wrapper)."""
-    return net(batch["image"], batch["speed"], batch["target_point"], batch["command"], batch.get("hist_image"))
+    return net(batch["image"], batch["speed"], batch["target_point"], batch["command"])

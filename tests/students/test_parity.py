@@ -1,7 +1,7 @@
 """Drive-time inputs equal training inputs: a recorded frame's raw sensor data, run through the TCP
 agent's own preprocessing while the collection records it, gives the network what the dataset loader
-gives it for that frame (image, the image of t - 0.5 s, speed, target point, command). A mismatch here
-looks exactly like a student that cannot drive."""
+gives it for that frame (image, speed, target point, command). A mismatch here looks exactly like a
+student that cannot drive."""
 
 from __future__ import annotations
 
@@ -55,7 +55,7 @@ def recorded(tmp_path_factory):
     from tt_data.schema import CollectConfig
 
     root = tmp_path_factory.mktemp("parity")
-    cfg = config_for("tcp", "cpu", {"model": {"backbone_width": 8, "image_embed": 32, "measurement_hidden": 16, "history": True,
+    cfg = config_for("tcp", "cpu", {"model": {"backbone_width": 8, "image_embed": 32, "measurement_hidden": 16,
                                               "image": {"source_hw": [64, 128], "crop": [0, 0, 64, 128]}}})
     ckpt = save_model(root / "tcp.pt", "tcp", cfg, TCP(cfg.model))
     obs_dir = root / "obs"
@@ -73,10 +73,10 @@ def test_tcp_agent_inputs_equal_the_loaders_for_every_recorded_frame(recorded):
     from students.data import TCPFrames
 
     data, obs_dir, cfg = recorded
-    ds = TCPFrames(data, "all", cfg.model.image, history=True)
+    ds = TCPFrames(data, "all", cfg.model.image)
     assert len(ds) >= 20
     first = min(int(p.name.split("_")[0]) for p in obs_dir.glob("*.npz"))  # the world's count of the plan's episode 0
-    checked = moved = 0
+    checked = 0
     for i in range(len(ds)):
         ep, row = ds.base.locate(i)
         e = next(x for x in ds.base.episodes if x.path == ep)
@@ -87,11 +87,8 @@ def test_tcp_agent_inputs_equal_the_loaders_for_every_recorded_frame(recorded):
         item = ds[i]
         d = np.abs(drive["image"].astype(int) - item["image"].numpy().astype(int))
         assert np.array_equal(drive["image"], item["image"].numpy()), f"image of tick {tick}: {(d > 0).mean():.2%} of values differ"
-        assert np.array_equal(drive["hist_image"], item["hist_image"].numpy()), f"t - 0.5 s image of tick {tick}"
-        moved += not np.array_equal(item["hist_image"].numpy(), item["image"].numpy())
         assert float(drive["speed"]) == pytest.approx(float(item["speed"]), abs=1e-5)
         np.testing.assert_allclose(drive["target_point"], item["target_point"].numpy(), atol=1e-3, err_msg=f"target point, tick {tick}")
         assert int(drive["command"]) == int(item["command"]), f"command of tick {tick}"
         checked += 1
     assert checked >= 10
-    assert moved >= checked // 2  # the second frame is an earlier one, not a copy of the current

@@ -356,50 +356,6 @@ def test_init_from_starts_at_the_checkpoints_weights_and_refuses_another_model_c
         train("tcp", tiny_cfg(init_from=str(tmp_path / "none.pt")), demo, tmp_path / "e", log=lambda m: None)
 
 
-def test_history_sees_the_earlier_frame_and_starts_from_a_single_frame_checkpoint_exactly(demo, tmp_path):
-    from students.checkpoint import load_model
-    from students.data import TCPFrames
-    from students.tcp.model import TCP
-    from students.train import init_state, train
-
-    cfg = tiny_cfg()
-    hist = cfg.replace(model=cfg.model.replace(history=True))
-    ds = TCPFrames(demo, "all", hist.model.image, history=True)
-    ep, row = ds.base.locate(1)
-    ep0, row0 = ds.base.locate(0)
-    assert ep == ep0 and row == row0 + 1  # items 0 and 1: one episode's first two frames
-    first, second = ds[0], ds[1]
-    assert torch.equal(first["hist_image"], first["image"])  # an episode's first frame is its own history
-    assert torch.equal(second["hist_image"], first["image"]) and not torch.equal(second["image"], first["image"])
-
-    train("tcp", tiny_cfg(epochs=1), demo, tmp_path / "a", log=lambda m: None)
-    start = tmp_path / "a" / "last.pt"
-    state = init_state("tcp", hist, start)
-    net = TCP(hist.model).eval()
-    net.load_state_dict(state)
-    _, _, single, _ = load_model(start, expect="tcp")
-    b = torch.utils.data.default_collate([ds[i] for i in range(4)])
-    with torch.no_grad():
-        o1 = single.eval()(b["image"], b["speed"], b["target_point"], b["command"])
-        o2 = net(b["image"], b["speed"], b["target_point"], b["command"], b["hist_image"])
-        o3 = net(b["image"], b["speed"], b["target_point"], b["command"], torch.zeros_like(b["hist_image"]))
-    for k in ("alpha", "beta", "waypoints"):  # zero weights on the second frame: the same function
-        torch.testing.assert_close(o1[k], o2[k])
-        torch.testing.assert_close(o2[k], o3[k])
-    # one training step later the second frame matters
-    train("tcp", hist.replace(train=hist.train.replace(epochs=1, init_from=str(start))), demo, tmp_path / "h", log=lambda m: None)
-    _, _, trained, _ = load_model(tmp_path / "h" / "last.pt", expect="tcp")
-    assert float(trained.backbone.conv1.weight[:, 3:].abs().max()) > 0
-    with torch.no_grad():
-        o4 = trained.eval()(b["image"], b["speed"], b["target_point"], b["command"], torch.zeros_like(b["hist_image"]))
-        o5 = trained(b["image"], b["speed"], b["target_point"], b["command"], b["hist_image"])
-    assert not torch.allclose(o4["alpha"], o5["alpha"])
-    with pytest.raises(ValueError, match="no hist_image"):
-        trained(b["image"], b["speed"], b["target_point"], b["command"])
-    with pytest.raises(ValueError, match="model.history true"):  # history off from a history checkpoint: refused
-        init_state("tcp", cfg, tmp_path / "h" / "last.pt")
-
-
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
