@@ -15,6 +15,7 @@ from pydantic import Field, model_validator
 
 from tt_data.schema import COLLECT_CAMERA_HEIGHT, COLLECT_CAMERA_WIDTH
 from tt_envs.config import ConfigModel
+from tt_envs.sensors.rig import DEFAULT_FOV
 
 __all__ = ["PACKAGED_DIR", "ConfigModel", "TrainConfig", "ImageConfig", "TCPModelConfig", "TCPLossConfig", "TCPControlConfig", "TCPConfig",
            "ThinkTwiceModelConfig", "ThinkTwiceLossConfig", "ThinkTwiceControlConfig", "ThinkTwiceConfig",
@@ -68,9 +69,12 @@ class TrainConfig(ConfigModel):
 
 class ImageConfig(ConfigModel):
     """Which pixels of the stored front camera the network sees: a crop, then an area downscale. The
-    agent declares its camera at ``source_hw``, so it sees what the collection stored."""
+    agent declares its camera at ``source_hw`` and ``fov``, so it sees what the collection stored (the
+    loaders refuse a collection whose front camera differs: :func:`students.data.check_front_camera`)."""
 
     source_hw: tuple[int, int] = Field(STORED_CAMERA_HW, description="(height, width) of the collection's cameras")
+    fov: float = Field(DEFAULT_FOV, gt=0.0, lt=180.0, description="horizontal field of view (deg) of the collection's "
+                                                                   "front camera (SPEC §6: 150; released TCP's: 100)")
     crop: tuple[int, int, int, int] = Field((0, 0, *STORED_CAMERA_HW), description="(top, left, height, width) in the stored image")
     scale: float = Field(1.0, gt=0.0, le=1.0, description="downscale factor after the crop (cv2 INTER_AREA)")
 

@@ -8,6 +8,7 @@ field the model needs is refused up front, naming the field and the file.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Iterable
 
@@ -20,7 +21,8 @@ from students.augment import augment
 from students.config import ImageConfig
 from tt_data.dataset import DemoDataset
 
-__all__ = ["TCPFrames", "tcp_frames", "front_image", "restart_mask", "brake_mask", "check_fields", "TCP_MEAS", "TCP_FUTURES"]
+__all__ = ["TCPFrames", "tcp_frames", "front_image", "restart_mask", "brake_mask", "check_fields", "check_front_camera",
+           "TCP_MEAS", "TCP_FUTURES"]
 
 #: per-frame values TCP trains on (``meas`` fields of tt_data.schema)
 TCP_MEAS = ("speed", "target_point", "command", "label_alpha", "label_beta", "teacher_value", "waypoints", "future_index")
@@ -74,6 +76,24 @@ def check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> No
             raise ValueError(f"dataset: field {f!r} missing from {ep.path}") from e
 
 
+def check_front_camera(ds: DemoDataset, image: ImageConfig) -> None:
+    """Refuse a collection whose front camera is not the one ``image`` describes: its stored size must
+    be ``source_hw`` and its field of view (from the stored focal length) ``fov``, since the agent
+    declares its camera from them and would otherwise drive on other pixels than it trained on."""
+    if not ds.episodes:
+        return
+    ep = ds.episodes[0]
+    hw = tuple(ep.dataset("rgb").shape[2:4])
+    if hw != tuple(image.source_hw):
+        raise ValueError(f"model.image.source_hw: {tuple(image.source_hw)} but {ep.path} stores {hw[1]}x{hw[0]} cameras "
+                         f"(--set model.image.source_hw=[{hw[0]},{hw[1]}] and a crop inside it)")
+    if "front" in ep.calibration:
+        fov = math.degrees(2.0 * math.atan(hw[1] / (2.0 * float(ep.calibration["front"]["K"][0, 0]))))
+        if abs(fov - image.fov) > 1e-3:
+            raise ValueError(f"model.image.fov: {image.fov:g} but {ep.path}'s front camera has a {fov:.4g} deg field of "
+                             f"view (--set model.image.fov={fov:.4g})")
+
+
 class TCPFrames(Dataset):
     """Item ``i``: ``image`` (3, h, w) uint8, ``speed``, ``target_point``, ``command``, the labels
     (``label_alpha`` / ``label_beta`` (2,), ``teacher_value``, ``teacher_feature`` (256,), ``waypoints``
@@ -89,12 +109,7 @@ class TCPFrames(Dataset):
         self.base = DemoDataset(root, split, val_fraction=val_fraction, split_seed=split_seed,  # type: ignore[arg-type]
                                 fields=("rgb", "teacher_feature"), future_fields=TCP_FUTURES)
         check_fields(self.base, TCP_MEAS, ("rgb", "teacher_feature"))
-        if self.base.episodes:
-            ep = self.base.episodes[0]
-            hw = tuple(ep.dataset("rgb").shape[2:4])
-            if hw != tuple(image.source_hw):
-                raise ValueError(f"model.image.source_hw: {tuple(image.source_hw)} but {ep.path} stores {hw[1]}x{hw[0]} cameras "
-                                 f"(--set model.image.source_hw=[{hw[0]},{hw[1]}] and a crop inside it)")
+        check_front_camera(self.base, image)
         self.image = image
         self.feature_scale = float(feature_scale)
         if augment not in ("off", "tcp"):

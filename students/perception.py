@@ -32,7 +32,7 @@ from students.backbone import ResNet
 from students.common import image_stats, normalise_image
 from students.config import LABEL_STRIDE
 from students.config import PERCEPTION_PRESETS, ImageConfig, PerceptionConfig, PerceptionLossConfig, PerceptionModelConfig
-from students.data import check_fields, front_image
+from students.data import check_fields, check_front_camera, front_image
 from tt_data.dataset import DemoDataset
 from tt_envs.sensors.scene import SEMANTIC_CLASSES
 
@@ -73,6 +73,7 @@ class PerceptionFrames(Dataset):
         self.base = DemoDataset(root, split, val_fraction=val_fraction, split_seed=split_seed,  # type: ignore[arg-type]
                                 fields=("rgb", "semantic", "depth"))
         check_fields(self.base, ("speed",), ("rgb", "semantic", "depth"))
+        check_front_camera(self.base, image)
         self.image = image
         t, l, h, w = image.crop
         s = LABEL_STRIDE

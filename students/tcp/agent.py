@@ -1,7 +1,7 @@
 """``tcp``: the TCP student as a drop-in leaderboard agent (sensors only, no privileged access).
 
-Sensors, CARLA-style: the front RGB camera at SPEC §6's pose (x 1.5, z 2.5, FOV 150°) at the size the
-collection stored (the checkpoint's ``model.image.source_hw``, default 384 × 192), GNSS, IMU and the speedometer. Each tick, as TCP's agent: GNSS →
+Sensors, CARLA-style: the front RGB camera at SPEC §6's pose (x 1.5, z 2.5) at the size and field of view
+the collection stored (the checkpoint's ``model.image.source_hw`` and ``fov``, default 384 × 192 at 150°), GNSS, IMU and the speedometer. Each tick, as TCP's agent: GNSS →
 local position and compass → yaw; two route planners over the GNSS global plan give the target point
 (4 m / 50 m) and the command (7.5 m / 25 m); the network sees the cropped front image
 (:func:`students.data.front_image`, the training crop), speed, target point and command; the control
@@ -20,7 +20,7 @@ from students.config import PACKAGED_DIR
 from students.common import WaypointPID, beta_mode, head_control
 from students.tcp.control import Fusion
 from tt_envs import constants as C
-from tt_envs.sensors.rig import default_rig
+from tt_envs.sensors.rig import DEFAULT_FOV, default_rig
 from tt_leaderboard.agent import Control
 
 __all__ = ["TCPAgent", "DEFAULT_CHECKPOINT", "front_camera"]
@@ -29,9 +29,9 @@ DEFAULT_CHECKPOINT = PACKAGED_DIR / "tcp.pt"
 #: the front camera of SPEC §6 at the stored resolution
 
 
-def front_camera(height: int, width: int) -> dict:
+def front_camera(height: int, width: int, fov: float = DEFAULT_FOV) -> dict:
     """The front camera of SPEC §6 (the collection's ``front``) as a CARLA sensor declaration."""
-    f = default_rig(width, height)[0]
+    f = default_rig(width, height, fov)[0]
     return {"type": "sensor.camera.rgb", "id": "rgb_front", **{k: float(getattr(f, k)) for k in ("x", "y", "z", "roll", "pitch", "yaw", "fov")},
             "width": int(width), "height": int(height)}
 
@@ -44,7 +44,8 @@ class TCPAgent(StudentAgent):
         self.fusion = Fusion(self.control_cfg, C.DEFAULT_TICK_HZ)
 
     def sensors(self) -> list[dict]:
-        return [front_camera(*self.cfg.model.image.source_hw), *self.measurement_sensors()]
+        image = self.cfg.model.image
+        return [front_camera(*image.source_hw, image.fov), *self.measurement_sensors()]
 
     def observe(self, input_data: dict) -> dict[str, np.ndarray]:
         """The network's inputs from the sensor readings (what :class:`students.data.TCPFrames` stores)."""

@@ -1,7 +1,8 @@
 """Drive-time inputs equal training inputs: a recorded frame's raw sensor data, run through the TCP
 agent's own preprocessing while the collection records it, gives the network what the dataset loader
 gives it for that frame (image, speed, target point, command). A mismatch here looks exactly like a
-student that cannot drive."""
+student that cannot drive. The collection's cameras have released TCP's 100° field of view, not the
+default 150°, so the agent must declare its camera from the checkpoint's ``model.image``."""
 
 from __future__ import annotations
 
@@ -56,13 +57,13 @@ def recorded(tmp_path_factory):
 
     root = tmp_path_factory.mktemp("parity")
     cfg = config_for("tcp", "cpu", {"model": {"backbone_width": 8, "image_embed": 32, "measurement_hidden": 16,
-                                              "image": {"source_hw": [64, 128], "crop": [0, 0, 64, 128]}}})
+                                              "image": {"source_hw": [64, 128], "crop": [0, 0, 64, 128], "fov": 100.0}}})
     ckpt = save_model(root / "tcp.pt", "tcp", cfg, TCP(cfg.model))
     obs_dir = root / "obs"
     obs_dir.mkdir()
     data = root / "data"
     collect(CollectConfig.from_dict(dict(
-        towns=["town01"], camera_width=128, camera_height=64, lidar_channels=8, lidar_horizontal_resolution=64,
+        towns=["town01"], camera_width=128, camera_height=64, camera_fov=100.0, lidar_channels=8, lidar_horizontal_resolution=64,
         traffic_scale=(0.1, 0.4), episode_frames=16, route_length=(150.0, 300.0), seed=5, frames=20,
         weathers=["Clear"], daylights=["Noon"], driver=f"{HERE}:ParityDriver",
         driver_config={"out": str(obs_dir), "frame_every": 5, "student_checkpoint": str(ckpt)})), data)
@@ -92,3 +93,5 @@ def test_tcp_agent_inputs_equal_the_loaders_for_every_recorded_frame(recorded):
         assert int(drive["command"]) == int(item["command"]), f"command of tick {tick}"
         checked += 1
     assert checked >= 10
+    with pytest.raises(ValueError, match="model.image.fov: 150 but .* 100 deg field of view"):
+        TCPFrames(data, "all", cfg.model.image.replace(fov=150.0))  # the default camera: refused, named
