@@ -8,7 +8,6 @@ field the model needs is refused up front, naming the field and the file.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Iterable
 
@@ -20,6 +19,7 @@ from torch.utils.data import Dataset
 from students.augment import augment
 from students.config import ImageConfig
 from tt_data.dataset import DemoDataset
+from tt_envs.sensors.rig import CameraSpec
 
 __all__ = ["TCPFrames", "tcp_frames", "front_image", "restart_mask", "brake_mask", "check_fields", "check_front_camera",
            "TCP_MEAS", "TCP_FUTURES"]
@@ -88,7 +88,7 @@ def check_front_camera(ds: DemoDataset, image: ImageConfig) -> None:
         raise ValueError(f"model.image.source_hw: {tuple(image.source_hw)} but {ep.path} stores {hw[1]}x{hw[0]} cameras "
                          f"(--set model.image.source_hw=[{hw[0]},{hw[1]}] and a crop inside it)")
     if "front" in ep.calibration:
-        fov = math.degrees(2.0 * math.atan(hw[1] / (2.0 * float(ep.calibration["front"]["K"][0, 0]))))
+        fov = CameraSpec.fov_of(hw[1], float(ep.calibration["front"]["K"][0, 0]))
         if abs(fov - image.fov) > 1e-3:
             raise ValueError(f"model.image.fov: {image.fov:g} but {ep.path}'s front camera has a {fov:.4g} deg field of "
                              f"view (--set model.image.fov={fov:.4g})")

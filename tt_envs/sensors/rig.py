@@ -98,6 +98,12 @@ class CameraSpec:
         """Focal length in pixels, ``W / (2 tan(fov / 2))``."""
         return self.width / (2.0 * math.tan(math.radians(self.fov) / 2.0))
 
+    @staticmethod
+    def fov_of(width: int, focal: float) -> float:
+        """The horizontal field of view (deg) of a ``width``-pixel camera with focal length ``focal``
+        pixels: the inverse of :attr:`focal` (a stored calibration's ``K[0, 0]`` → its FOV)."""
+        return math.degrees(2.0 * math.atan(width / (2.0 * focal)))
+
     @property
     def K(self) -> np.ndarray:
         f = self.focal
