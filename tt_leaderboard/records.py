@@ -226,12 +226,13 @@ def load_run(path: str | Path) -> dict:
       :func:`merge_results` checks them); a ``records_unreadable/`` beside it is not read;
     * such a folder's ``results.json`` (its ``_checkpoint.records``);
     * the JSON ``thinktwice teacher diagnose --out`` writes (``teacher.tools.diagnose.diagnose_suite``):
-      its ``routes`` carry the same three scores, the route length and the status, but no infraction
-      lists (its collision reports are per collided actor, not the leaderboard's counted infractions).
+      its ``routes`` carry the same three scores, the route length, the status and the record's
+      infraction counts per kind (a report written before they were kept has none; its collision
+      reports are per collided actor, not the leaderboard's counted infractions).
 
     Returns ``{"path", "format" ("eval" | "results" | "diagnose"), "agent", "agent_config_digest",
     "suite", "suite_digest", "records"}``; each record is ``{"route", "repetition", "seed", "scores"
-    (DS / RC / IS fields), "length_m", "status", "infractions" ({kind: count}, None for diagnose)}``,
+    (DS / RC / IS fields), "length_m", "status", "infractions" ({kind: count}, None for a diagnose report without them)}``,
     in the run's order. A missing path is a FileNotFoundError, anything else unusable a ValueError
     naming the file."""
     path = Path(path)
@@ -289,7 +290,10 @@ def _load_diagnose_json(path: Path, doc: dict) -> dict:
         where = f"{path}: routes[{i}]"
         if not isinstance(r, dict) or any(k not in r for k in ("route", "repetition", "scores")):
             raise ValueError(f"{where}: not a diagnose route record (route, repetition, scores)")
-        entries.append(_entry(where, r["route"], r["repetition"], None, r["scores"], r.get("length_m"), r.get("status"), None))
+        inf = r.get("infractions")
+        if inf is not None and (not isinstance(inf, dict) or not all(isinstance(v, int) and v >= 0 for v in inf.values())):
+            raise ValueError(f"{where}: its infractions are not counts per kind: {inf!r}")
+        entries.append(_entry(where, r["route"], r["repetition"], None, r["scores"], r.get("length_m"), r.get("status"), inf))
     expect = {"agent": doc.get("agent"), "agent_config_digest": agent_config_digest(doc.get("agent_config")),
               "suite": doc.get("suite"), "suite_digest": None}
     return _run(path, "diagnose", expect, entries)
@@ -428,10 +432,10 @@ def compare_results(a: str | Path, b: str | Path, *, common: bool = False) -> di
 
 def _infraction_totals(pairs: list[tuple[dict, dict]], ra: dict, rb: dict) -> tuple[dict | None, str | None]:
     """Per infraction kind, the totals of A and B over the paired records (and per driven km)."""
-    lacking = [r["path"] for r in (ra, rb) if r["format"] == "diagnose"]
+    lacking = [r["path"] for side, r in enumerate((ra, rb)) if any(p[side]["infractions"] is None for p in pairs)]
     if lacking:
-        return None, (f"{' and '.join(lacking)}: a diagnose report's records carry no infraction lists "
-                      "(compare thinktwice eval --out folders for them)")
+        return None, (f"{' and '.join(lacking)}: a diagnose report written before its records kept infraction counts "
+                      "(re-run it, or compare thinktwice eval --out folders)")
     found = {k for x, y in pairs for k in (*x["infractions"], *y["infractions"])}
     kinds = [k for k in INFRACTION_KEYS if k in found] + sorted(found - set(INFRACTION_KEYS))
 

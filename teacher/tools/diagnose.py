@@ -202,7 +202,8 @@ def stall_reports(ticks: list[_Tick], dt: float, stall_s: float, speed_ms: float
 
 def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config: dict | None = None,
                    window_s: float = 3.0, stall_s: float = 10.0) -> dict:
-    """One (route, repetition): the LB record's scores, a report per collided actor and per stall."""
+    """One (route, repetition): the LB record's scores and infraction counts per kind (as the record
+    spells them), a report per collided actor and per stall."""
     route = suite.route(job.route_id)
     scenarios = [s.as_json() for s in suite.scenario_defs.get(route.id, [])]
     world = world_for(suite, route.town)
@@ -234,7 +235,8 @@ def diagnose_route(agent_name: str, agent_config: Any, suite, job, expert_config
     for st in stalls:
         st.update(route=route.id, repetition=job.repetition)
     return {"route": route.id, "repetition": job.repetition, "scores": rec["scores"],
-            "length_m": float(world.route.length), "status": rec.get("status"), "collisions": reports,
+            "length_m": float(world.route.length), "status": rec.get("status"),
+            "infractions": {k: len(v) for k, v in rec["infractions"].items()}, "collisions": reports,
             "stalls": stalls}
 
 

@@ -100,9 +100,12 @@ def test_the_shadow_expert_does_not_change_the_drive(blind_report):
     from tt_leaderboard.runner import run_suite
 
     plain = run_suite(agent_factory("autopilot", BLIND), "smoke", repetitions=1)
-    by_route = {r["route_id"]: r["scores"] for r in plain["_checkpoint"]["records"]}
+    by_route = {r["route_id"]: r for r in plain["_checkpoint"]["records"]}
     for r in blind_report["routes"]:
-        assert r["scores"] == by_route[r["route"]]
+        assert r["scores"] == by_route[r["route"]]["scores"]
+        # the leaderboard's infraction counts ride along (a blind driver commits some)
+        assert r["infractions"] == {k: len(v) for k, v in by_route[r["route"]]["infractions"].items()}
+    assert sum(sum(r["infractions"].values()) for r in blind_report["routes"]) > 0
 
 
 def test_bad_inputs_name_the_field():

@@ -179,7 +179,17 @@ def test_a_results_json_and_a_diagnose_report_compare_like_the_folder(tmp_path, 
     (tmp_path / "diag.json").write_text(json.dumps(doc, indent=1))
     res = compare_results(a, tmp_path / "diag.json")
     assert res["b"]["format"] == "diagnose" and res["metrics"] == folder["metrics"]
-    assert res["infractions"] is None and "carry no infraction lists" in res["infractions_note"]
+    assert res["infractions"] is None and "before its records kept infraction counts" in res["infractions_note"]
+    # a report whose records keep the leaderboard record's counts (diagnose_route since it keeps them)
+    for route, rec in zip(routes, B_RECORDS):
+        route["infractions"] = {k: len(v) for k, v in rec["infractions"].items()}
+    (tmp_path / "diag.json").write_text(json.dumps(doc, indent=1))
+    res = compare_results(a, tmp_path / "diag.json")
+    assert res["infractions_note"] is None and res["infractions"] == folder["infractions"]
+    routes[0]["infractions"] = {"red_light": -1}
+    (tmp_path / "diag.json").write_text(json.dumps(doc, indent=1))
+    with pytest.raises(ValueError, match=r"routes\[0\]: its infractions are not counts per kind"):
+        compare_results(a, tmp_path / "diag.json")
 
 
 def test_one_pair_has_no_standard_error(tmp_path, capsys):
