@@ -1,16 +1,20 @@
-"""``thinktwice student train|curves|ship|layers``."""
+"""``thinktwice student train|curves|ship|diagnose|layers|decisions``."""
 
 from __future__ import annotations
 
+import json
 import sys
 from pathlib import Path
 from typing import Optional
 
 import typer
 
-from students.registry import config_for
+from students.registry import config_for, student
+from teacher.tools.diagnose import diagnose_suite, format_report, parse_expert_config
+from teacher.val_suites import benchmarks_for
 from tt_data.integrity import check_collection
 from tt_envs.config import parse_set_options
+from tt_envs.fileio import atomic_write_bytes
 from tt_envs.progress import ProgressCallback
 
 student_app = typer.Typer(help="Train, plot, diagnose and ship the students (TCP, ThinkTwice).", no_args_is_help=True)
@@ -79,6 +83,52 @@ def ship_cmd(
 
     prov = ship(run, eval_, checkpoint=checkpoint, note=note)
     typer.echo(f"shipped {prov['checkpoint']} ({prov['bytes'] / 2**20:.1f} MiB, sha256 {prov['sha256'][:12]})")
+
+
+@student_app.command("diagnose")
+def diagnose_cmd(
+    checkpoint: Path = typer.Argument(..., help="a student checkpoint (RUN/best.pt)"),
+    suite: str = typer.Option("teacher_val", "--suite", "-s", help="a validation suite of the training towns (town05's "
+                              "suites are for reporting)"),
+    benchmarks: Optional[Path] = typer.Option(None, "--benchmarks", help="benchmarks YAML (default: the teacher's for "
+                                              "teacher_val / teacher_val_long, else the package's)"),
+    out: Optional[Path] = typer.Option(None, "--out", "-o", help="write the full report (JSON, with each collision's history); "
+                                       "thinktwice compare reads it"),
+    workers: int = typer.Option(1, "--workers", "-j"),
+    repetitions: int = typer.Option(1, "--repetitions", "-r"),
+    route: Optional[list[str]] = typer.Option(None, "--route", help="only these route ids (repeatable)"),
+    config: Optional[str] = typer.Option(None, "--config", help="more agent options as a JSON object (the checkpoint's "
+                                         "is set from CHECKPOINT)"),
+    expert: Optional[str] = typer.Option(None, "--expert", help="the shadow autopilot's config as JSON (default: the "
+                                         "recipe's DAgger expert)"),
+    window_s: float = typer.Option(3.0, "--window-s", help="seconds of history kept before each collision"),
+    stall_s: float = typer.Option(10.0, "--stall-s", help="report standstills of the student at least this long"),
+) -> None:
+    """Drive the student with the teacher's DAgger expert riding along: for each collision and each long
+    standstill, what each of them did (the teacher's ``diagnose``, for a student checkpoint)."""
+    from students.checkpoint import load_model  # torch
+
+    try:
+        expert_config = parse_expert_config(expert)
+    except ValueError as e:
+        raise typer.BadParameter(str(e)) from e
+    try:
+        extra = json.loads(config) if config is not None else {}
+    except json.JSONDecodeError as e:
+        raise typer.BadParameter(f"--config: not JSON ({e}): {config!r}") from e
+    if not isinstance(extra, dict):
+        raise typer.BadParameter(f"--config: expected a JSON object of agent options, got {config!r}")
+    try:
+        name = load_model(checkpoint)[0]
+    except (FileNotFoundError, ValueError) as e:
+        raise typer.BadParameter(str(e), param_hint="CHECKPOINT") from e
+    bench = benchmarks_for(suite, benchmarks)
+    doc = diagnose_suite(student(name).agent, suite, agent_config={**extra, "checkpoint": str(checkpoint)},
+                         expert_config=expert_config, repetitions=repetitions, workers=workers,
+                         benchmarks_path=str(bench) if bench else None, window_s=window_s, stall_s=stall_s, route_ids=route)
+    if out is not None:
+        atomic_write_bytes(out, json.dumps(doc, indent=1).encode())
+    typer.echo(format_report(doc))
 
 
 @student_app.command("layers")

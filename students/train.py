@@ -52,13 +52,12 @@ from students.data import restart_mask
 from students.registry import student
 from students.distributed import DistInfo, barrier, init_distributed, rank_slice, shutdown
 from students.teacher_init import frozen_now, load_teacher_layers, teacher_checkpoint_for, teacher_parameters
-from teacher.val_suites import TEACHER_BENCHMARKS
+from teacher.val_suites import benchmarks_for
 from tt_agents.registry import agent_factory
 from tt_data import integrity
 from tt_data.episode import ShardError
 from tt_envs.config import deep_update
 from tt_envs.fileio import append_csv_row, atomic_write_bytes, atomic_write_json, sha256_file
-from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_leaderboard.runner import run_suite
 from tt_envs.provenance import git_commit, machine
 
@@ -251,7 +250,7 @@ def evaluate(net, loader, loss_fn, forward, cfg, device: str, max_batches: int |
 
 def closed_loop(name: str, model_file: Path, suite: str, log: Callable[[str], None]) -> dict[str, float]:
     """DS / RC / IS of ``model_file`` on a validation suite of the training towns."""
-    bench = TEACHER_BENCHMARKS if suite in load_benchmarks(TEACHER_BENCHMARKS).suites else None
+    bench = benchmarks_for(suite)
     threads = torch.get_num_threads()
     # the agent runs in this process: it sets its own (one) torch thread, and building its network
     # draws initial weights from torch's RNG, which the training's dropout continues from afterwards

@@ -18,15 +18,14 @@ import typer
 from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
 from teacher.run_dir import RunDir
 from teacher.tools.curves import curve_lines
-from teacher.tools.diagnose import diagnose_suite
+from teacher.tools.diagnose import diagnose_suite, format_report, parse_expert_config
 from teacher.tools.select import select_checkpoint
 from teacher.tools.ship import ship
-from teacher.val_suites import TEACHER_BENCHMARKS
+from teacher.val_suites import benchmarks_for
 from tt_agents.registry import agent_factory
 from tt_envs.config import parse_set_options
 from tt_envs.fileio import atomic_write_bytes
 from tt_envs.progress import ProgressCallback, on_stop
-from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_leaderboard.runner import run_suite
 
 teacher_app = typer.Typer(help="Train, select, evaluate, ship and diagnose the Roach-like teacher (privileged BEV expert).", no_args_is_help=True)
@@ -104,7 +103,7 @@ def eval_cmd(
 ) -> None:
     """Score a checkpoint with the leaderboard runner (agent ``roach``)."""
     _check_checkpoint(checkpoint)
-    bench = _benchmarks_for(suite, benchmarks)
+    bench = benchmarks_for(suite, benchmarks)
     res = run_suite(agent_factory("roach", {"checkpoint": str(checkpoint)}), suite, workers=workers, repetitions=repetitions,
                     out=str(out) if out else None, benchmarks_path=str(bench) if bench else None)
     sc = res["global_record"]["scores"]
@@ -117,14 +116,6 @@ def _check_checkpoint(checkpoint: Path) -> None:
     "Failed - Agent couldn't be set up" (CARLA's semantics) and report DS 0 with exit status 0."""
     if not checkpoint.is_file():
         raise typer.BadParameter(f"checkpoint: {checkpoint} is not a file", param_hint="CHECKPOINT")
-
-
-def _benchmarks_for(suite: str, benchmarks: Optional[Path]) -> Optional[Path]:
-    """``benchmarks``, else the teacher's YAML for its own suites (teacher_val / teacher_val_long), else None
-    (the package's)."""
-    if benchmarks is None and suite in load_benchmarks(TEACHER_BENCHMARKS).suites:
-        return TEACHER_BENCHMARKS
-    return benchmarks
 
 
 @teacher_app.command("diagnose")
@@ -143,34 +134,17 @@ def diagnose_cmd(
     """Drive the checkpoint with the DAgger expert riding along; for each collision and each long standstill,
     what each of them did."""
     try:
-        expert_config = None if expert is None else json.loads(expert)
-    except json.JSONDecodeError as e:
-        raise typer.BadParameter(f"--expert: not JSON ({e}): {expert!r}") from e
-    if expert_config is not None and not isinstance(expert_config, dict):
-        raise typer.BadParameter(f"--expert: expected a JSON object of autopilot options, got {expert!r}")
+        expert_config = parse_expert_config(expert)
+    except ValueError as e:
+        raise typer.BadParameter(str(e)) from e
     _check_checkpoint(checkpoint)
-    bench = _benchmarks_for(suite, benchmarks)
+    bench = benchmarks_for(suite, benchmarks)
     doc = diagnose_suite("roach", suite, agent_config={"checkpoint": str(checkpoint)}, expert_config=expert_config,
                          repetitions=repetitions, workers=workers, benchmarks_path=str(bench) if bench else None,
                          window_s=window_s, stall_s=stall_s, route_ids=route)
     if out is not None:
         atomic_write_bytes(out, json.dumps(doc, indent=1).encode())
-
-    def lead(v: Optional[float]) -> str:
-        return "-" if v is None else f"{v:.1f}s"
-
-    for r in doc["routes"]:
-        for c in r["collisions"]:
-            typer.echo(f"route {c['route']} rep {c['repetition']} t={c['t']:6.1f} {c['kind']:>10} {c['actor']:>4} "
-                       f"v={c['ego_speed']:.1f} rel=({c['rel_xy'][0]:+.1f},{c['rel_xy'][1]:+.1f}) "
-                       f"expert brake {lead(c['expert_brake_lead_s'])} ({c['expert_reason']}) agent brake "
-                       f"{lead(c['agent_brake_lead_s'])} missed {c['missed_brake_s']:.1f}s")
-        for st in r["stalls"]:
-            held = ", ".join(f"{k} {v:.0f}s" for k, v in list(st["expert_hold_s"].items())[:3])
-            typer.echo(f"route {st['route']} rep {st['repetition']} t={st['t']:6.1f}      stall {st['duration_s']:5.1f}s "
-                       f"at ({st['xy'][0]:.0f},{st['xy'][1]:.0f}) off route {st['route_lat_m']:+.1f}m {st['class']}: expert asked to go "
-                       f"{st['expert_go_s']:.1f}s (first after {lead(st['expert_first_go_s'])}), held for {held or '-'}")
-    typer.echo(json.dumps(doc["summary"], indent=1))
+    typer.echo(format_report(doc))
 
 
 @teacher_app.command("export")

@@ -21,14 +21,26 @@ import dataclasses
 from pathlib import Path
 
 from tt_envs.towns import TRAINING_TOWNS
+from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.generate import DEFAULT_SEED, generate_routes, generate_suite
 from tt_envs.leaderboard.routes_io import RouteDef, ScenarioDef, save_routes, save_scenarios
 
-__all__ = ["TEACHER_BENCHMARKS", "SHORT_SUITE", "HOLDOUT", "LONG_SUITE", "LENGTH_M", "ROUTES_PER_TOWN", "DATA_DIR",
+__all__ = ["TEACHER_BENCHMARKS", "benchmarks_for", "SHORT_SUITE", "HOLDOUT", "LONG_SUITE", "LENGTH_M", "ROUTES_PER_TOWN", "DATA_DIR",
            "generate_short", "generate_long", "write_short", "write_long"]
 
 #: The benchmarks file of the teacher's validation suites (teacher_val, teacher_val_long).
 TEACHER_BENCHMARKS = Path(__file__).resolve().parent / "configs" / "benchmarks_teacher.yaml"
+
+
+
+def benchmarks_for(suite: str, benchmarks: str | Path | None = None) -> Path | None:
+    """The benchmarks file to score ``suite`` with: ``benchmarks`` when given, else
+    :data:`TEACHER_BENCHMARKS` for the suites it holds (``teacher_val``, ``teacher_val_long``), else None
+    (the package's ``benchmarks.yaml``)."""
+    if benchmarks is not None:
+        return Path(benchmarks)
+    return TEACHER_BENCHMARKS if suite in load_benchmarks(TEACHER_BENCHMARKS).suites else None
+
 
 SHORT_SUITE = "teacher_val"
 #: the last routes of each ``train_<town>`` suite that form ``teacher_val``; the teacher's env and the

@@ -26,6 +26,7 @@ did not follow) or ``both_waited`` (the expert held too: a red light, a queue, a
 
 from __future__ import annotations
 
+import json
 import multiprocessing as mp
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,7 +44,7 @@ from tt_leaderboard.agent import Agent, Control
 from tt_leaderboard.route import world_for, drive_record, preflight_agent, suite_jobs
 
 __all__ = ["ShadowedAgent", "diagnose_route", "diagnose_suite", "brake_lead_s", "stall_reports", "summarize",
-           "recipe_expert", "BRAKE_ACC", "MIN_BRAKE_S", "MIN_GO_S", "MIN_GO_SPEED_MS"]
+           "recipe_expert", "parse_expert_config", "format_report", "BRAKE_ACC", "MIN_BRAKE_S", "MIN_GO_S", "MIN_GO_SPEED_MS"]
 
 #: an acceleration command below this is "braking" (the expert's hazard brakes are -1)
 BRAKE_ACC = -0.5
@@ -308,3 +309,38 @@ def diagnose_suite(agent_name: str, suite_name: str, *, agent_config: Any = None
     return {"suite": suite_name, "agent": agent_name, "agent_config": agent_config,
             "expert_config": expert_config, "window_s": window_s, "stall_s": stall_s,
             "summary": summarize(routes), "routes": routes}
+
+
+def parse_expert_config(text: str | None) -> dict | None:
+    """``--expert``'s JSON object of autopilot options (None: the recipe's DAgger expert)."""
+    if text is None:
+        return None
+    try:
+        cfg = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"--expert: not JSON ({e}): {text!r}") from e
+    if not isinstance(cfg, dict):
+        raise ValueError(f"--expert: expected a JSON object of autopilot options, got {text!r}")
+    return cfg
+
+
+def format_report(doc: dict) -> str:
+    """The text the ``diagnose`` commands print: a line per collision and per stall, then the summary."""
+
+    def lead(v: float | None) -> str:
+        return "-" if v is None else f"{v:.1f}s"
+
+    lines = []
+    for r in doc["routes"]:
+        for c in r["collisions"]:
+            lines.append(f"route {c['route']} rep {c['repetition']} t={c['t']:6.1f} {c['kind']:>10} {c['actor']:>4} "
+                         f"v={c['ego_speed']:.1f} rel=({c['rel_xy'][0]:+.1f},{c['rel_xy'][1]:+.1f}) "
+                         f"expert brake {lead(c['expert_brake_lead_s'])} ({c['expert_reason']}) agent brake "
+                         f"{lead(c['agent_brake_lead_s'])} missed {c['missed_brake_s']:.1f}s")
+        for st in r["stalls"]:
+            held = ", ".join(f"{k} {v:.0f}s" for k, v in list(st["expert_hold_s"].items())[:3])
+            lines.append(f"route {st['route']} rep {st['repetition']} t={st['t']:6.1f}      stall {st['duration_s']:5.1f}s "
+                         f"at ({st['xy'][0]:.0f},{st['xy'][1]:.0f}) off route {st['route_lat_m']:+.1f}m {st['class']}: expert asked "
+                         f"to go {st['expert_go_s']:.1f}s (first after {lead(st['expert_first_go_s'])}), held for {held or '-'}")
+    lines.append(json.dumps(doc["summary"], indent=1))
+    return "\n".join(lines)
