@@ -122,8 +122,12 @@ def diagnose_cmd(
         name = load_model(checkpoint)[0]
     except (FileNotFoundError, ValueError) as e:
         raise typer.BadParameter(str(e), param_hint="CHECKPOINT") from e
+    agent = student(name).agent
+    if agent is None:  # the perception backbone does not drive
+        raise typer.BadParameter(f"{checkpoint} holds a {name!r} model, which does not drive (a tcp or thinktwice "
+                                 "checkpoint does)", param_hint="CHECKPOINT")
     bench = benchmarks_for(suite, benchmarks)
-    doc = diagnose_suite(student(name).agent, suite, agent_config={**extra, "checkpoint": str(checkpoint)},
+    doc = diagnose_suite(agent, suite, agent_config={**extra, "checkpoint": str(checkpoint)},
                          expert_config=expert_config, repetitions=repetitions, workers=workers,
                          benchmarks_path=str(bench) if bench else None, window_s=window_s, stall_s=stall_s, route_ids=route)
     if out is not None:

@@ -11,6 +11,7 @@ from students.cli import student_app
 from tt_leaderboard.records import compare_results
 
 SHIPPED_TCP = Path(__file__).resolve().parents[2] / "students" / "checkpoints" / "tcp.pt"
+SHIPPED_PERCEPTION = SHIPPED_TCP.with_name("perception.pt")
 
 
 def test_the_shipped_tcp_is_diagnosed_on_one_route_and_compares_with_itself(tmp_path):
@@ -37,6 +38,8 @@ def test_bad_inputs_name_the_option(tmp_path, monkeypatch):
     runner = CliRunner()
     res = runner.invoke(student_app, ["diagnose", "no.pt", "--suite", "smoke"])
     assert res.exit_code == 2 and "no.pt does not exist" in res.output
+    res = runner.invoke(student_app, ["diagnose", str(SHIPPED_PERCEPTION), "--suite", "smoke"])
+    assert res.exit_code == 2 and "which does not drive" in res.output
     res = runner.invoke(student_app, ["diagnose", str(SHIPPED_TCP), "--suite", "smoke", "--config", "[1]"])
     assert res.exit_code == 2 and "--config: expected a JSON object" in res.output
     res = runner.invoke(student_app, ["diagnose", str(SHIPPED_TCP), "--suite", "smoke", "--expert", "{bad"])
