@@ -161,3 +161,29 @@ def decisions_cmd(
 
     check_collection(data, progress=hash_progress())
     typer.echo(format_decision_report(decision_report(checkpoint, data, split=split, frames=frames or None)))
+
+
+@student_app.command("brake-ceiling")
+def brake_ceiling_cmd(
+    data: Path = typer.Option(..., "--data", "-d", help="a collection folder (its train split trains, its val split scores)"),
+    out: Path = typer.Option(..., "--out", "-o", help="the run folder (report.json, state.pt)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="override a value of BrakeCeilingConfig, e.g. "
+                                             "--set backbone_from=students/checkpoints/perception.pt"),
+    resume: bool = typer.Option(False, "--resume", help="continue the run in --out (the same --set options)"),
+    steps: Optional[int] = typer.Option(None, "--steps", help="stop this session after N steps, a multiple of eval_every "
+                                        "(resume later)"),
+) -> None:
+    """Train a classifier of the teacher's hard brakes against its go frames on the front image alone:
+    the recall at a fixed false-brake rate that the image offers a network of the student's size."""
+    from students.brake_ceiling import FALSE_BRAKE_RATES, BrakeCeilingConfig, brake_ceiling  # torch
+
+    check_collection(data, progress=hash_progress())
+    try:
+        cfg = BrakeCeilingConfig.from_dict(parse_set_options(set_))
+        report = brake_ceiling(data, out, cfg, resume=resume, session_steps=steps, log=typer.echo)
+    except (FileExistsError, FileNotFoundError, ValueError) as e:
+        raise typer.BadParameter(str(e)) from e
+    last = report["evaluations"][-1]
+    typer.echo(f"val: {report['frames']['val_hard']} hard brakes ({report['events']['val_hard']} events), "
+               f"{report['frames']['val_go']} go frames; AUC {last['val_auc']}; "
+               + ", ".join(f"recall {last[f'recall_at_{r}']} at {r:.1%} false brakes" for r in FALSE_BRAKE_RATES))

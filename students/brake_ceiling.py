@@ -1,0 +1,242 @@
+"""``thinktwice student brake-ceiling``: how well one front image tells the teacher's hard brakes from its go frames.
+
+A student that drives on through the teacher's hard brakes collides whatever its val loss
+(:mod:`students.decisions`). When its features decode that brake badly there are two explanations with
+different remedies: the imitation loss (or the student's size) does not learn a cue the image holds,
+or one front image does not hold it at this resolution. This trains a network for that decision
+alone, on the same pixels (the student's :class:`~students.config.ImageConfig` crop), the same
+backbone (optionally started from a ``perception`` checkpoint, as the students are) and TCP's
+augmentation, and scores it as the students are scored: recall on the val split's hard brakes at
+a fixed rate of false brakes on its go frames. Its recall is the ceiling the image offers a network
+of that size; a student far below it can learn more from the image, one at it cannot.
+
+Frames (both with the ego moving, speed at least ``min_speed``): a hard brake is
+:func:`students.data.brake_mask` (acc label Beta mean below ``-brake_acc``), a go frame has its acc
+label's mean above 0. Hard brakes are about 1 % of a collection, so training batches are balanced:
+half drawn from the training split's hard brakes, half from up to ``go_pool`` go frames spread over
+it, both with replacement, from an RNG seeded by ``(seed, step)`` (a resumed run draws the same
+batches). The frames are read into memory once (the crop, about 100 KB each), so the two cores go to
+the network rather than to decoding.
+
+Network: the backbone's stride-32 map, a 1 × 1 conv to 32 channels, flattened (the hazard's place in
+the image matters: in the lane or beside it), an MLP with dropout, one logit. Binary cross-entropy,
+AdamW, cosine learning rate over ``steps``.
+
+The report (``OUT/report.json``, rewritten at each evaluation) holds for each evaluation the val AUC
+and the recall at the false-brake rates of :data:`FALSE_BRAKE_RATES`, and the frame and event counts
+(an event: a run of hard-brake frames of one episode, at most :data:`EVENT_GAP` frames apart; the
+frames of an event are not independent, so the events say how much the recall can be trusted).
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import time
+from pathlib import Path
+from typing import Callable, Literal
+
+import numpy as np
+import torch
+from pydantic import Field
+from torch import nn
+from torch.nn import functional as F
+
+from students.augment import augment
+from students.backbone import ResNet
+from students.checkpoint import load_backbone
+from students.common import image_stats, normalise_image
+from students.config import ImageConfig
+from students.data import brake_mask, check_front_camera, front_image
+from students.registry import config_for
+from tt_data.dataset import DemoDataset
+from tt_envs.config import ConfigModel
+from tt_envs.fileio import atomic_write_bytes, atomic_write_json
+
+__all__ = ["BrakeCeilingConfig", "BrakeClassifier", "brake_ceiling", "recall_at", "FALSE_BRAKE_RATES", "EVENT_GAP"]
+
+#: false-brake rates (share of go frames called brakes) at which the recall is reported; 1.3 % is
+#: the students' logs' reference point (the teacher's own head's rate)
+FALSE_BRAKE_RATES = (0.013, 0.02, 0.05, 0.1)
+#: hard-brake frames of one episode at most this many frames apart are one event
+EVENT_GAP = 5
+
+
+class BrakeCeilingConfig(ConfigModel):
+    """What ``brake-ceiling`` trains (``--set key=value``)."""
+
+    image: ImageConfig | None = Field(None, description="the pixels it sees (default: the tcp cpu preset's crop)")
+    backbone_depth: Literal[18, 34] = 18
+    backbone_width: int = Field(24, ge=8, description="the tcp cpu preset's 24; twice it for the capacity arm")
+    norm: Literal["batch", "group"] = "group"
+    backbone_from: str | None = Field(None, description="start the backbone from this student checkpoint's (a perception run)")
+    steps: int = Field(3000, ge=1)
+    batch_size: int = Field(32, ge=2, description="half hard brakes, half go frames")
+    lr: float = Field(3e-4, gt=0.0)
+    weight_decay: float = Field(1e-2, ge=0.0)
+    dropout: float = Field(0.5, ge=0.0, lt=1.0)
+    augment: Literal["off", "tcp"] = "tcp"
+    go_pool: int = Field(12000, ge=1, description="go frames of the training split read into memory (spread evenly)")
+    val_go_frames: int = Field(0, ge=0, description="go frames of the val split scored (spread evenly; 0: all)")
+    min_speed: float = Field(1.0, ge=0.0, description="m/s; both kinds of frame move (students.decisions' brake_speed)")
+    brake_acc: float = Field(0.3, ge=0.0, description="a hard brake's acc label mean is below minus this")
+    eval_every: int = Field(500, ge=1)
+    val_fraction: float = Field(0.1, gt=0.0, lt=1.0)
+    split_seed: int = 0
+    seed: int = 0
+    torch_threads: int = Field(2, ge=1)
+
+
+class BrakeClassifier(nn.Module):
+    """``forward(image uint8 (N, 3, H, W))`` → the hard-brake logit (N,)."""
+
+    def __init__(self, cfg: BrakeCeilingConfig, out_hw: tuple[int, int]) -> None:
+        super().__init__()
+        self.backbone = ResNet(cfg.backbone_depth, cfg.backbone_width, cfg.norm)
+        h, w = out_hw[0] // 32, out_hw[1] // 32
+        self.reduce = nn.Sequential(nn.Conv2d(self.backbone.channels, 32, 1), nn.ReLU(inplace=True))
+        self.head = nn.Sequential(nn.Flatten(), nn.Linear(32 * h * w, 256), nn.ReLU(inplace=True), nn.Dropout(cfg.dropout),
+                                  nn.Linear(256, 1))
+        mean, std = image_stats()
+        self.register_buffer("mean", mean, persistent=False)
+        self.register_buffer("std", std, persistent=False)
+
+    def forward(self, image: torch.Tensor) -> torch.Tensor:
+        return self.head(self.reduce(self.backbone(normalise_image(image, self.mean, self.std)))).squeeze(1)
+
+
+def recall_at(brakes: np.ndarray, goes: np.ndarray, rate: float) -> float:
+    """Share of ``brakes`` scored above the threshold that calls ``rate`` of ``goes`` brakes."""
+    return float((brakes > np.quantile(goes, 1.0 - rate)).mean())
+
+
+def _auc(brakes: np.ndarray, goes: np.ndarray) -> float:
+    d = brakes[:, None] - goes[None, :]
+    return float((d > 0).mean() + 0.5 * (d == 0).mean())
+
+
+def _spread(idx: np.ndarray, n: int) -> np.ndarray:
+    if n and len(idx) > n:
+        return idx[np.unique(np.linspace(0, len(idx) - 1, n).round().astype(int))]
+    return idx
+
+
+def _events(base: DemoDataset, idx: np.ndarray) -> int:
+    """Runs of the items ``idx`` of one episode at most :data:`EVENT_GAP` frames apart."""
+    locs = [base.locate(int(i)) for i in idx]
+    return sum(1 for k, (p, r) in enumerate(locs) if k == 0 or p != locs[k - 1][0] or r - locs[k - 1][1] > EVENT_GAP)
+
+
+def _frames(base: DemoDataset, cfg: BrakeCeilingConfig, go_cap: int) -> tuple[np.ndarray, np.ndarray]:
+    """(hard-brake items, go items) of a split, both moving; go spread evenly, at most ``go_cap`` (0: all)."""
+    if not base.episodes:
+        return np.zeros(0, int), np.zeros(0, int)
+    a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]
+    hard = np.flatnonzero(brake_mask(base, cfg.min_speed, cfg.brake_acc))
+    go = np.flatnonzero((base.column("speed") >= cfg.min_speed) & (a > b))
+    return hard, _spread(go, go_cap)
+
+
+def _read(base: DemoDataset, idx: np.ndarray, image: ImageConfig) -> np.ndarray:
+    h, w = image.out_hw
+    out = np.empty((len(idx), 3, h, w), np.uint8)
+    for k, i in enumerate(idx):
+        out[k] = front_image(base[int(i)]["rgb"][0].numpy(), image)
+    return out
+
+
+def _scores(net: BrakeClassifier, images: np.ndarray, batch: int = 128) -> np.ndarray:
+    net.eval()
+    with torch.inference_mode():
+        s = [net(torch.from_numpy(images[k : k + batch])).numpy() for k in range(0, len(images), batch)]
+    net.train()
+    return np.concatenate(s) if s else np.zeros(0, np.float32)
+
+
+def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *, resume: bool = False,
+                  session_steps: int | None = None, log: Callable[[str], None] = print) -> dict:
+    """Train the classifier on ``data``'s training split, score it on the val split; returns the report
+    (also in ``OUT/report.json``; the weights, optimiser, RNG and step in ``OUT/state.pt`` at each
+    evaluation, for ``resume``: a resumed run ends with the weights of an uninterrupted one).
+    ``session_steps``: stop after that many steps (a multiple of ``eval_every``, so the state is saved)."""
+    data, out = Path(data), Path(out)
+    if session_steps is not None and (session_steps < 1 or session_steps % cfg.eval_every):
+        raise ValueError(f"--steps: {session_steps} is not a positive multiple of eval_every ({cfg.eval_every}): the state "
+                         "is saved at each evaluation")
+    if not data.is_dir():
+        raise FileNotFoundError(f"--data: {data} is not a folder (collect one with `thinktwice collect --out {data}`)")
+    state_path = out / "state.pt"
+    if state_path.exists() and not resume:
+        raise FileExistsError(f"--out: {out} holds a run already (--resume continues it)")
+    if resume and not state_path.exists():
+        raise FileNotFoundError(f"--resume: {state_path} does not exist")
+    if resume:
+        stored = torch.load(state_path, weights_only=False)
+        if stored["config"] != cfg.as_dict():
+            raise ValueError(f"--resume: the config differs from the run's in {out} (resume with the same --set options)")
+    image = cfg.image or config_for("tcp", "cpu").model.image
+    torch.set_num_threads(cfg.torch_threads)
+    torch.manual_seed(cfg.seed)
+    kw = {"val_fraction": cfg.val_fraction, "split_seed": cfg.split_seed, "fields": ("rgb",)}
+    train_base, val_base = DemoDataset(data, "train", **kw), DemoDataset(data, "val", **kw)  # type: ignore[arg-type]
+    check_front_camera(train_base, image)
+    t_hard, t_go = _frames(train_base, cfg, cfg.go_pool)
+    v_hard, v_go = _frames(val_base, cfg, cfg.val_go_frames)
+    for split, n_hard, n_go in (("train", len(t_hard), len(t_go)), ("val", len(v_hard), len(v_go))):
+        if not n_hard or not n_go:
+            raise ValueError(f"--data: the {split} split of {data} has {n_hard} hard-brake and {n_go} go frames at "
+                             f"min_speed={cfg.min_speed}, brake_acc={cfg.brake_acc} (need both)")
+    t0 = time.monotonic()
+    imgs = {"train_hard": _read(train_base, t_hard, image), "train_go": _read(train_base, t_go, image),
+            "val_hard": _read(val_base, v_hard, image), "val_go": _read(val_base, v_go, image)}
+    log(f"read {sum(len(v) for v in imgs.values())} frames in {time.monotonic() - t0:.0f} s")
+    net = BrakeClassifier(cfg, image.out_hw)
+    opt = torch.optim.AdamW(net.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: 0.5 * (1.0 + math.cos(math.pi * min(s, cfg.steps) / cfg.steps)))
+    report = {"data": str(data), "config": cfg.as_dict(), "image": image.as_dict(),
+              "frames": {"train_hard": len(t_hard), "train_go": len(t_go), "val_hard": len(v_hard), "val_go": len(v_go)},
+              "events": {"train_hard": _events(train_base, t_hard), "val_hard": _events(val_base, v_hard)},
+              "evaluations": [], "train_s": 0.0}
+    step = 0
+    if resume:
+        net.load_state_dict(stored["model"])
+        opt.load_state_dict(stored["optimizer"])
+        sched.load_state_dict(stored["scheduler"])
+        step, report = stored["step"], stored["report"]
+        torch.set_rng_state(stored["torch_rng"])  # the dropout masks
+    elif cfg.backbone_from:
+        load_backbone(net, cfg.backbone_from)
+    stop = cfg.steps if session_steps is None else min(cfg.steps, step + session_steps)
+    half = cfg.batch_size // 2
+    losses: list[float] = []
+    t0 = time.monotonic()
+    net.train()
+    while step < stop:
+        rng = np.random.default_rng([cfg.seed, step])
+        ih, ig = rng.integers(len(t_hard), size=half), rng.integers(len(t_go), size=cfg.batch_size - half)
+        batch = np.concatenate([imgs["train_hard"][ih], imgs["train_go"][ig]])
+        if cfg.augment == "tcp":
+            batch = np.stack([augment(x, cfg.seed, step, k) for k, x in enumerate(batch)])
+        y = torch.cat([torch.ones(half), torch.zeros(cfg.batch_size - half)])
+        loss = F.binary_cross_entropy_with_logits(net(torch.from_numpy(batch)), y)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+        sched.step()
+        losses.append(float(loss.detach()))
+        step += 1
+        if step % cfg.eval_every == 0 or step == cfg.steps:
+            sb, sg = _scores(net, imgs["val_hard"]), _scores(net, imgs["val_go"])
+            report["train_s"] = round(report["train_s"] + time.monotonic() - t0, 1)
+            t0 = time.monotonic()
+            row = {"step": step, "train_loss": round(float(np.mean(losses)), 4), "val_auc": round(_auc(sb, sg), 4),
+                   **{f"recall_at_{r}": round(recall_at(sb, sg, r), 4) for r in FALSE_BRAKE_RATES}}
+            losses = []
+            report["evaluations"].append(row)
+            buf = io.BytesIO()
+            torch.save({"config": cfg.as_dict(), "step": step, "model": net.state_dict(), "optimizer": opt.state_dict(),
+                        "scheduler": sched.state_dict(), "report": report, "torch_rng": torch.get_rng_state()}, buf)
+            atomic_write_bytes(state_path, buf.getvalue())
+            atomic_write_json(out / "report.json", report)
+            log(" ".join(f"{k} {v}" for k, v in row.items()))
+    return report

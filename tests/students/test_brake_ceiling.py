@@ -1,0 +1,70 @@
+"""``thinktwice student brake-ceiling``: a brake-only classifier on the front image, trained and scored on a collection."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from students.brake_ceiling import BrakeCeilingConfig, brake_ceiling, recall_at
+from students.cli import student_app
+from students.data import brake_mask
+from tt_data.dataset import DemoDataset
+
+# the tiny demo's 128 x 64 cameras, whole; every moving frame counts (80 frames hold few hard brakes)
+TINY = {"image": {"source_hw": [64, 128], "crop": [0, 0, 64, 128]}, "backbone_width": 8, "batch_size": 4,
+        "steps": 4, "eval_every": 2, "go_pool": 16, "min_speed": 0.5, "brake_acc": 0.0, "val_fraction": 0.5,
+        "torch_threads": 1}
+
+
+def test_recall_counts_the_brakes_above_the_false_brake_threshold():
+    goes = np.arange(1000) / 1000.0  # the 1.3 % false-brake threshold: the 98.7 % quantile, 0.986
+    assert recall_at(np.array([0.995, 0.5, 0.999]), goes, 0.013) == pytest.approx(2 / 3)
+    assert recall_at(np.array([0.995, 0.5, 0.999]), goes, 0.6) == 1.0
+
+
+def test_trains_scores_and_resumes_to_the_uninterrupted_weights(demo, tmp_path):
+    cfg = BrakeCeilingConfig.from_dict(TINY)
+    rep = brake_ceiling(demo, tmp_path / "a", cfg, log=lambda s: None)
+    # the frame counts are the masks' over each split
+    for split in ("train", "val"):
+        base = DemoDataset(demo, split, val_fraction=0.5)
+        a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]
+        go = ((base.column("speed") >= 0.5) & (a > b)).sum()
+        assert rep["frames"][f"{split}_hard"] == brake_mask(base, 0.5, 0.0).sum() > 0
+        assert rep["frames"][f"{split}_go"] == (min(go, 16) if split == "train" else go)
+    assert [e["step"] for e in rep["evaluations"]] == [2, 4]
+    assert all(0.0 <= e["val_auc"] <= 1.0 and 0.0 <= e["recall_at_0.013"] <= e["recall_at_0.1"] <= 1.0 for e in rep["evaluations"])
+    assert json.loads((tmp_path / "a" / "report.json").read_text())["evaluations"] == rep["evaluations"]
+    # two sessions of 2 steps end where one of 4 did, bit for bit
+    half = brake_ceiling(demo, tmp_path / "b", cfg, session_steps=2, log=lambda s: None)
+    assert len(half["evaluations"]) == 1
+    done = brake_ceiling(demo, tmp_path / "b", cfg, resume=True, log=lambda s: None)
+    assert done["evaluations"] == rep["evaluations"]
+    wa = torch.load(tmp_path / "a" / "state.pt", weights_only=False)["model"]
+    wb = torch.load(tmp_path / "b" / "state.pt", weights_only=False)["model"]
+    assert all(torch.equal(wa[k], wb[k]) for k in wa)
+    with pytest.raises(FileExistsError, match="--resume continues it"):
+        brake_ceiling(demo, tmp_path / "a", cfg, log=lambda s: None)
+    with pytest.raises(ValueError, match="config differs"):
+        brake_ceiling(demo, tmp_path / "a", cfg.replace(lr=1e-3), resume=True, log=lambda s: None)
+
+
+def test_cli_names_the_bad_input(demo, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # short paths: the usage error box wraps long ones
+    data = tmp_path / "d"
+    shutil.copytree(demo, data)
+    runner = CliRunner()
+    res = runner.invoke(student_app, ["brake-ceiling", "--data", "d", "--out", "o", "--set", "steps=0"])
+    assert res.exit_code == 2 and "steps" in res.output
+    # the default crop (the tcp cpu preset's, for 384 x 192 cameras) does not fit the tiny collection's cameras
+    res = runner.invoke(student_app, ["brake-ceiling", "--data", "d", "--out", "o"])
+    assert res.exit_code == 2 and "model.image.source_hw" in res.output
+    # no hard brake at all: the split and the thresholds are named
+    sets = [f"--set={k}={json.dumps(v)}" for k, v in {**TINY, "brake_acc": 1.0}.items()]
+    res = runner.invoke(student_app, ["brake-ceiling", "--data", "d", "--out", "o", *sets])
+    assert res.exit_code == 2 and "0 hard-brake" in res.output and "brake_acc=1.0" in res.output
