@@ -2,10 +2,12 @@
 thinning, route planners, the network with the cached t − 0.5 s frame, the control), and, with
 ``--data``, training samples/s of forward + backward + AdamW on real batches of the preset.
 
-    python perf/bench_thinktwice.py [--preset cpu] [--checkpoint PATH] [--steps 100] [--core 0]
+    python perf/bench_thinktwice.py [--preset cpu] [--checkpoint PATH] [--steps 100] [--core 0] [--profile]
                                     [--data DATA --train-steps 10] [--set model.decoder_layers=1 ...]
 
-Without ``--checkpoint`` a freshly initialised network of the preset is timed (same cost).
+Without ``--checkpoint`` a freshly initialised network of the preset is timed (same cost). ``--profile``
+adds each network module's inclusive ms per step (forward hooks: a module's time includes its
+children's; the pyramid is also called by every Predict) and the rest of the agent's step.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ import argparse
 import os
 import tempfile
 import time
+from collections import defaultdict
 
 import numpy as np
 import torch
@@ -21,6 +24,18 @@ import torch
 from students.checkpoint import build_model, save_model
 from students.registry import config_for
 from tt_envs.config import parse_set_options
+
+
+def module_timer(net: torch.nn.Module, depth: int) -> dict[str, float]:
+    """Install hooks adding each module's (named down to ``depth`` dots) inclusive forward seconds to the returned dict."""
+    spent: dict[str, float] = defaultdict(float)
+    for name, m in net.named_modules():
+        if not name or name.count(".") < depth:
+            name = name or "(network)"
+            starts: list[float] = []
+            m.register_forward_pre_hook(lambda mod, inp, s=starts: s.append(time.perf_counter()))
+            m.register_forward_hook(lambda mod, inp, out, s=starts, n=name: spent.__setitem__(n, spent[n] + time.perf_counter() - s.pop()))
+    return spent
 
 
 def main() -> None:
@@ -32,6 +47,7 @@ def main() -> None:
     p.add_argument("--train-steps", type=int, default=10)
     p.add_argument("--core", type=int, default=None, help="pin to this CPU core (inference)")
     p.add_argument("--set", action="append", default=[], help="config override key=value")
+    p.add_argument("--profile", action="store_true", help="also print each module's inclusive ms per step")
     a = p.parse_args()
     cfg = config_for("thinktwice", a.preset, parse_set_options(a.set))
     if a.core is not None:
@@ -53,8 +69,11 @@ def main() -> None:
     rng = np.random.default_rng(0)
     imgs = {c: rng.integers(0, 255, (H, W, 4), dtype=np.uint8) for c in ("rgb_front", "rgb_left", "rgb_right", "rgb_back")}
     pts = np.c_[rng.uniform(-40, 40, (20000, 2)), rng.uniform(-2.5, 1.0, (20000, 1)), rng.uniform(0, 1, (20000, 1))].astype(np.float32)
+    spent = module_timer(agent.net, 4) if a.profile else {}
     times = []
     for i in range(a.steps):
+        if i == 10:
+            spent.clear()
         g = location_to_gnss(0.1 * i, 0.0)
         data = {**{k: (i, v) for k, v in imgs.items()}, "lidar": (i, pts), "gps": (i, np.array([float(g[0]), float(g[1]), 0.0])),
                 "imu": (i, np.array([0, 0, 0, 0, 0, 0, np.pi / 2])), "speed": (i, {"speed": 1.0})}
@@ -65,6 +84,13 @@ def main() -> None:
     print(f"inference ({a.preset}, decoder_layers {cfg.model.decoder_layers}, 1 thread"
           f"{', core %d' % a.core if a.core is not None else ''}): mean {ms.mean():.2f} ms, p50 {np.percentile(ms, 50):.2f}, "
           f"p95 {np.percentile(ms, 95):.2f} over {len(ms)} steps")
+    if a.profile:
+        n = len(ms)
+        net_ms = 1000 * spent["(network)"] / n
+        for name, v in sorted(spent.items(), key=lambda kv: -kv[1]):
+            if 1000 * v / n >= 0.2:
+                print(f"  {name:<40s} {1000 * v / n:7.2f} ms")
+        print(f"  {'(the agent outside the network)':<40s} {ms.mean() - net_ms:7.2f} ms")
     if a.data:
         if a.core is not None:
             os.sched_setaffinity(0, set(range(os.cpu_count() or 1)))

@@ -19,8 +19,17 @@ batches). The frames are read into memory once (the crop, about 100 KB each), so
 the network rather than to decoding.
 
 Network: the backbone's stride-32 map, a 1 × 1 conv to 32 channels, flattened (the hazard's place in
-the image matters: in the lane or beside it), an MLP with dropout, one logit. Binary cross-entropy,
+the image matters: in the lane or beside it), a 256-d layer, dropout, one logit. Binary cross-entropy,
 AdamW, cosine learning rate over ``steps``.
+
+``inputs`` adds the LiDAR (``front+lidar``) or uses it alone (``lidar``), to measure what a fused
+student (ThinkTwice's cameras + LiDAR) could gain over the front camera on the same frames: the
+points as TransFuser feeds them to its LiDAR branch, a two-bin height histogram (ground returns below
+:data:`LIDAR_SPLIT_Z`, obstacles from it to :data:`LIDAR_TOP_Z`, ego frame; counts clipped at
+:data:`LIDAR_MAX_COUNT` and scaled to [0, 1]) over Roach's extent on a
+:class:`~students.thinktwice.geometry.BEVGrid` of ``lidar_cells`` cells a side, computed once per
+frame (no learned point encoder: the histogram is what TransFuser learns from, and it is cheap to
+hold in memory), three stride-2 convs, a 256-d layer, concatenated with the image's before the dropout.
 
 The report (``OUT/report.json``, rewritten at each evaluation) holds for each evaluation the val AUC
 and the recall at the false-brake rates of :data:`FALSE_BRAKE_RATES`, and the frame and event counts
@@ -38,7 +47,7 @@ from typing import Callable, Literal
 
 import numpy as np
 import torch
-from pydantic import Field
+from pydantic import Field, model_validator
 from torch import nn
 from torch.nn import functional as F
 
@@ -49,23 +58,31 @@ from students.common import image_stats, normalise_image
 from students.config import ImageConfig
 from students.data import brake_mask, check_front_camera, front_image
 from students.registry import config_for
+from students.thinktwice.geometry import LIDAR_XYZ, BEVGrid
 from tt_data.dataset import DemoDataset
 from tt_envs.config import ConfigModel
 from tt_envs.fileio import atomic_write_bytes, atomic_write_json
 
-__all__ = ["BrakeCeilingConfig", "BrakeClassifier", "brake_ceiling", "recall_at", "FALSE_BRAKE_RATES", "EVENT_GAP"]
+__all__ = ["BrakeCeilingConfig", "BrakeClassifier", "brake_ceiling", "recall_at", "lidar_histogram", "FALSE_BRAKE_RATES",
+           "EVENT_GAP", "LIDAR_SPLIT_Z", "LIDAR_TOP_Z", "LIDAR_MAX_COUNT"]
 
 #: false-brake rates (share of go frames called brakes) at which the recall is reported; 1.3 % is
 #: the students' logs' reference point (the teacher's own head's rate)
 FALSE_BRAKE_RATES = (0.013, 0.02, 0.05, 0.1)
 #: hard-brake frames of one episode at most this many frames apart are one event
 EVENT_GAP = 5
+#: the LiDAR histogram's bins (ego-frame height, m): ground below the split, obstacles from it to the top
+LIDAR_SPLIT_Z, LIDAR_TOP_Z = 0.5, 3.0
+#: points per cell and bin at which the histogram saturates (TransFuser's ``hist_max_per_pixel``)
+LIDAR_MAX_COUNT = 5
 
 
 class BrakeCeilingConfig(ConfigModel):
     """What ``brake-ceiling`` trains (``--set key=value``)."""
 
+    inputs: Literal["front", "front+lidar", "lidar"] = "front"
     image: ImageConfig | None = Field(None, description="the pixels it sees (default: the tcp cpu preset's crop)")
+    lidar_cells: int = Field(48, ge=8, description="the LiDAR histogram's cells a side over Roach's extent (0.8 m)")
     backbone_depth: Literal[18, 34] = 18
     backbone_width: int = Field(24, ge=8, description="the tcp cpu preset's 24; twice it for the capacity arm")
     norm: Literal["batch", "group"] = "group"
@@ -86,23 +103,59 @@ class BrakeCeilingConfig(ConfigModel):
     seed: int = 0
     torch_threads: int = Field(2, ge=1)
 
+    @model_validator(mode="after")
+    def _check(self) -> "BrakeCeilingConfig":
+        if self.backbone_from and self.inputs == "lidar":
+            raise ValueError(f"backbone_from: {self.backbone_from!r} starts the image backbone, but inputs='lidar' has none")
+        return self
+
+
+def lidar_histogram(points: np.ndarray, count: int, grid: BEVGrid) -> np.ndarray:
+    """Sensor-frame ``points`` (P, 4), the first ``count`` valid → ``(2, rows, cols)`` float32: per cell the
+    points below :data:`LIDAR_SPLIT_Z` and from it to :data:`LIDAR_TOP_Z` (ego frame), each count clipped
+    at :data:`LIDAR_MAX_COUNT` and divided by it."""
+    xyz = torch.from_numpy(np.asarray(points[: int(count), :3], np.float32)) + torch.tensor(LIDAR_XYZ)
+    row, col, inside = grid.cell_of(xyz[:, :2])
+    z = xyz[:, 2]
+    keep = inside & (z < LIDAR_TOP_Z)
+    upper = (z >= LIDAR_SPLIT_Z).long()
+    flat = (upper * grid.rows * grid.cols + row * grid.cols + col)[keep]
+    counts = torch.bincount(flat, minlength=2 * grid.rows * grid.cols).view(2, grid.rows, grid.cols)
+    return (counts.clamp(max=LIDAR_MAX_COUNT).float() / LIDAR_MAX_COUNT).numpy()
+
 
 class BrakeClassifier(nn.Module):
-    """``forward(image uint8 (N, 3, H, W))`` → the hard-brake logit (N,)."""
+    """``forward(image uint8 (N, 3, H, W) or None, lidar (N, 2, cells, cells) or None)`` → the hard-brake
+    logit (N,); each branch exists only when ``cfg.inputs`` names it."""
 
     def __init__(self, cfg: BrakeCeilingConfig, out_hw: tuple[int, int]) -> None:
         super().__init__()
-        self.backbone = ResNet(cfg.backbone_depth, cfg.backbone_width, cfg.norm)
-        h, w = out_hw[0] // 32, out_hw[1] // 32
-        self.reduce = nn.Sequential(nn.Conv2d(self.backbone.channels, 32, 1), nn.ReLU(inplace=True))
-        self.head = nn.Sequential(nn.Flatten(), nn.Linear(32 * h * w, 256), nn.ReLU(inplace=True), nn.Dropout(cfg.dropout),
-                                  nn.Linear(256, 1))
+        self.backbone = self.image_fc = self.lidar_net = None
+        width = 0
+        if cfg.inputs != "lidar":
+            self.backbone = ResNet(cfg.backbone_depth, cfg.backbone_width, cfg.norm)
+            h, w = out_hw[0] // 32, out_hw[1] // 32
+            self.image_fc = nn.Sequential(nn.Conv2d(self.backbone.channels, 32, 1), nn.ReLU(inplace=True), nn.Flatten(),
+                                          nn.Linear(32 * h * w, 256), nn.ReLU(inplace=True))
+            width += 256
+        if cfg.inputs != "front":
+            n = -(-cfg.lidar_cells // 8)  # three stride-2 convs, padding 1
+            self.lidar_net = nn.Sequential(nn.Conv2d(2, 32, 3, 2, 1), nn.ReLU(inplace=True), nn.Conv2d(32, 64, 3, 2, 1),
+                                           nn.ReLU(inplace=True), nn.Conv2d(64, 128, 3, 2, 1), nn.ReLU(inplace=True),
+                                           nn.Flatten(), nn.Linear(128 * n * n, 256), nn.ReLU(inplace=True))
+            width += 256
+        self.out = nn.Sequential(nn.Dropout(cfg.dropout), nn.Linear(width, 1))
         mean, std = image_stats()
         self.register_buffer("mean", mean, persistent=False)
         self.register_buffer("std", std, persistent=False)
 
-    def forward(self, image: torch.Tensor) -> torch.Tensor:
-        return self.head(self.reduce(self.backbone(normalise_image(image, self.mean, self.std)))).squeeze(1)
+    def forward(self, image: torch.Tensor | None, lidar: torch.Tensor | None = None) -> torch.Tensor:
+        parts = []
+        if self.backbone is not None:
+            parts.append(self.image_fc(self.backbone(normalise_image(image, self.mean, self.std))))
+        if self.lidar_net is not None:
+            parts.append(self.lidar_net(lidar))
+        return self.out(torch.cat(parts, 1)).squeeze(1)
 
 
 def recall_at(brakes: np.ndarray, goes: np.ndarray, rate: float) -> float:
@@ -137,18 +190,34 @@ def _frames(base: DemoDataset, cfg: BrakeCeilingConfig, go_cap: int) -> tuple[np
     return hard, _spread(go, go_cap)
 
 
-def _read(base: DemoDataset, idx: np.ndarray, image: ImageConfig) -> np.ndarray:
+def _read(base: DemoDataset, idx: np.ndarray, cfg: BrakeCeilingConfig, image: ImageConfig) -> dict[str, np.ndarray]:
+    """The inputs of items ``idx``: ``image`` (n, 3, h, w) uint8 and / or ``lidar`` (n, 2, cells, cells) float32."""
     h, w = image.out_hw
-    out = np.empty((len(idx), 3, h, w), np.uint8)
+    grid = BEVGrid(rows=cfg.lidar_cells, cols=cfg.lidar_cells)
+    out = {}
+    if cfg.inputs != "lidar":
+        out["image"] = np.empty((len(idx), 3, h, w), np.uint8)
+    if cfg.inputs != "front":
+        out["lidar"] = np.empty((len(idx), 2, grid.rows, grid.cols), np.float32)
     for k, i in enumerate(idx):
-        out[k] = front_image(base[int(i)]["rgb"][0].numpy(), image)
+        x = base[int(i)]
+        if "image" in out:
+            out["image"][k] = front_image(x["rgb"][0].numpy(), image)
+        if "lidar" in out:
+            out["lidar"][k] = lidar_histogram(x["lidar_points"].numpy(), int(x["lidar_count"]), grid)
     return out
 
 
-def _scores(net: BrakeClassifier, images: np.ndarray, batch: int = 128) -> np.ndarray:
+def _tensors(inputs: dict[str, np.ndarray], rows) -> tuple[torch.Tensor | None, torch.Tensor | None]:
+    return tuple(torch.from_numpy(np.ascontiguousarray(inputs[k][rows])) if k in inputs else None  # type: ignore[return-value]
+                 for k in ("image", "lidar"))
+
+
+def _scores(net: BrakeClassifier, inputs: dict[str, np.ndarray], batch: int = 128) -> np.ndarray:
+    n = len(next(iter(inputs.values())))
     net.eval()
     with torch.inference_mode():
-        s = [net(torch.from_numpy(images[k : k + batch])).numpy() for k in range(0, len(images), batch)]
+        s = [net(*_tensors(inputs, slice(k, k + batch))).numpy() for k in range(0, n, batch)]
     net.train()
     return np.concatenate(s) if s else np.zeros(0, np.float32)
 
@@ -177,9 +246,11 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
     image = cfg.image or config_for("tcp", "cpu").model.image
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(cfg.seed)
-    kw = {"val_fraction": cfg.val_fraction, "split_seed": cfg.split_seed, "fields": ("rgb",)}
+    fields = {"front": ("rgb",), "front+lidar": ("rgb", "lidar"), "lidar": ("lidar",)}[cfg.inputs]
+    kw = {"val_fraction": cfg.val_fraction, "split_seed": cfg.split_seed, "fields": fields}
     train_base, val_base = DemoDataset(data, "train", **kw), DemoDataset(data, "val", **kw)  # type: ignore[arg-type]
-    check_front_camera(train_base, image)
+    if cfg.inputs != "lidar":
+        check_front_camera(train_base, image)
     t_hard, t_go = _frames(train_base, cfg, cfg.go_pool)
     v_hard, v_go = _frames(val_base, cfg, cfg.val_go_frames)
     for split, n_hard, n_go in (("train", len(t_hard), len(t_go)), ("val", len(v_hard), len(v_go))):
@@ -187,9 +258,9 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
             raise ValueError(f"--data: the {split} split of {data} has {n_hard} hard-brake and {n_go} go frames at "
                              f"min_speed={cfg.min_speed}, brake_acc={cfg.brake_acc} (need both)")
     t0 = time.monotonic()
-    imgs = {"train_hard": _read(train_base, t_hard, image), "train_go": _read(train_base, t_go, image),
-            "val_hard": _read(val_base, v_hard, image), "val_go": _read(val_base, v_go, image)}
-    log(f"read {sum(len(v) for v in imgs.values())} frames in {time.monotonic() - t0:.0f} s")
+    sets = {"train_hard": _read(train_base, t_hard, cfg, image), "train_go": _read(train_base, t_go, cfg, image),
+            "val_hard": _read(val_base, v_hard, cfg, image), "val_go": _read(val_base, v_go, cfg, image)}
+    log(f"read {len(t_hard) + len(t_go) + len(v_hard) + len(v_go)} frames in {time.monotonic() - t0:.0f} s")
     net = BrakeClassifier(cfg, image.out_hw)
     opt = torch.optim.AdamW(net.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: 0.5 * (1.0 + math.cos(math.pi * min(s, cfg.steps) / cfg.steps)))
@@ -214,11 +285,11 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
     while step < stop:
         rng = np.random.default_rng([cfg.seed, step])
         ih, ig = rng.integers(len(t_hard), size=half), rng.integers(len(t_go), size=cfg.batch_size - half)
-        batch = np.concatenate([imgs["train_hard"][ih], imgs["train_go"][ig]])
-        if cfg.augment == "tcp":
-            batch = np.stack([augment(x, cfg.seed, step, k) for k, x in enumerate(batch)])
+        batch = {k: np.concatenate([sets["train_hard"][k][ih], sets["train_go"][k][ig]]) for k in sets["train_hard"]}
+        if cfg.augment == "tcp" and "image" in batch:
+            batch["image"] = np.stack([augment(x, cfg.seed, step, k) for k, x in enumerate(batch["image"])])
         y = torch.cat([torch.ones(half), torch.zeros(cfg.batch_size - half)])
-        loss = F.binary_cross_entropy_with_logits(net(torch.from_numpy(batch)), y)
+        loss = F.binary_cross_entropy_with_logits(net(*_tensors(batch, slice(None))), y)
         opt.zero_grad(set_to_none=True)
         loss.backward()
         opt.step()
@@ -226,11 +297,12 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
         losses.append(float(loss.detach()))
         step += 1
         if step % cfg.eval_every == 0 or step == cfg.steps:
-            sb, sg = _scores(net, imgs["val_hard"]), _scores(net, imgs["val_go"])
+            sb, sg = _scores(net, sets["val_hard"]), _scores(net, sets["val_go"])
             report["train_s"] = round(report["train_s"] + time.monotonic() - t0, 1)
             t0 = time.monotonic()
             row = {"step": step, "train_loss": round(float(np.mean(losses)), 4), "val_auc": round(_auc(sb, sg), 4),
-                   **{f"recall_at_{r}": round(recall_at(sb, sg, r), 4) for r in FALSE_BRAKE_RATES}}
+                   **{f"recall_at_{r}": round(recall_at(sb, sg, r), 4) for r in FALSE_BRAKE_RATES},
+                   **{f"logit_at_{r}": round(float(np.quantile(sg, 1.0 - r)), 4) for r in FALSE_BRAKE_RATES}}
             losses = []
             report["evaluations"].append(row)
             buf = io.BytesIO()

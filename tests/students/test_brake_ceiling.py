@@ -68,3 +68,26 @@ def test_cli_names_the_bad_input(demo, tmp_path, monkeypatch):
     sets = [f"--set={k}={json.dumps(v)}" for k, v in {**TINY, "brake_acc": 1.0}.items()]
     res = runner.invoke(student_app, ["brake-ceiling", "--data", "d", "--out", "o", *sets])
     assert res.exit_code == 2 and "0 hard-brake" in res.output and "brake_acc=1.0" in res.output
+
+
+def test_the_lidar_histogram_counts_ground_and_obstacle_points_per_cell():
+    from students.brake_ceiling import LIDAR_MAX_COUNT, lidar_histogram
+    from students.thinktwice.geometry import LIDAR_XYZ, BEVGrid
+
+    grid = BEVGrid(rows=4, cols=4)  # Roach's extent: x (-8, 30.4], y [-19.2, 19.2): cells 9.6 m
+    z0 = -LIDAR_XYZ[2]  # sensor-frame z of the ground
+    pts = np.array([[25.0, -15.0, z0 + 0.1, 0], [25.0, -15.0, z0 + 1.0, 0]] + [[0.0, 5.0, z0 + 1.0, 0]] * 7
+                   + [[0.0, 5.0, z0 + 3.5, 0], [50.0, 0.0, z0 + 1.0, 0], [0.0, 0.0, z0, 0]], np.float32)
+    h = lidar_histogram(pts, len(pts) - 1, grid)  # the last point is past the count
+    assert h.shape == (2, 4, 4)
+    assert h[0, 0, 0] == h[1, 0, 0] == 1 / LIDAR_MAX_COUNT  # x 25 -> row 0, y -15 -> col 0
+    assert h[1, 3, 2] == 1.0 and h[0, 3, 2] == 0.0  # 7 obstacle points saturate at 5; the one above 3 m is dropped
+    assert h.sum() == pytest.approx(2 / LIDAR_MAX_COUNT + 1.0)  # the point 50 m ahead is outside
+
+
+def test_front_and_lidar_train_on_the_tiny_collection(demo, tmp_path):
+    cfg = BrakeCeilingConfig.from_dict({**TINY, "inputs": "front+lidar", "lidar_cells": 16, "steps": 2})
+    rep = brake_ceiling(demo, tmp_path / "fl", cfg, log=lambda s: None)
+    assert len(rep["evaluations"]) == 1 and 0.0 <= rep["evaluations"][0]["val_auc"] <= 1.0
+    with pytest.raises(ValueError, match="inputs='lidar' has none"):
+        BrakeCeilingConfig.from_dict({"inputs": "lidar", "backbone_from": "x.pt"})
