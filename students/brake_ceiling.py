@@ -342,6 +342,10 @@ def load_brake_classifier(run: str | Path, false_rate: float, image: ImageConfig
         raise ValueError(f"brake_classifier: {run} was trained on the crop {own.as_dict()}, the student sees {image.as_dict()}")
     if false_rate not in FALSE_BRAKE_RATES:
         raise ValueError(f"brake_false_rate: {false_rate} is not one of {FALSE_BRAKE_RATES} (the rates its report holds)")
+    last = st["report"]["evaluations"][-1]
+    if f"logit_at_{false_rate}" not in last:
+        raise ValueError(f"brake_classifier: {run}'s last evaluation holds no logit_at_{false_rate} (a run from before the "
+                         "thresholds were reported)")
     net = BrakeClassifier(cfg, own.out_hw)
     net.load_state_dict(st["model"])
-    return LoadedBrakeClassifier(net.eval(), float(st["report"]["evaluations"][-1][f"logit_at_{false_rate}"]), cfg.min_speed)
+    return LoadedBrakeClassifier(net.eval(), float(last[f"logit_at_{false_rate}"]), cfg.min_speed)
