@@ -229,6 +229,8 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
     """Train the classifier on ``data``'s training split, score it on the val split; returns the report
     (also in ``OUT/report.json``; the weights, optimiser, RNG and step in ``OUT/state.pt`` at each
     evaluation, for ``resume``: a resumed run ends with the weights of an uninterrupted one).
+    A resume may change ``torch_threads`` (the float sums then differ in their last bits from an
+    uninterrupted run's); it is bit-identical with the same threads.
     ``session_steps``: stop after that many steps (a multiple of ``eval_every``, so the state is saved)."""
     data, out = Path(data), Path(out)
     if session_steps is not None and (session_steps < 1 or session_steps % cfg.eval_every):
@@ -243,8 +245,11 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
         raise FileNotFoundError(f"--resume: {state_path} does not exist")
     if resume:
         stored = torch.load(state_path, weights_only=False)
-        if stored["config"] != cfg.as_dict():
-            raise ValueError(f"--resume: the config differs from the run's in {out} (resume with the same --set options)")
+        mine, theirs = ({k: v for k, v in d.items() if k != "torch_threads"} for d in (cfg.as_dict(), stored["config"]))
+        if mine != theirs:  # the threads change the speed (and the last bits of the sums), not the run
+            diff = sorted(k for k in mine if mine[k] != theirs.get(k))
+            raise ValueError(f"--resume: the config differs from the run's in {out} at {', '.join(diff)} (resume with the same "
+                             "--set options; only torch_threads may change)")
     image = cfg.image or config_for("tcp", "cpu").model.image
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(cfg.seed)

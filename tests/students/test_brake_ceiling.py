@@ -53,7 +53,9 @@ def test_trains_scores_and_resumes_to_the_uninterrupted_weights(demo, tmp_path):
     assert all(torch.equal(wa[k], wb[k]) for k in wa)
     with pytest.raises(FileExistsError, match="--resume continues it"):
         brake_ceiling(demo, tmp_path / "a", cfg, log=lambda s: None)
-    with pytest.raises(ValueError, match="config differs"):
+    # the threads may change on resume (a finished run returns its report), nothing else may
+    assert brake_ceiling(demo, tmp_path / "a", cfg.replace(torch_threads=2), resume=True, log=lambda s: None) == rep
+    with pytest.raises(ValueError, match="differs from the run's in .* at lr"):
         brake_ceiling(demo, tmp_path / "a", cfg.replace(lr=1e-3), resume=True, log=lambda s: None)
 
 
