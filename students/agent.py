@@ -36,8 +36,6 @@ class Localised(dict):
 
 class StudentAgent(Agent):
     privileged = False
-    #: the agent config a subclass may extend with its own keys
-    config_model: type[StudentAgentConfig] = StudentAgentConfig
 
     @classmethod
     def default_checkpoint(cls) -> Path:
@@ -52,7 +50,7 @@ class StudentAgent(Agent):
             config = {}
         elif isinstance(config, (str, Path)):
             config = {"checkpoint": str(config)}
-        c = self.agent_cfg = self.config_model.from_dict(config)
+        c = StudentAgentConfig.from_dict(config)
         self.checkpoint = Path(c.checkpoint or self.default_checkpoint())
         if c.torch_threads:
             torch.set_num_threads(int(c.torch_threads))

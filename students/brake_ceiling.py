@@ -42,7 +42,6 @@ from __future__ import annotations
 import io
 import math
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Literal
 
@@ -64,8 +63,7 @@ from tt_data.dataset import DemoDataset
 from tt_envs.config import ConfigModel
 from tt_envs.fileio import atomic_write_bytes, atomic_write_json
 
-__all__ = ["BrakeCeilingConfig", "BrakeClassifier", "brake_ceiling", "recall_at", "lidar_histogram", "load_brake_classifier",
-           "LoadedBrakeClassifier", "FALSE_BRAKE_RATES",
+__all__ = ["BrakeCeilingConfig", "BrakeClassifier", "brake_ceiling", "recall_at", "lidar_histogram", "FALSE_BRAKE_RATES",
            "EVENT_GAP", "LIDAR_SPLIT_Z", "LIDAR_TOP_Z", "LIDAR_MAX_COUNT"]
 
 #: false-brake rates (share of go frames called brakes) at which the recall is reported; 1.3 % is
@@ -320,37 +318,3 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
             log(" ".join(f"{k} {v}" for k, v in row.items()))
     return report
 
-
-@dataclass(frozen=True)
-class LoadedBrakeClassifier:
-    """A trained run's network (eval mode), the val logit above which it calls a brake, and the speed
-    from which it was trained to judge (below it, the frames it saw had none)."""
-
-    net: BrakeClassifier
-    threshold: float
-    min_speed: float
-
-
-def load_brake_classifier(run: str | Path, false_rate: float, image: ImageConfig) -> LoadedBrakeClassifier:
-    """The front-image classifier of a ``brake-ceiling`` run folder at its last evaluation, thresholded
-    at the val logit of ``false_rate`` (one of :data:`FALSE_BRAKE_RATES`); ``image`` (the driving
-    student's crop) must be the one it was trained on."""
-    run = Path(run)
-    if not (run / "state.pt").exists():
-        raise FileNotFoundError(f"brake_classifier: {run} holds no brake-ceiling run (no state.pt)")
-    st = torch.load(run / "state.pt", weights_only=False)
-    cfg = BrakeCeilingConfig.from_dict(st["config"])
-    if cfg.inputs != "front":
-        raise ValueError(f"brake_classifier: {run} was trained on inputs={cfg.inputs!r}; a driving student gives it the front image only")
-    own = cfg.image or config_for("tcp", "cpu").model.image
-    if own != image:
-        raise ValueError(f"brake_classifier: {run} was trained on the crop {own.as_dict()}, the student sees {image.as_dict()}")
-    if false_rate not in FALSE_BRAKE_RATES:
-        raise ValueError(f"brake_false_rate: {false_rate} is not one of {FALSE_BRAKE_RATES} (the rates its report holds)")
-    last = st["report"]["evaluations"][-1]
-    if f"logit_at_{false_rate}" not in last:
-        raise ValueError(f"brake_classifier: {run}'s last evaluation holds no logit_at_{false_rate} (a run from before the "
-                         "thresholds were reported)")
-    net = BrakeClassifier(cfg, own.out_hw)
-    net.load_state_dict(st["model"])
-    return LoadedBrakeClassifier(net.eval(), float(last[f"logit_at_{false_rate}"]), cfg.min_speed)

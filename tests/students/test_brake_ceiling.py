@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,8 +14,6 @@ from students.brake_ceiling import BrakeCeilingConfig, brake_ceiling, recall_at
 from students.cli import student_app
 from students.data import brake_mask
 from tt_data.dataset import DemoDataset
-
-SHIPPED_TCP = Path(__file__).resolve().parents[2] / "students" / "checkpoints" / "tcp.pt"
 
 # the tiny demo's 128 x 64 cameras, whole; every moving frame counts (80 frames hold few hard brakes)
 TINY = {"image": {"source_hw": [64, 128], "crop": [0, 0, 64, 128]}, "backbone_width": 8, "batch_size": 4,
@@ -97,44 +94,3 @@ def test_front_and_lidar_train_on_the_tiny_collection(demo, tmp_path):
     with pytest.raises(ValueError, match="inputs='lidar' has none"):
         BrakeCeilingConfig.from_dict({"inputs": "lidar", "backbone_from": "x.pt"})
 
-
-def _plain_route_inputs(agent, speed: float, seed: int = 0) -> dict:
-    """A straight GNSS plan for ``agent`` and one tick of its sensors (random front pixels) at ``speed``."""
-    from tt_envs.constants import RoadOption
-    from tt_envs.sensors.measurements import location_to_gnss
-
-    xs = np.arange(0.0, 200.0, 2.0)
-    lat, lon, _ = location_to_gnss(xs, np.zeros_like(xs))
-    agent.set_global_plan([({"lat": float(a), "lon": float(o), "z": 0.0}, RoadOption.LANEFOLLOW) for a, o in zip(lat, lon)], [])
-    H, W = agent.cfg.model.image.source_hw
-    g = location_to_gnss(0.0, 0.0)
-    return {"rgb_front": (0, np.random.default_rng(seed).integers(0, 255, (H, W, 4), dtype=np.uint8)),
-            "gps": (0, np.array([float(g[0]), float(g[1]), 0.0])), "imu": (0, np.array([0, 0, 0, 0, 0, 0, np.pi / 2])),
-            "speed": (0, {"speed": speed})}
-
-
-def test_the_tcp_agent_brakes_fully_when_its_brake_classifier_fires(tmp_path):
-    from students.brake_ceiling import FALSE_BRAKE_RATES, BrakeClassifier
-    from tt_agents.registry import load_agent
-
-    cfg = BrakeCeilingConfig()  # the tcp cpu preset's crop, the shipped tcp's
-    net = BrakeClassifier(cfg, (128, 256))
-    for name, logit in (("fires", -1e9), ("silent", 1e9)):
-        (tmp_path / name).mkdir()
-        torch.save({"config": cfg.as_dict(), "model": net.state_dict(),
-                    "report": {"evaluations": [{f"logit_at_{r}": logit for r in FALSE_BRAKE_RATES}]}}, tmp_path / name / "state.pt")
-    ship = {"checkpoint": str(SHIPPED_TCP), "torch_threads": 1}
-    plain = load_agent("tcp", ship)
-    base = plain.run_step(_plain_route_inputs(plain, 5.0), 0.0)
-    for name, speed, fired in (("fires", 5.0, True), ("silent", 5.0, False), ("fires", 0.5, False)):
-        agent = load_agent("tcp", {**ship, "brake_classifier": str(tmp_path / name)})
-        ctl = agent.run_step(_plain_route_inputs(agent, speed), 0.0)
-        assert agent.debug["brake_classifier"] is fired
-        if fired:
-            assert (ctl.throttle, ctl.brake) == (0.0, 1.0)
-        elif speed == 5.0:  # silent: the student's own control, untouched
-            assert (ctl.throttle, ctl.steer, ctl.brake) == (base.throttle, base.steer, base.brake)
-    with pytest.raises(ValueError, match="brake_false_rate"):
-        load_agent("tcp", {**ship, "brake_classifier": str(tmp_path / "fires"), "brake_false_rate": 0.3})
-    with pytest.raises(FileNotFoundError, match="no state.pt"):
-        load_agent("tcp", {**ship, "brake_classifier": str(tmp_path)})
