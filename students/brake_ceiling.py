@@ -40,10 +40,11 @@ frames of an event are not independent, so the events say how much the recall ca
 from __future__ import annotations
 
 import io
+import json
 import math
 import time
 from pathlib import Path
-from typing import Callable, Literal
+from typing import Callable, Literal, Sequence
 
 import numpy as np
 import torch
@@ -63,7 +64,7 @@ from tt_data.dataset import DemoDataset
 from tt_envs.config import ConfigModel
 from tt_envs.fileio import atomic_write_bytes, atomic_write_json
 
-__all__ = ["BrakeCeilingConfig", "BrakeClassifier", "brake_ceiling", "recall_at", "lidar_histogram", "FALSE_BRAKE_RATES",
+__all__ = ["BrakeCeilingConfig", "BrakeClassifier", "brake_ceiling", "score_collection", "recall_at", "lidar_histogram", "FALSE_BRAKE_RATES",
            "EVENT_GAP", "LIDAR_SPLIT_Z", "LIDAR_TOP_Z", "LIDAR_MAX_COUNT"]
 
 #: false-brake rates (share of go frames called brakes) at which the recall is reported; 1.3 % is
@@ -223,12 +224,13 @@ def _scores(net: BrakeClassifier, inputs: dict[str, np.ndarray], batch: int = 12
 
 
 def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *, resume: bool = False,
-                  session_steps: int | None = None, log: Callable[[str], None] = print) -> dict:
+                  session_steps: int | None = None, tests: Sequence[str | Path] = (), log: Callable[[str], None] = print) -> dict:
     """Train the classifier on ``data``'s training split, score it on the val split; returns the report
     (also in ``OUT/report.json``; the weights, optimiser, RNG and step in ``OUT/state.pt`` at each
     evaluation, for ``resume``: a resumed run ends with the weights of an uninterrupted one).
     A resume may change ``torch_threads`` (the float sums then differ in their last bits from an
     uninterrupted run's); it is bit-identical with the same threads.
+    ``tests``: collections scored with the final network (:func:`score_collection`, in ``report["tests"]``).
     ``session_steps``: stop after that many steps (a multiple of ``eval_every``, so the state is saved)."""
     data, out = Path(data), Path(out)
     if session_steps is not None and (session_steps < 1 or session_steps % cfg.eval_every):
@@ -316,5 +318,23 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
             atomic_write_bytes(state_path, buf.getvalue())
             atomic_write_json(out / "report.json", report)
             log(" ".join(f"{k} {v}" for k, v in row.items()))
+    if step == cfg.steps and tests:
+        report["tests"] = {**report.get("tests", {}), **{str(d): score_collection(net, d, cfg, image) for d in tests}}
+        atomic_write_json(out / "report.json", report)
+        log(" ".join(f"{d}: {json.dumps(r)}" for d, r in report["tests"].items()))
     return report
+
+
+def score_collection(net: BrakeClassifier, data: str | Path, cfg: BrakeCeilingConfig, image: ImageConfig) -> dict:
+    """The trained ``net`` on every episode of another collection (``split: all``; e.g. a DAgger
+    collection, whose frames are the student's own states): frame and event counts, AUC and the recall
+    at :data:`FALSE_BRAKE_RATES` (thresholds from that collection's own go frames)."""
+    fields = {"front": ("rgb",), "front+lidar": ("rgb", "lidar"), "lidar": ("lidar",)}[cfg.inputs]
+    base = DemoDataset(data, "all", fields=fields)
+    hard, go = _frames(base, cfg, cfg.val_go_frames)
+    if not len(hard) or not len(go):
+        raise ValueError(f"--test: {data} has {len(hard)} hard-brake and {len(go)} go frames (need both)")
+    sb, sg = _scores(net, _read(base, hard, cfg, image)), _scores(net, _read(base, go, cfg, image))
+    return {"hard": len(hard), "events": _events(base, hard), "go": len(go), "auc": round(_auc(sb, sg), 4),
+            **{f"recall_at_{r}": round(recall_at(sb, sg, r), 4) for r in FALSE_BRAKE_RATES}}
 

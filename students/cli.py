@@ -172,15 +172,18 @@ def brake_ceiling_cmd(
     resume: bool = typer.Option(False, "--resume", help="continue the run in --out (the same --set options)"),
     steps: Optional[int] = typer.Option(None, "--steps", help="stop this session after N steps, a multiple of eval_every "
                                         "(resume later)"),
+    test: Optional[list[Path]] = typer.Option(None, "--test", help="also score the final network on all of this collection "
+                                              "(repeatable; e.g. a DAgger collection: the student's own states)"),
 ) -> None:
     """Train a classifier of the teacher's hard brakes against its go frames on the front image alone:
     the recall at a fixed false-brake rate that the image offers a network of the student's size."""
     from students.brake_ceiling import FALSE_BRAKE_RATES, BrakeCeilingConfig, brake_ceiling  # torch
 
-    check_collection(data, progress=hash_progress())
+    for d in (data, *(test or ())):
+        check_collection(d, progress=hash_progress())
     try:
         cfg = BrakeCeilingConfig.from_dict(parse_set_options(set_))
-        report = brake_ceiling(data, out, cfg, resume=resume, session_steps=steps, log=typer.echo)
+        report = brake_ceiling(data, out, cfg, resume=resume, session_steps=steps, tests=test or (), log=typer.echo)
     except (FileExistsError, FileNotFoundError, ValueError) as e:
         raise typer.BadParameter(str(e)) from e
     last = report["evaluations"][-1]

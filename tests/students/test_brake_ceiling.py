@@ -43,8 +43,11 @@ def test_trains_scores_and_resumes_to_the_uninterrupted_weights(demo, tmp_path):
     # two sessions of 2 steps end where one of 4 did, bit for bit
     half = brake_ceiling(demo, tmp_path / "b", cfg, session_steps=2, log=lambda s: None)
     assert len(half["evaluations"]) == 1
-    done = brake_ceiling(demo, tmp_path / "b", cfg, resume=True, log=lambda s: None)
+    done = brake_ceiling(demo, tmp_path / "b", cfg, resume=True, tests=[demo], log=lambda s: None)
     assert done["evaluations"] == rep["evaluations"]
+    # the finished network scored on all of a collection: its frames are both splits'
+    (t,) = done["tests"].values()
+    assert t["hard"] == rep["frames"]["train_hard"] + rep["frames"]["val_hard"] and 0.0 <= t["auc"] <= 1.0
     wa = torch.load(tmp_path / "a" / "state.pt", weights_only=False)["model"]
     wb = torch.load(tmp_path / "b" / "state.pt", weights_only=False)["model"]
     assert all(torch.equal(wa[k], wb[k]) for k in wa)
