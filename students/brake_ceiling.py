@@ -245,7 +245,9 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
         raise FileNotFoundError(f"--resume: {state_path} does not exist")
     if resume:
         stored = torch.load(state_path, weights_only=False)
-        mine, theirs = ({k: v for k, v in d.items() if k != "torch_threads"} for d in (cfg.as_dict(), stored["config"]))
+        # the stored config through the model: keys added since the run take their defaults
+        mine, theirs = ({k: v for k, v in d.items() if k != "torch_threads"}
+                        for d in (cfg.as_dict(), BrakeCeilingConfig.from_dict(stored["config"]).as_dict()))
         if mine != theirs:  # the threads change the speed (and the last bits of the sums), not the run
             diff = sorted(k for k in mine if mine[k] != theirs.get(k))
             raise ValueError(f"--resume: the config differs from the run's in {out} at {', '.join(diff)} (resume with the same "
