@@ -1,4 +1,5 @@
-"""``thinktwice student brake-ceiling``: how well one front image tells the teacher's hard brakes from its go frames.
+"""``thinktwice student brake-ceiling``: how well a student's sensors (the front image, the LiDAR) tell the teacher's
+hard brakes from its go frames.
 
 A student that drives on through the teacher's hard brakes collides whatever its val loss
 (:mod:`students.decisions`). When its features decode that brake badly there are two explanations with
@@ -34,7 +35,9 @@ hold in memory), three stride-2 convs, a 256-d layer, concatenated with the imag
 The report (``OUT/report.json``, rewritten at each evaluation) holds for each evaluation the val AUC
 and the recall at the false-brake rates of :data:`FALSE_BRAKE_RATES`, and the frame and event counts
 (an event: a run of hard-brake frames of one episode, at most :data:`EVENT_GAP` frames apart; the
-frames of an event are not independent, so the events say how much the recall can be trusted).
+frames of an event are not independent, so the events say how much the recall can be trusted);
+``--test`` collections (e.g. a DAgger one, whose frames are the student's own states) are scored by
+the final network into ``report["tests"]``.
 """
 
 from __future__ import annotations
