@@ -175,8 +175,9 @@ def brake_ceiling_cmd(
     test: Optional[list[Path]] = typer.Option(None, "--test", help="also score the final network on all of this collection "
                                               "(repeatable; e.g. a DAgger collection: the student's own states)"),
 ) -> None:
-    """Train a classifier of the teacher's hard brakes against its go frames on the front image alone:
-    the recall at a fixed false-brake rate that the image offers a network of the student's size."""
+    """Train a classifier of the teacher's hard brakes against its go frames on the front image (or with the
+    LiDAR: --set inputs=front+lidar): the recall at a fixed false-brake rate that the sensors offer a
+    network of the student's size."""
     from students.brake_ceiling import FALSE_BRAKE_RATES, BrakeCeilingConfig, brake_ceiling  # torch
 
     for d in (data, *(test or ())):
