@@ -60,7 +60,8 @@ from students.backbone import ResNet
 from students.checkpoint import load_backbone
 from students.common import image_stats, normalise_image
 from students.config import ImageConfig
-from students.data import brake_mask, check_front_camera, front_image
+from students.data import brake_mask, check_front_camera, front_image, go_mask
+from students.decisions import pair_auc, spread
 from students.registry import config_for
 from students.thinktwice.geometry import LIDAR_XYZ, BEVGrid
 from tt_data.dataset import DemoDataset
@@ -167,17 +168,6 @@ def recall_at(brakes: np.ndarray, goes: np.ndarray, rate: float) -> float:
     return float((brakes > np.quantile(goes, 1.0 - rate)).mean())
 
 
-def _auc(brakes: np.ndarray, goes: np.ndarray) -> float:
-    d = brakes[:, None] - goes[None, :]
-    return float((d > 0).mean() + 0.5 * (d == 0).mean())
-
-
-def _spread(idx: np.ndarray, n: int) -> np.ndarray:
-    if n and len(idx) > n:
-        return idx[np.unique(np.linspace(0, len(idx) - 1, n).round().astype(int))]
-    return idx
-
-
 def _events(base: DemoDataset, idx: np.ndarray) -> int:
     """Runs of the items ``idx`` of one episode at most :data:`EVENT_GAP` frames apart."""
     locs = [base.locate(int(i)) for i in idx]
@@ -186,12 +176,13 @@ def _events(base: DemoDataset, idx: np.ndarray) -> int:
 
 def _frames(base: DemoDataset, cfg: BrakeCeilingConfig, go_cap: int) -> tuple[np.ndarray, np.ndarray]:
     """(hard-brake items, go items) of a split, both moving; go spread evenly, at most ``go_cap`` (0: all)."""
-    if not base.episodes:
-        return np.zeros(0, int), np.zeros(0, int)
-    a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]
     hard = np.flatnonzero(brake_mask(base, cfg.min_speed, cfg.brake_acc))
-    go = np.flatnonzero((base.column("speed") >= cfg.min_speed) & (a > b))
-    return hard, _spread(go, go_cap)
+    return hard, spread(np.flatnonzero(go_mask(base, cfg.min_speed)), go_cap or None)
+
+
+def _fields(cfg: BrakeCeilingConfig) -> tuple[str, ...]:
+    """The collection fields ``cfg.inputs`` reads."""
+    return {"front": ("rgb",), "front+lidar": ("rgb", "lidar"), "lidar": ("lidar",)}[cfg.inputs]
 
 
 def _read(base: DemoDataset, idx: np.ndarray, cfg: BrakeCeilingConfig, image: ImageConfig) -> dict[str, np.ndarray]:
@@ -258,8 +249,11 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
     image = cfg.image or config_for("tcp", "cpu").model.image
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(cfg.seed)
-    fields = {"front": ("rgb",), "front+lidar": ("rgb", "lidar"), "lidar": ("lidar",)}[cfg.inputs]
-    kw = {"val_fraction": cfg.val_fraction, "split_seed": cfg.split_seed, "fields": fields}
+    if resume and stored["step"] >= cfg.steps:  # finished: only the --test collections are left to score
+        net = BrakeClassifier(cfg, image.out_hw)
+        net.load_state_dict(stored["model"])
+        return _score_tests(net, stored["report"], tests, cfg, image, out, log)
+    kw = {"val_fraction": cfg.val_fraction, "split_seed": cfg.split_seed, "fields": _fields(cfg)}
     train_base, val_base = DemoDataset(data, "train", **kw), DemoDataset(data, "val", **kw)  # type: ignore[arg-type]
     if cfg.inputs != "lidar":
         check_front_camera(train_base, image)
@@ -312,7 +306,7 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
             sb, sg = _scores(net, sets["val_hard"]), _scores(net, sets["val_go"])
             report["train_s"] = round(report["train_s"] + time.monotonic() - t0, 1)
             t0 = time.monotonic()
-            row = {"step": step, "train_loss": round(float(np.mean(losses)), 4), "val_auc": round(_auc(sb, sg), 4),
+            row = {"step": step, "train_loss": round(float(np.mean(losses)), 4), "val_auc": round(pair_auc(sb, sg), 4),
                    **{f"recall_at_{r}": round(recall_at(sb, sg, r), 4) for r in FALSE_BRAKE_RATES},
                    **{f"logit_at_{r}": round(float(np.quantile(sg, 1.0 - r)), 4) for r in FALSE_BRAKE_RATES}}
             losses = []
@@ -323,7 +317,13 @@ def brake_ceiling(data: str | Path, out: str | Path, cfg: BrakeCeilingConfig, *,
             atomic_write_bytes(state_path, buf.getvalue())
             atomic_write_json(out / "report.json", report)
             log(" ".join(f"{k} {v}" for k, v in row.items()))
-    if step == cfg.steps and tests:
+    return _score_tests(net, report, tests, cfg, image, out, log) if step == cfg.steps else report
+
+
+def _score_tests(net: BrakeClassifier, report: dict, tests: Sequence[str | Path], cfg: BrakeCeilingConfig, image: ImageConfig,
+                 out: Path, log: Callable[[str], None]) -> dict:
+    """``report`` with the finished ``net``'s :func:`score_collection` of each of ``tests`` added (rewritten to disk)."""
+    if tests:
         report["tests"] = {**report.get("tests", {}), **{str(d): score_collection(net, d, cfg, image) for d in tests}}
         atomic_write_json(out / "report.json", report)
         log(" ".join(f"{d}: {json.dumps(r)}" for d, r in report["tests"].items()))
@@ -334,12 +334,11 @@ def score_collection(net: BrakeClassifier, data: str | Path, cfg: BrakeCeilingCo
     """The trained ``net`` on every episode of another collection (``split: all``; e.g. a DAgger
     collection, whose frames are the student's own states): frame and event counts, AUC and the recall
     at :data:`FALSE_BRAKE_RATES` (thresholds from that collection's own go frames)."""
-    fields = {"front": ("rgb",), "front+lidar": ("rgb", "lidar"), "lidar": ("lidar",)}[cfg.inputs]
-    base = DemoDataset(data, "all", fields=fields)
+    base = DemoDataset(data, "all", fields=_fields(cfg))
     hard, go = _frames(base, cfg, cfg.val_go_frames)
     if not len(hard) or not len(go):
         raise ValueError(f"--test: {data} has {len(hard)} hard-brake and {len(go)} go frames (need both)")
     sb, sg = _scores(net, _read(base, hard, cfg, image)), _scores(net, _read(base, go, cfg, image))
-    return {"hard": len(hard), "events": _events(base, hard), "go": len(go), "auc": round(_auc(sb, sg), 4),
+    return {"hard": len(hard), "events": _events(base, hard), "go": len(go), "auc": round(pair_auc(sb, sg), 4),
             **{f"recall_at_{r}": round(recall_at(sb, sg, r), 4) for r in FALSE_BRAKE_RATES}}
 

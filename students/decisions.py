@@ -33,13 +33,14 @@ import torch
 from students.checkpoint import load_model
 from students.common import beta_mode, pid_brakes, waypoint_speed
 from students.config import TCPControlConfig
-from students.data import brake_mask, restart_mask
+from students.data import brake_mask, go_mask, restart_mask
 from students.registry import student
 
-__all__ = ["decision_report", "format_decision_report"]
+__all__ = ["decision_report", "format_decision_report", "spread", "pair_auc"]
 
 
-def _spread(idx: np.ndarray, frames: int | None) -> np.ndarray:
+def spread(idx: np.ndarray, frames: int | None) -> np.ndarray:
+    """At most ``frames`` of ``idx``, spread evenly over it (None: all)."""
     if frames is not None and len(idx) > frames:
         return idx[np.unique(np.linspace(0, len(idx) - 1, frames).round().astype(int))]
     return idx
@@ -57,8 +58,14 @@ def _auc(brakes: np.ndarray, goes: np.ndarray) -> float | None:
     trades false brakes for missed ones and leaves this where it was."""
     if not len(brakes) or not len(goes):
         return None
-    d = brakes[:, None] - goes[None, :]
-    return round(float((d < 0).mean() + 0.5 * (d == 0).mean()), 4)
+    return round(pair_auc(goes, brakes), 4)
+
+
+def pair_auc(higher: np.ndarray, lower: np.ndarray) -> float:
+    """P(a value of ``higher`` exceeds one of ``lower``), ties half: the AUC of a score meant to be
+    higher on the first set (both non-empty)."""
+    d = higher[:, None] - lower[None, :]
+    return float((d > 0).mean() + 0.5 * (d == 0).mean())
 
 
 def decision_report(checkpoint: str | Path, data: str | Path, *, split: str = "val", batch_size: int = 32,
@@ -76,13 +83,12 @@ def decision_report(checkpoint: str | Path, data: str | Path, *, split: str = "v
     t = cfg.train
     control = getattr(cfg, "control", None)
     pid = getattr(control, "pid", control) or TCPControlConfig()  # ThinkTwice's control holds TCP's PID
-    a, b, speed = ds.base.column("label_alpha")[:, 0], ds.base.column("label_beta")[:, 0], ds.base.column("speed")
-    standing = _spread(np.flatnonzero(speed < t.restart_speed), frames)
+    speed = ds.base.column("speed")
+    standing = spread(np.flatnonzero(speed < t.restart_speed), frames)
     if len(standing) == 0:
         raise ValueError(f"data: split {split!r} of {data} has no standing frames")
-    moving = speed >= brake_speed
-    hard = _spread(np.flatnonzero(brake_mask(ds.base, brake_speed, brake_acc)), frames)
-    going = _spread(np.flatnonzero(moving & (a > b)), frames)
+    hard = spread(np.flatnonzero(brake_mask(ds.base, brake_speed, brake_acc)), frames)
+    going = spread(np.flatnonzero(go_mask(ds.base, brake_speed)), frames)
     idx = np.concatenate([standing, hard, going])
     forward = spec.forward_fn()
     acc, desired = [], []
