@@ -13,7 +13,7 @@ from students.registry import config_for, student
 from teacher.tools.diagnose import diagnose_suite, format_report, parse_expert_config
 from teacher.val_suites import benchmarks_for
 from tt_data.integrity import check_collection
-from tt_envs.config import parse_set_options
+from tt_envs.config import parse_json_object, parse_set_options
 from tt_envs.fileio import atomic_write_bytes
 from tt_envs.progress import ProgressCallback
 
@@ -110,14 +110,9 @@ def diagnose_cmd(
 
     try:
         expert_config = parse_expert_config(expert)
+        extra = parse_json_object(config, "--config", "agent options") or {}
     except ValueError as e:
         raise typer.BadParameter(str(e)) from e
-    try:
-        extra = json.loads(config) if config is not None else {}
-    except json.JSONDecodeError as e:
-        raise typer.BadParameter(f"--config: not JSON ({e}): {config!r}") from e
-    if not isinstance(extra, dict):
-        raise typer.BadParameter(f"--config: expected a JSON object of agent options, got {config!r}")
     try:
         name = load_model(checkpoint)[0]
     except (FileNotFoundError, ValueError) as e:

@@ -13,13 +13,14 @@ YAML files hold values only: anything a YAML file leaves out keeps the model's d
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-__all__ = ["ConfigError", "ConfigModel", "deep_update", "parse_set_options"]
+__all__ = ["ConfigError", "ConfigModel", "deep_update", "parse_json_object", "parse_set_options"]
 
 C = TypeVar("C", bound="ConfigModel")
 
@@ -79,6 +80,20 @@ def deep_update(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict[str, A
     for k, v in over.items():
         out[k] = deep_update(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), Mapping) else v
     return out
+
+
+def parse_json_object(text: str | None, option: str, what: str) -> dict | None:
+    """A CLI option's JSON object (``{"checkpoint": "x.pt"}``) of ``what``; None for None; a ``ValueError``
+    naming ``option`` for text that is not JSON or not an object."""
+    if text is None:
+        return None
+    try:
+        obj = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{option}: not JSON ({e}): {text!r}") from e
+    if not isinstance(obj, dict):
+        raise ValueError(f"{option}: expected a JSON object of {what}, got {text!r}")
+    return obj
 
 
 def parse_set_options(values: "list[str] | None") -> dict[str, Any]:

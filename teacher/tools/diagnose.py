@@ -37,6 +37,7 @@ import numpy as np
 from teacher.config import BCConfig
 from teacher.env import control_to_acc
 from tt_agents.registry import agent_factory, load_agent
+from tt_envs.config import parse_json_object
 from tt_envs.geometry import world_to_ego
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.scoring import KIND_KEY, FAIL_BLOCKED
@@ -313,15 +314,7 @@ def diagnose_suite(agent_name: str, suite_name: str, *, agent_config: Any = None
 
 def parse_expert_config(text: str | None) -> dict | None:
     """``--expert``'s JSON object of autopilot options (None: the recipe's DAgger expert)."""
-    if text is None:
-        return None
-    try:
-        cfg = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise ValueError(f"--expert: not JSON ({e}): {text!r}") from e
-    if not isinstance(cfg, dict):
-        raise ValueError(f"--expert: expected a JSON object of autopilot options, got {text!r}")
-    return cfg
+    return parse_json_object(text, "--expert", "autopilot options")
 
 
 def format_report(doc: dict) -> str:
