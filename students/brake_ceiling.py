@@ -64,7 +64,7 @@ from students.data import brake_mask, check_front_camera, front_image, go_mask
 from students.decisions import pair_auc, spread
 from students.registry import config_for
 from students.thinktwice.geometry import LIDAR_XYZ, BEVGrid
-from tt_data.dataset import DemoDataset
+from tt_data.dataset import DemoDataset, critical_items
 from tt_envs.config import ConfigModel
 from tt_envs.fileio import atomic_write_bytes, atomic_write_json
 
@@ -333,12 +333,26 @@ def _score_tests(net: BrakeClassifier, report: dict, tests: Sequence[str | Path]
 def score_collection(net: BrakeClassifier, data: str | Path, cfg: BrakeCeilingConfig, image: ImageConfig) -> dict:
     """The trained ``net`` on every episode of another collection (``split: all``; e.g. a DAgger
     collection, whose frames are the student's own states): frame and event counts, AUC and the recall
-    at :data:`FALSE_BRAKE_RATES` (thresholds from that collection's own go frames)."""
+    at :data:`FALSE_BRAKE_RATES` (thresholds from that collection's own go frames). A collection with
+    learner-driven critical frames (:func:`~tt_data.dataset.critical_items`) also gets the same scores
+    over its ``teacher_driven`` frames and its ``learner_critical`` ones (each against its own go frames):
+    the latter are where the learner failed, so a classifier like it fails there by selection."""
     base = DemoDataset(data, "all", fields=_fields(cfg))
     hard, go = _frames(base, cfg, cfg.val_go_frames)
     if not len(hard) or not len(go):
         raise ValueError(f"--test: {data} has {len(hard)} hard-brake and {len(go)} go frames (need both)")
     sb, sg = _scores(net, _read(base, hard, cfg, image)), _scores(net, _read(base, go, cfg, image))
-    return {"hard": len(hard), "events": _events(base, hard), "go": len(go), "auc": round(pair_auc(sb, sg), 4),
+    out = _score(base, hard, sb, sg)
+    crit = critical_items(base)
+    if crit.any():  # a DAgger collection: its learner-driven frames are selected for the learner's errors
+        for name, keep in (("teacher_driven", ~crit), ("learner_critical", crit)):
+            h, g = keep[hard], keep[go]
+            if h.any() and g.any():
+                out[name] = _score(base, hard[h], sb[h], sg[g])
+    return out
+
+
+def _score(base: DemoDataset, hard: np.ndarray, sb: np.ndarray, sg: np.ndarray) -> dict:
+    return {"hard": len(sb), "events": _events(base, hard), "go": len(sg), "auc": round(pair_auc(sb, sg), 4),
             **{f"recall_at_{r}": round(recall_at(sb, sg, r), 4) for r in FALSE_BRAKE_RATES}}
 

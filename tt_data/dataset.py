@@ -41,9 +41,9 @@ from torch.utils.data import Dataset
 from tt_data.episode import EpisodeFile, ShardError
 from tt_data.index import read_index
 from tt_data.integrity import check_episodes
-from tt_data.schema import FUTURE_STEPS, MAP_LEVELS, OPTIONAL_MEAS
+from tt_data.schema import FUTURE_STEPS, MAP_LEVELS, OPTIONAL_MEAS, ROACH_CRITICAL_ACC
 
-__all__ = ["DemoDataset", "split_episodes", "DEFAULT_FUTURE_FIELDS", "BIG_FIELDS"]
+__all__ = ["DemoDataset", "split_episodes", "critical_items", "DEFAULT_FUTURE_FIELDS", "BIG_FIELDS"]
 
 BIG_FIELDS = ("rgb", "depth", "semantic", "lidar", "bev", "teacher_feature", *(f"teacher_map{k}" for k in MAP_LEVELS))
 #: Teacher outputs of the next 4 frames (future actions and the future BEV map the Predict module is
@@ -190,6 +190,23 @@ class DemoDataset(Dataset):
                 out["hist_lidar_points"], n = ep.lidar(h)
                 out["hist_lidar_count"] = np.array(n, np.int64)
         return {k: torch.from_numpy(_contiguous(v)) for k, v in out.items()}
+
+
+def critical_items(ds: DemoDataset, threshold: float | None = None) -> np.ndarray:
+    """Items the learner drove (Roach's critical frames a DAgger collection keeps, ``CollectConfig.critical_acc``):
+    the executed acc (``-brake`` when braking, else throttle) differs from the teacher's by more than ``threshold``
+    (default: the collection's ``critical_acc``, else :data:`~tt_data.schema.ROACH_CRITICAL_ACC`), the safety
+    driver's emergency brakes excepted. A frame the teacher drove executes its own action, so a collection
+    without a learner has none. They are selected for the learner's errors: a measure taken over a DAgger
+    collection mixes them with the teacher-driven frames unless it splits them out."""
+    if not ds.episodes:
+        return np.zeros(0, bool)
+    if threshold is None:
+        cfg = (read_index(ds.root) or {}).get("config") or {}
+        threshold = cfg.get("critical_acc") or ROACH_CRITICAL_ACC
+    c = ds.column("control").astype(np.float64)
+    acc = np.clip(np.where(c[:, 2] > 0.0, -c[:, 2], c[:, 0]), -1.0, 1.0)
+    return (np.abs(acc - ds.column("teacher_action")[:, 0]) > float(threshold)) & ~ds.column("emergency_brake").astype(bool)
 
 
 def _contiguous(v) -> np.ndarray:

@@ -146,6 +146,12 @@ def test_critical_frames_reach_the_reader_without_futures(tmp_path):
     from tt_data.stats import collection_stats
 
     assert collection_stats(tmp_path)["critical_frames"] == len(blind)
+    # the reader finds them again from the executed and the teacher's acc (the collection's own threshold)
+    from tt_data.dataset import critical_items
+
+    crit = critical_items(ds)
+    assert crit.sum() == len(blind) and all(not items[i]["future_valid"].any() for i in np.flatnonzero(crit))
+    assert not critical_items(ds, threshold=2.0).any()
 
 
 def test_critical_acc_needs_a_learner(tmp_path):

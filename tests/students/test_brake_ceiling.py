@@ -48,6 +48,7 @@ def test_trains_scores_and_resumes_to_the_uninterrupted_weights(demo, tmp_path):
     # the finished network scored on all of a collection: its frames are both splits'
     (t,) = done["tests"].values()
     assert t["hard"] == rep["frames"]["train_hard"] + rep["frames"]["val_hard"] and 0.0 <= t["auc"] <= 1.0
+    assert "learner_critical" not in t  # the teacher drove every frame: nothing to split out
     wa = torch.load(tmp_path / "a" / "state.pt", weights_only=False)["model"]
     wb = torch.load(tmp_path / "b" / "state.pt", weights_only=False)["model"]
     assert all(torch.equal(wa[k], wb[k]) for k in wa)
