@@ -12,7 +12,7 @@ a fixed rate of false brakes on its go frames. Its recall is the ceiling the ima
 of that size; a student far below it can learn more from the image, one at it cannot.
 
 Frames (both with the ego moving, speed at least ``min_speed``): a hard brake is
-:func:`students.data.brake_mask` (acc label Beta mean below ``-brake_acc``), a go frame has its acc
+:func:`tt_data.dataset.brake_mask` (acc label Beta mean below ``-brake_acc``), a go frame has its acc
 label's mean above 0. Hard brakes are about 1 % of a collection, so training batches are balanced:
 half drawn from the training split's hard brakes, half from up to ``go_pool`` go frames spread over
 it, both with replacement, from an RNG seeded by ``(seed, step)`` (a resumed run draws the same
@@ -60,11 +60,11 @@ from students.backbone import ResNet
 from students.checkpoint import load_backbone
 from students.common import image_stats, normalise_image
 from students.config import ImageConfig
-from students.data import brake_mask, check_front_camera, front_image, go_mask
+from students.data import check_front_camera, front_image
 from students.decisions import pair_auc, spread
 from students.registry import config_for
 from students.thinktwice.geometry import LIDAR_XYZ, BEVGrid
-from tt_data.dataset import DemoDataset, critical_items
+from tt_data.dataset import DemoDataset, brake_mask, critical_items, go_mask
 from tt_envs.config import ConfigModel
 from tt_envs.fileio import atomic_write_bytes, atomic_write_json
 

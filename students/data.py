@@ -21,7 +21,7 @@ from students.config import ImageConfig
 from tt_data.dataset import DemoDataset
 from tt_envs.sensors.rig import CameraSpec
 
-__all__ = ["TCPFrames", "tcp_frames", "front_image", "restart_mask", "brake_mask", "go_mask", "check_fields", "check_front_camera",
+__all__ = ["TCPFrames", "tcp_frames", "front_image", "restart_mask", "check_fields", "check_front_camera",
            "TCP_MEAS", "TCP_FUTURES"]
 
 #: per-frame values TCP trains on (``meas`` fields of tt_data.schema)
@@ -48,26 +48,6 @@ def restart_mask(base: DemoDataset, speed_below: float) -> np.ndarray:
         return np.zeros(0, bool)
     a, b = base.column("label_alpha"), base.column("label_beta")
     return (base.column("speed") < speed_below) & (a[:, 0] > b[:, 0])
-
-
-def brake_mask(base: DemoDataset, speed_at_least: float, acc_below: float) -> np.ndarray:
-    """Items where the ego moves (speed at least ``speed_at_least`` m/s) and the teacher's acc label
-    brakes hard (Beta mean in [-1, 1] below ``-acc_below``). About 1 % of a collection (the hazard and red
-    light stops), they are the frames that show whether a student brakes before it stands
-    (:mod:`students.decisions`)."""
-    if not base.episodes:
-        return np.zeros(0, bool)
-    a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]
-    return (base.column("speed") >= speed_at_least) & (2.0 * a / (a + b) - 1.0 < -acc_below)
-
-
-def go_mask(base: DemoDataset, speed_at_least: float) -> np.ndarray:
-    """Items where the ego moves (speed at least ``speed_at_least`` m/s) and the teacher's acc label says
-    go (Beta mean above 0): the frames a hard brake (:func:`brake_mask`) is told apart from."""
-    if not base.episodes:
-        return np.zeros(0, bool)
-    a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]
-    return (base.column("speed") >= speed_at_least) & (a > b)
 
 
 def check_fields(ds: DemoDataset, meas: Iterable[str], big: Iterable[str]) -> None:

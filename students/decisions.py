@@ -5,7 +5,7 @@
   share where the student agrees;
 * **brake in motion** (the one behind the collisions where the teacher braked and the student did
   not): on the frames where the ego moves (speed at least ``brake_speed``, 1 m/s), the share of the
-  teacher's hard brakes (acc label Beta mean below ``-brake_acc``, −0.3; :func:`students.data.brake_mask`)
+  teacher's hard brakes (acc label Beta mean below ``-brake_acc``, −0.3; :func:`tt_data.dataset.brake_mask`)
   where the student brakes, and of the teacher's go frames (mean above 0) where it brakes anyway, and
   the head's AUC between the two (threshold-free: a sampling change that only moves the head's
   threshold leaves it where it was).
@@ -33,8 +33,9 @@ import torch
 from students.checkpoint import load_model
 from students.common import beta_mode, pid_brakes, waypoint_speed
 from students.config import TCPControlConfig
-from students.data import brake_mask, go_mask, restart_mask
+from students.data import restart_mask
 from students.registry import student
+from tt_data.dataset import brake_mask, go_mask
 
 __all__ = ["decision_report", "format_decision_report", "spread", "pair_auc"]
 

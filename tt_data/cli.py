@@ -21,6 +21,7 @@ from tt_data.schema import CollectConfig
 from tt_data.show import draw_frame
 from tt_data.stats import beta_concentration, collection_stats, verify_collection
 from tt_envs.config import deep_update, parse_set_options
+from tt_envs.fileio import atomic_write_json
 from tt_envs.progress import LiveProgress, on_stop
 
 __all__ = ["collect_cmd", "data_app"]
@@ -166,6 +167,26 @@ def combine_cmd(sources: list[Path] = typer.Argument(..., help="two or more coll
 
     doc = combine(sources, out)
     typer.echo(f"{out}: {doc['frames']} frames in {len(doc['episodes'])} episodes from {len(sources)} collections")
+
+
+@data_app.command("ablate")
+def ablate_cmd(data: Path = typer.Argument(..., help="collection folder"),
+               split: str = typer.Option("all", "--split", help="all, train or val (the students' split)"),
+               go_frames: int = typer.Option(2000, "--go-frames", help="go frames drawn (0: all)"),
+               checkpoint: Path = typer.Option(None, "--checkpoint", help="teacher checkpoint (default: the shipped one)"),
+               out: Path = typer.Option(None, "--out", help="also write the shares as JSON")) -> None:
+    """What the teacher's hard brakes answer: the share each zeroed BEV group (road, route, lanes, vehicles,
+    pedestrians, lights) releases, and the share of go frames it turns into brakes."""
+    from tt_data.ablate import ablate, format_ablation  # torch
+    from tt_data.teacher_io import DEFAULT_CHECKPOINT
+
+    try:
+        doc = ablate(data, split=split, go_frames=go_frames, checkpoint=checkpoint or DEFAULT_CHECKPOINT)
+    except (ValueError, FileNotFoundError) as e:
+        raise typer.BadParameter(str(e)) from e
+    if out is not None:
+        atomic_write_json(out, doc)
+    typer.echo(format_ablation(doc))
 
 
 @data_app.command("export-minari")

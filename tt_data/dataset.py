@@ -43,7 +43,7 @@ from tt_data.index import read_index
 from tt_data.integrity import check_episodes
 from tt_data.schema import FUTURE_STEPS, MAP_LEVELS, OPTIONAL_MEAS, ROACH_CRITICAL_ACC
 
-__all__ = ["DemoDataset", "split_episodes", "critical_items", "DEFAULT_FUTURE_FIELDS", "BIG_FIELDS"]
+__all__ = ["DemoDataset", "split_episodes", "brake_mask", "go_mask", "critical_items", "DEFAULT_FUTURE_FIELDS", "BIG_FIELDS"]
 
 BIG_FIELDS = ("rgb", "depth", "semantic", "lidar", "bev", "teacher_feature", *(f"teacher_map{k}" for k in MAP_LEVELS))
 #: Teacher outputs of the next 4 frames (future actions and the future BEV map the Predict module is
@@ -190,6 +190,26 @@ class DemoDataset(Dataset):
                 out["hist_lidar_points"], n = ep.lidar(h)
                 out["hist_lidar_count"] = np.array(n, np.int64)
         return {k: torch.from_numpy(_contiguous(v)) for k, v in out.items()}
+
+
+def brake_mask(base: DemoDataset, speed_at_least: float, acc_below: float) -> np.ndarray:
+    """Items where the ego moves (speed at least ``speed_at_least`` m/s) and the teacher's acc label
+    brakes hard (Beta mean in [-1, 1] below ``-acc_below``). About 1 % of a collection (the hazard and red
+    light stops), they are the frames that show whether a student brakes before it stands
+    (``thinktwice student decisions``, ``thinktwice data ablate``)."""
+    if not base.episodes:
+        return np.zeros(0, bool)
+    a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]
+    return (base.column("speed") >= speed_at_least) & (2.0 * a / (a + b) - 1.0 < -acc_below)
+
+
+def go_mask(base: DemoDataset, speed_at_least: float) -> np.ndarray:
+    """Items where the ego moves (speed at least ``speed_at_least`` m/s) and the teacher's acc label says
+    go (Beta mean above 0): the frames a hard brake (:func:`brake_mask`) is told apart from."""
+    if not base.episodes:
+        return np.zeros(0, bool)
+    a, b = base.column("label_alpha")[:, 0], base.column("label_beta")[:, 0]
+    return (base.column("speed") >= speed_at_least) & (a > b)
 
 
 def critical_items(ds: DemoDataset, threshold: float | None = None) -> np.ndarray:

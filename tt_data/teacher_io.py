@@ -80,6 +80,14 @@ class TeacherIO:
             res[f"map{k}"] = np.asarray(out["maps"][k])
         return res
 
+    def betas(self, bev: np.ndarray, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The Beta ``alpha`` / ``beta`` (N, 2) of (acc, steer) for a batch of frames: ``bev`` (N, 15, S, S)
+        uint8, ``state`` (N, 6) (offline re-labelling, e.g. :mod:`tt_data.ablate`)."""
+        from teacher.policy import export_features
+
+        out = export_features(self.teacher.policy, bev, state, deterministic=True)
+        return np.asarray(out["alpha"]), np.asarray(out["beta"])
+
     def map_shapes(self) -> dict[int, tuple[int, int, int]]:
         shape = self.bev_shape
         out = self.outputs(np.zeros(shape, np.uint8), np.zeros(6, np.float32))

@@ -12,8 +12,7 @@ from typer.testing import CliRunner
 
 from students.brake_ceiling import BrakeCeilingConfig, brake_ceiling, recall_at
 from students.cli import student_app
-from students.data import brake_mask
-from tt_data.dataset import DemoDataset
+from tt_data.dataset import DemoDataset, brake_mask
 
 # the tiny demo's 128 x 64 cameras, whole; every moving frame counts (80 frames hold few hard brakes)
 TINY = {"image": {"source_hw": [64, 128], "crop": [0, 0, 64, 128]}, "backbone_width": 8, "batch_size": 4,

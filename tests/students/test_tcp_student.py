@@ -199,7 +199,8 @@ def test_save_load_gives_identical_outputs_and_actions(demo, tmp_path):
 
 # --- training -----------------------------------------------------------------------------------
 def test_restart_frames_are_repeated_brake_frames_masked_and_features_scaled_by_the_training_rms(demo):
-    from students.data import TCPFrames, brake_mask, restart_mask
+    from students.data import TCPFrames, restart_mask
+    from tt_data.dataset import brake_mask
     from students.train import EpochSampler, epoch_pool, frames_for
     from students.distributed import DistInfo
 
