@@ -8,7 +8,7 @@ slot, plus the three hazard groups together) the group is zeroed on
 * the hard brakes (moving at ≥ ``min_speed`` m/s, acc label Beta mean below ``-brake_acc``:
   :func:`tt_data.dataset.brake_mask`, the frames ``student decisions`` scores): the share the teacher
   no longer brakes hard for (``released``);
-* a spread of the go frames (:func:`tt_data.dataset.go_mask`): the share it now brakes hard for
+* go frames (:func:`tt_data.dataset.go_mask`, a seeded draw): the share it now brakes hard for
   (``turned``), the ablation's own artefact: an input the teacher never saw without that group.
 
 Removing the hazards releases nearly every brake a hazard causes; a brake that survives it answers the

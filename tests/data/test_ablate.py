@@ -54,7 +54,7 @@ def test_shares_on_a_tiny_collection(demo, tmp_path):
     assert "hard_learner_critical" not in doc  # the teacher drove every frame
     table = format_ablation(doc)
     assert table.splitlines()[0].startswith("zeroed") and len(table.splitlines()) == len(BEV_GROUPS) + 2
-    # the CLI writes the same shares (its defaults: moving at 1 m/s, brakes below -0.3)
+    # the CLI at its defaults (moving at 1 m/s, brakes below -0.3): a subset of those brakes, 50 go frames drawn
     r = CliRunner().invoke(data_app, ["ablate", str(demo), "--go-frames", "50", "--out", str(tmp_path / "a.json")])
     assert r.exit_code == 0, r.output
     got = json.loads((tmp_path / "a.json").read_text())
