@@ -41,7 +41,7 @@ from torch.utils.data import Dataset
 from tt_data.episode import EpisodeFile, ShardError
 from tt_data.index import read_index
 from tt_data.integrity import check_episodes
-from tt_data.schema import FUTURE_STEPS, MAP_LEVELS, OPTIONAL_MEAS, ROACH_CRITICAL_ACC
+from tt_data.schema import FUTURE_STEPS, MAP_LEVELS, OPTIONAL_MEAS, ROACH_CRITICAL_ACC, executed_acc
 
 __all__ = ["DemoDataset", "split_episodes", "brake_mask", "go_mask", "critical_items", "DEFAULT_FUTURE_FIELDS", "BIG_FIELDS"]
 
@@ -224,8 +224,7 @@ def critical_items(ds: DemoDataset, threshold: float | None = None) -> np.ndarra
     if threshold is None:
         cfg = (read_index(ds.root) or {}).get("config") or {}
         threshold = cfg.get("critical_acc") or ROACH_CRITICAL_ACC
-    c = ds.column("control").astype(np.float64)
-    acc = np.clip(np.where(c[:, 2] > 0.0, -c[:, 2], c[:, 0]), -1.0, 1.0)
+    acc = executed_acc(ds.column("control"))
     return (np.abs(acc - ds.column("teacher_action")[:, 0]) > float(threshold)) & ~ds.column("emergency_brake").astype(bool)
 
 

@@ -58,6 +58,7 @@ from tt_data.schema import (
     MAP_LEVELS,
     SCHEMA_VERSION,
     CollectConfig,
+    executed_acc,
     frame_fields,
     meas_dtype,
 )
@@ -158,8 +159,7 @@ def critical_mask(row_ticks: np.ndarray, learner_ticks: np.ndarray, control: np.
     (rows, 3) throttle, steer, brake -> −brake when braking, else throttle: ``teacher.env.control_to_acc``) differs from the teacher's
     (``teacher_action[:, 0]``) by more than ``threshold``. Those states are where the learner goes wrong
     (drives on where the teacher slows, stands where it goes); the teacher's label there is the lesson."""
-    c = np.asarray(control, np.float64)
-    acc = np.clip(np.where(c[:, 2] > 0.0, -c[:, 2], c[:, 0]), -1.0, 1.0)
+    acc = executed_acc(control)
     learner_row = np.isin(np.asarray(row_ticks, np.int64), np.asarray(learner_ticks, np.int64))
     return learner_row & (np.abs(acc - np.asarray(teacher_action, np.float64)[:, 0]) > float(threshold))
 
