@@ -63,7 +63,9 @@ def main() -> None:
         agent.run_step(data, 0.1 * i)
         times.append(time.perf_counter() - t)
     ms = np.array(times[10:]) * 1000
-    # training step (forward + backward + AdamW) at the preset's batch on all threads this process may use
+    # training step (forward + backward + AdamW) at the preset's batch on all threads and cores
+    if a.core is not None:  # the inference pin would put every training thread on one core
+        os.sched_setaffinity(0, set(range(os.cpu_count() or 1)))
     torch.set_num_threads(cfg.train.torch_threads or max(1, os.cpu_count() or 1))
     net = build_model(a.model, cfg).train()
     opt = torch.optim.AdamW(net.parameters(), lr=1e-4)
@@ -75,6 +77,7 @@ def main() -> None:
              "target_point": torch.randn(B, 2) * 10, "command": torch.randint(0, 6, (B,)),
              "label_alpha": torch.rand(B, 2) * 50 + 1, "label_beta": torch.rand(B, 2) * 50 + 1, "teacher_value": torch.randn(B),
              "teacher_feature": torch.rand(B, 256) * 10, "waypoints": torch.randn(B, 4, 2), "future_valid": torch.ones(B, 4, dtype=torch.bool),
+             "future_label_valid": torch.ones(B, 4, dtype=torch.bool),
              "future_label_alpha": torch.rand(B, 4, 2) * 50 + 1, "future_label_beta": torch.rand(B, 4, 2) * 50 + 1,
              "future_teacher_feature": torch.rand(B, 4, 256) * 10}
     loss = loss_for(a.model)

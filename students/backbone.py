@@ -12,6 +12,11 @@ Two departures, both options: ``width`` scales every stage (torchvision: 64), so
 run a ResNet-18 at a quarter of the FLOPs; ``norm="group"`` swaps BatchNorm for GroupNorm, whose
 result does not depend on how a batch is split over processes (CPU DDP has no SyncBatchNorm), so a
 run on N processes computes the gradients of the same global batch on one.
+
+The network runs channels-last (NHWC; weights converted at construction, input on entry, outputs in
+that layout): on one core PyTorch's NCHW max-pool alone took 2 ms of the ThinkTwice encoder's 9, and
+oneDNN's convolutions run faster on NHWC; the values are those of NCHW to float rounding (~1e-5).
+:class:`~students.common.Conv2d` makes a batch of one take oneDNN too.
 """
 
 from __future__ import annotations
@@ -20,6 +25,8 @@ from typing import Literal
 
 import torch
 from torch import nn
+
+from students.common import Conv2d
 
 __all__ = ["ResNet", "resnet", "DEPTHS"]
 
@@ -41,14 +48,14 @@ class BasicBlock(nn.Module):
 
     def __init__(self, cin: int, cout: int, stride: int, norm: Norm) -> None:
         super().__init__()
-        self.conv1 = nn.Conv2d(cin, cout, 3, stride, 1, bias=False)
+        self.conv1 = Conv2d(cin, cout, 3, stride, 1, bias=False)
         self.bn1 = norm_layer(norm, cout)
         self.relu = nn.ReLU(inplace=True)
-        self.conv2 = nn.Conv2d(cout, cout, 3, 1, 1, bias=False)
+        self.conv2 = Conv2d(cout, cout, 3, 1, 1, bias=False)
         self.bn2 = norm_layer(norm, cout)
         self.downsample = None
         if stride != 1 or cin != cout:
-            self.downsample = nn.Sequential(nn.Conv2d(cin, cout, 1, stride, bias=False), norm_layer(norm, cout))
+            self.downsample = nn.Sequential(Conv2d(cin, cout, 1, stride, bias=False), norm_layer(norm, cout))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         idt = x if self.downsample is None else self.downsample(x)
@@ -66,7 +73,7 @@ class ResNet(nn.Module):
             raise ValueError(f"depth: expected one of {sorted(DEPTHS)}, got {depth}")
         if width < 8:
             raise ValueError(f"width: need >= 8, got {width}")
-        self.conv1 = nn.Conv2d(in_channels, width, 7, 2, 3, bias=False)
+        self.conv1 = Conv2d(in_channels, width, 7, 2, 3, bias=False)
         self.bn1 = norm_layer(norm, width)
         self.relu = nn.ReLU(inplace=True)
         self.maxpool = nn.MaxPool2d(3, 2, 1)
@@ -83,12 +90,15 @@ class ResNet(nn.Module):
             elif isinstance(m, (nn.BatchNorm2d, nn.GroupNorm)):
                 nn.init.ones_(m.weight)
                 nn.init.zeros_(m.bias)
+        self.to(memory_format=torch.channels_last)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.stages(x)[-1]
 
     def stages(self, x: torch.Tensor) -> list[torch.Tensor]:
-        """The outputs of the 4 stages, strides 4, 8, 16, 32 (channels width · 1, 2, 4, 8): an FPN's inputs."""
+        """The outputs of the 4 stages, strides 4, 8, 16, 32 (channels width · 1, 2, 4, 8): an FPN's inputs,
+        in the channels-last memory format (see the module doc)."""
+        x = x.contiguous(memory_format=torch.channels_last)
         x = self.maxpool(self.relu(self.bn1(self.conv1(x))))
         out = []
         for layer in (self.layer1, self.layer2, self.layer3, self.layer4):

@@ -30,11 +30,32 @@ from torch.nn import functional as F
 from students.config import TCPControlConfig
 from teacher.distributions import beta_mode
 
-__all__ = ["mlp", "BetaHead", "LOG_CONCENTRATION_MAX", "beta_mode", "IMAGENET_MEAN", "IMAGENET_STD", "image_stats", "normalise_image",
+__all__ = ["Conv2d", "mlp", "BetaHead", "LOG_CONCENTRATION_MAX", "beta_mode", "IMAGENET_MEAN", "IMAGENET_STD", "image_stats", "normalise_image",
            "PIDController", "WaypointPID", "waypoint_speed", "pid_brakes", "head_control", "clean_pid", "wants_acceleration", "StandstillTimer"]
 
 IMAGENET_MEAN = (0.485, 0.456, 0.406)
 IMAGENET_STD = (0.229, 0.224, 0.225)
+
+
+class Conv2d(nn.Conv2d):
+    """``nn.Conv2d`` that runs oneDNN (``torch.mkldnn_convolution``) whenever no gradient is recorded.
+
+    PyTorch's CPU dispatcher sends a convolution to its im2col path when the batch is 1, the kernel at
+    most 3 × 3 and the input small (≤ 20,480 values), or when the kernel is 1 × 1 on one thread: exactly
+    the agent's case (one sample, 21 × 21 BEV maps, one core), where oneDNN runs the same convolution
+    1.5 times as fast. Training batches reach oneDNN through the dispatcher anyway, so the agent now
+    runs the kernel training uses; the results agree to float rounding. Same parameters and state-dict
+    keys as ``nn.Conv2d``.
+    """
+
+    def _conv_forward(self, input: torch.Tensor, weight: torch.Tensor, bias: torch.Tensor | None) -> torch.Tensor:
+        if (not torch.is_grad_enabled() and input.device.type == "cpu" and input.dtype == torch.float32
+                and self.padding_mode == "zeros" and not isinstance(self.padding, str) and _ONEDNN):
+            return torch.mkldnn_convolution(input, weight, bias, self.padding, self.stride, self.dilation, self.groups)
+        return super()._conv_forward(input, weight, bias)
+
+
+_ONEDNN = torch.backends.mkldnn.is_available()
 
 
 def normalise_image(image: torch.Tensor, mean: torch.Tensor, std: torch.Tensor) -> torch.Tensor:

@@ -31,7 +31,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from students.config import ThinkTwiceModelConfig
-from students.common import LOG_CONCENTRATION_MAX, mlp
+from students.common import LOG_CONCENTRATION_MAX, Conv2d, mlp
 from students.thinktwice import geometry as G
 from students.thinktwice.deform_attn import MSDeformAttn
 from students.thinktwice.encoder import BEV_GRID, Pyramid
@@ -91,9 +91,9 @@ class ConvGRU(nn.Module):
 
     def __init__(self, input_size: int, hidden: int) -> None:
         super().__init__()
-        self.gates_h = nn.Conv2d(hidden, 2 * hidden, 3, padding=1)
+        self.gates_h = Conv2d(hidden, 2 * hidden, 3, padding=1)
         self.gates_x = nn.Linear(input_size, 2 * hidden)
-        self.cand_h = nn.Conv2d(hidden, hidden, 3, padding=1)
+        self.cand_h = Conv2d(hidden, hidden, 3, padding=1)
         self.cand_x = nn.Linear(input_size, hidden)
 
     def forward(self, x: torch.Tensor, h: torch.Tensor) -> torch.Tensor:
@@ -110,8 +110,8 @@ class Predict(nn.Module):
         self.gru = ConvGRU(2 + 4, C)
         # the residual on the previous layer's future maps (the first layer has none)
         self.residual = not first and not c.released_unused_prediction_residual
-        self.ffn = nn.Sequential(nn.Conv2d(C, 2 * C, 1), nn.ReLU(inplace=True), nn.Conv2d(2 * C, C, 3, padding=1),
-                                 nn.ReLU(inplace=True), nn.Conv2d(C, C, 1)) if self.residual else None
+        self.ffn = nn.Sequential(Conv2d(C, 2 * C, 1), nn.ReLU(inplace=True), Conv2d(2 * C, C, 3, padding=1),
+                                 nn.ReLU(inplace=True), Conv2d(C, C, 1)) if self.residual else None
 
     def forward(self, bev: torch.Tensor, wp: torch.Tensor, ctrl: torch.Tensor, prev: torch.Tensor | None) -> torch.Tensor:
         """→ future maps ``(N, 4, C, 21, 21)``."""
@@ -204,9 +204,9 @@ class DecoderLayer(nn.Module):
         self.traj_offset = mlp(R + 2, 256, 64, 2, last_relu=False)
         self.ctrl_offset = mlp(R + 4, 256, 64, 4, last_relu=False)
         U = c.bev_update_hidden
-        self.bev_conv = nn.Conv2d(C, U, 3, padding=1)
+        self.bev_conv = Conv2d(C, U, 3, padding=1)
         self.bev_vec = nn.Linear(STEPS * R, U)
-        self.bev_out = nn.Conv2d(U, C, 3, padding=1)
+        self.bev_out = Conv2d(U, C, 3, padding=1)
         self.flat_update = mlp(f + STEPS * R, 512, f, last_relu=False)
 
     def forward(self, s: dict, wp: torch.Tensor, ctrl: torch.Tensor, prev_future: torch.Tensor | None,

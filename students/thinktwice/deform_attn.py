@@ -23,6 +23,8 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
+from students.common import Conv2d
+
 __all__ = ["multi_scale_deformable_attention", "naive_multi_scale_deformable_attention", "MSDeformAttn"]
 
 
@@ -141,7 +143,7 @@ class MSDeformAttn(nn.Module):
 
         self.sampling_offsets = nn.Linear(embed_dim, heads * levels * points * 2)
         self.attention_weights = nn.Linear(embed_dim, heads * levels * points)
-        self.value_proj = nn.ModuleList(nn.Conv2d(value_dim, heads * self.head_dim, kernel_size=1) for _ in range(levels))
+        self.value_proj = nn.ModuleList(Conv2d(value_dim, heads * self.head_dim, kernel_size=1) for _ in range(levels))
         self.output_proj = nn.Linear(heads * self.head_dim, embed_dim)
         self.reset_parameters()
 

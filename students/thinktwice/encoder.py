@@ -26,7 +26,7 @@ from torch.nn import functional as F
 from students.backbone import ResNet, norm_layer
 from students.config import ThinkTwiceModelConfig
 from students.thinktwice import geometry as G
-from students.common import image_stats, normalise_image
+from students.common import Conv2d, image_stats, normalise_image
 from tt_envs.sensors.scene import SEMANTIC_CLASSES
 
 __all__ = ["ImageEncoder", "CameraBEV", "Encoder", "Pyramid", "N_SEMANTIC", "BEV_GRID", "TEACHER_MAP_SHAPES"]
@@ -55,10 +55,10 @@ class ImageEncoder(nn.Module):
         self.look_levels = look
         self.outputs = sorted(set(look) | {self.depth_level})
         self.first = self.outputs[0]
-        self.lateral = nn.ModuleList(nn.Conv2d(w * 2**i, E, 1) for i in range(self.first, 4))
-        self.smooth = nn.ModuleDict({str(i): nn.Conv2d(E, E, 3, padding=1) for i in self.outputs})
-        self.head = nn.Sequential(nn.Conv2d(E, E, 3, padding=1), norm_layer(c.norm, E), nn.ReLU(inplace=True),
-                                  nn.Conv2d(E, c.depth_bins + c.context_channels + N_SEMANTIC, 1))
+        self.lateral = nn.ModuleList(Conv2d(w * 2**i, E, 1) for i in range(self.first, 4))
+        self.smooth = nn.ModuleDict({str(i): Conv2d(E, E, 3, padding=1) for i in self.outputs})
+        self.head = nn.Sequential(Conv2d(E, E, 3, padding=1), norm_layer(c.norm, E), nn.ReLU(inplace=True),
+                                  Conv2d(E, c.depth_bins + c.context_channels + N_SEMANTIC, 1))
         self.D, self.Fc = c.depth_bins, c.context_channels
         mean, std = image_stats()
         self.register_buffer("mean", mean, persistent=False)
@@ -108,9 +108,9 @@ class Pyramid(nn.Module):
 
     def __init__(self, hidden: int = 256) -> None:
         super().__init__()
-        self.conv3 = nn.Conv2d(32, 64, 3, 2)
-        self.conv4 = nn.Conv2d(64, 128, 3, 2)
-        self.conv5 = nn.Conv2d(128, 256, 3, 1)
+        self.conv3 = Conv2d(32, 64, 3, 2)
+        self.conv4 = Conv2d(64, 128, 3, 2)
+        self.conv5 = Conv2d(128, 256, 3, 1)
         self.fc = nn.Sequential(nn.Linear(1024, 512), nn.ReLU(inplace=True), nn.Linear(512, hidden), nn.ReLU(inplace=True))
 
     def forward(self, m2: torch.Tensor) -> tuple[list[torch.Tensor], torch.Tensor]:
@@ -132,8 +132,8 @@ class Encoder(nn.Module):
         self.lidar_grid = G.BEVGrid(rows=c.lidar_cells, cols=c.lidar_cells)
         self.lidar = G.PillarEncoder(self.lidar_grid, c.lidar_channels)
         cin = 2 * (c.context_channels + N_SEMANTIC) + 2 * c.lidar_channels
-        self.fuse = nn.Sequential(nn.Conv2d(cin, 64, 3, padding=1), nn.ReLU(inplace=True),
-                                  nn.Conv2d(64, c.bev_channels, 3, padding=1), nn.ReLU(inplace=True))
+        self.fuse = nn.Sequential(Conv2d(cin, 64, 3, padding=1), nn.ReLU(inplace=True),
+                                  Conv2d(64, c.bev_channels, 3, padding=1), nn.ReLU(inplace=True))
         self.pyramid = Pyramid(c.hidden)
 
     def frame(self, images: torch.Tensor, points: torch.Tensor, counts: torch.Tensor, ego2img: torch.Tensor) -> dict[str, torch.Tensor]:
