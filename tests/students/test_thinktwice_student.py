@@ -3,6 +3,7 @@ the ``thinktwice`` agent). The geometry and the deformable attention have their 
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -365,3 +366,47 @@ def test_layer_report_matches_the_training_diagnostics(demo, tmp_path):
     assert table.count("\n| ") == len(rows) + 1 and "wp_l1_t4" in table
     with pytest.raises(ValueError, match="split"):
         layer_errors(p, demo, split="nope")
+
+
+def test_drive_video_draws_every_layers_waypoints_and_the_look(tmp_path, monkeypatch):
+    """``thinktwice drive --agent thinktwice --video``: on a 40 m route the video holds one frame per tick, and every
+    front-camera tile after the agent's first step carries the overlay: the coarse head's and each layer's waypoint dots
+    (red → green) and the Look's reference points (yellow crosses), drawn from the step's own outputs."""
+    import cv2
+    import yaml
+
+    from students.checkpoint import save_model
+    from students.thinktwice.agent import ThinkTwiceAgent
+    from tt_cli.main import main
+
+    cfg = tiny_cfg(lidar_max_points=4096)
+    ck = save_model(tmp_path / "tt.pt", "thinktwice", cfg, _net(cfg))
+    (tmp_path / "r.xml").write_text('<routes><route id="0" town="town01" weather="Clear" daylight="Noon">'
+                                    '<waypoint x="496.318" y="-1.750" z="0.0"/><waypoint x="456.318" y="-1.750" z="0.0"/></route></routes>')
+    (tmp_path / "s.json").write_text('{"routes": {}}')
+    (tmp_path / "b.yaml").write_text(yaml.safe_dump({"version": 1, "suites": {"short": {
+        "towns": ["town01"], "routes": "r.xml", "scenarios": "s.json", "traffic": {"vehicles": 0, "pedestrians": 0}}}}))
+    drawn: list[dict] = []
+    draw = ThinkTwiceAgent.draw
+
+    def spy(self, camera, image):
+        before = image.copy()
+        out = draw(self, camera, image)
+        if camera == "front":
+            d = self.debug
+            drawn.append({"changed": int((out != before).any(-1).sum()), "layers": len(d["waypoints_layers"]),
+                          "look": int(d["look_valid"][-1, 0].sum()) if d.get("look_valid") is not None else 0})
+        return out
+
+    monkeypatch.setattr(ThinkTwiceAgent, "draw", spy)
+    video = tmp_path / "out" / "v.mp4"
+    assert main(["drive", "--agent", "thinktwice", "--config", json.dumps({"checkpoint": str(ck)}), "--suite", "short",
+                 "--route", "0", "--benchmarks", str(tmp_path / "b.yaml"), "--video", str(video)]) == 0
+    cap = cv2.VideoCapture(str(video))
+    frames = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
+    ok, first = cap.read()
+    assert ok and first.shape == (320, 960, 3)  # two rows of three 320 x 160 tiles
+    assert frames >= 20 and len(drawn) >= frames - 1  # one dashboard per tick; the first tick has no agent step yet
+    assert all(d["layers"] == cfg.model.decoder_layers + 1 for d in drawn)
+    assert all(d["changed"] > 0 for d in drawn)
+    assert sum(d["look"] for d in drawn) > 0  # the Look's points fall in the front camera on some ticks

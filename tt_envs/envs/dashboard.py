@@ -53,7 +53,7 @@ def lidar_top_view(points: np.ndarray, count: int, size: int = TILE_H) -> np.nda
 
 
 def dashboard(world, sensors, draw: Callable[[str, np.ndarray], np.ndarray] | None = None) -> np.ndarray:
-    """The (480, 960, 3) RGB dashboard of a world and its :class:`~tt_envs.sensors.suite.SensorSuite`;
+    """The (320, 960, 3) RGB dashboard of a world and its :class:`~tt_envs.sensors.suite.SensorSuite`;
     ``draw(camera, rgb) -> rgb`` marks up each camera image before it is tiled (an agent's :meth:`draw`)."""
     images = sensors.images() if sensors.cameras is not None else {}
 
