@@ -37,6 +37,9 @@ IMAGENET_MEAN = (0.485, 0.456, 0.406)
 IMAGENET_STD = (0.229, 0.224, 0.225)
 
 
+_ONEDNN = torch.backends.mkldnn.is_available()
+
+
 class Conv2d(nn.Conv2d):
     """``nn.Conv2d`` that runs oneDNN (``torch.mkldnn_convolution``) whenever no gradient is recorded.
 
@@ -53,9 +56,6 @@ class Conv2d(nn.Conv2d):
                 and self.padding_mode == "zeros" and not isinstance(self.padding, str) and _ONEDNN):
             return torch.mkldnn_convolution(input, weight, bias, self.padding, self.stride, self.dilation, self.groups)
         return super()._conv_forward(input, weight, bias)
-
-
-_ONEDNN = torch.backends.mkldnn.is_available()
 
 
 def normalise_image(image: torch.Tensor, mean: torch.Tensor, std: torch.Tensor) -> torch.Tensor:

@@ -288,9 +288,9 @@ THINKTWICE_PRESETS: dict[str, dict] = {
         "model": {"image_scale": 0.5, "backbone_depth": 18, "backbone_width": 16, "norm": "group", "depth_stride": 8,
                   "depth_bins": 40, "context_channels": 32, "lidar_max_points": 8192, "head_hidden": 256,
                   "history_gradient": False, "look_embed": 32, "look_heads": 4, "look_levels": 3, "look_points": 4, "look_heights": (-1.0, 3.0, 5), "refine_hidden": 256, "bev_update_hidden": 32,
-                  # 2 decoder layers: the depth that keeps the agent's step <= 25 ms on one core and
-                  # training >= 25 samples/s on two (docs/students.md, "ThinkTwice's cost"); the
-                  # ablation sets 0 / 1 / 3 / 5 with --set model.decoder_layers=L
+                  # 2 decoder layers: the depth that keeps the agent's step <= 25 ms on one core (training:
+                  # ~19 samples/s on two; docs/experiments/thinktwice.md, "Cost"); the ablation sets
+                  # 0 / 1 / 3 / 5 with --set model.decoder_layers=L
                   "decoder_layers": 2},
         "loss": {"feature_norm": "rms"},
         "train": {"epochs": 1, "batch_size": 16, "lr": 3e-4, "schedule": "cosine", "wall_budget_s": 7200.0,
