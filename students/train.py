@@ -302,12 +302,23 @@ def split_line(train_set: Any, val_set: Any, val_fraction: float) -> str:
     return line
 
 
+def ignore_stop_signals(_worker_id: int) -> None:
+    """A DataLoader worker's ``worker_init_fn``: the worker ignores SIGINT and SIGTERM. A stop sent to the
+    whole process group (Ctrl-C in a terminal, ``pkill -f``, a scheduler's kill) reaches the workers too;
+    one that died would end the run with a worker error in the middle of a step, before the main process
+    saves. The main process handles the signal (:class:`_StopSignals`) and shuts its workers down once it
+    has saved; a worker whose parent is gone exits by itself (torch's watchdog)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+
+
 def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, Any], rf: "RunFolder",
              data: Path, signals: _StopSignals) -> Iterator[Any]:
     """The loader's batches; a row that fails to decode saves the state (at the last finished step,
     so ``--resume`` redoes this batch) and stops with one line naming the file and frame. A DataLoader
-    worker's error arrives with its traceback in the message: its last line is the reader's own. A
-    Ctrl-C in a terminal also reaches the loader's workers, which exit: the batches end there."""
+    worker's error arrives with its traceback in the message: its last line is the reader's own. The
+    workers ignore stop signals (:func:`ignore_stop_signals`); one killed otherwise while a stop is pending
+    ends the batches there."""
     it = iter(loader)
     while True:
         try:
@@ -497,7 +508,7 @@ class _Session:
         val: dict[str, float] = {}
         if info.main:
             vl = DataLoader(val_set, batch_size=t.batch_size // info.world, num_workers=t.num_workers,
-                            generator=torch.Generator().manual_seed(t.seed))
+                            generator=torch.Generator().manual_seed(t.seed), worker_init_fn=ignore_stop_signals)
             tv = time.perf_counter()
             val = evaluate(self.net, vl, self.loss_fn, self.forward, self.cfg, info.device, t.max_val_batches) if len(val_set) else {}
             meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
@@ -604,7 +615,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
             # (dropout's), or a resumed session would diverge from the uninterrupted run
             loader = DataLoader(train_set, batch_size=t.batch_size // info.world, sampler=sampler, num_workers=t.num_workers,
                                 drop_last=True, pin_memory=info.device.startswith("cuda"),
-                                generator=torch.Generator().manual_seed(t.seed))
+                                generator=torch.Generator().manual_seed(t.seed), worker_init_fn=ignore_stop_signals)
             seen, te = 0, time.perf_counter()
             for batch in _batches(loader, run.save_state, st, rf, data, signals):
                 lr = lr_at(st["step"], spe, t)

@@ -28,6 +28,21 @@ def _cmd(demo: Path, run: Path) -> list[str]:
     return argv
 
 
+def _start(demo: Path, run: Path, *sets: str, **popen: object) -> subprocess.Popen:
+    """``student train`` in a subprocess, returned once its log holds two steps (training is under way)."""
+    argv = _cmd(demo, run)
+    for s in sets:
+        argv += ["--set", s]
+    p = subprocess.Popen(argv, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)}, stdout=subprocess.PIPE,
+                         stderr=subprocess.STDOUT, text=True, **popen)
+    log = run / "train_log.csv"
+    t0 = time.monotonic()
+    while not (log.is_file() and len(log.read_text().splitlines()) >= 3):  # header + 2 steps
+        assert p.poll() is None and time.monotonic() - t0 < 180, p.communicate()[0] if p.poll() is not None else "no step in 180 s"
+        time.sleep(0.2)
+    return p
+
+
 def _saved_step(run: Path) -> int:
     return int(torch.load(run / "state.pt", map_location="cpu", weights_only=False)["progress"]["step"])
 
@@ -35,12 +50,7 @@ def _saved_step(run: Path) -> int:
 def test_sigterm_saves_the_state_and_prints_the_resume_command(demo, tmp_path):
     run = tmp_path / "run"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    p = subprocess.Popen(_cmd(demo, run), cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    log = run / "train_log.csv"
-    t0 = time.monotonic()
-    while not (log.is_file() and len(log.read_text().splitlines()) >= 3):  # header + 2 steps: training is under way
-        assert p.poll() is None and time.monotonic() - t0 < 180, p.communicate()[0] if p.poll() is not None else "no step in 180 s"
-        time.sleep(0.2)
+    p = _start(demo, run)
     p.send_signal(signal.SIGTERM)
     out, _ = p.communicate(timeout=120)
     assert p.returncode == 143, out
@@ -56,6 +66,22 @@ def test_sigterm_saves_the_state_and_prints_the_resume_command(demo, tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert _saved_step(run) == step + 2
     assert f"stopped after --steps 2 at step {step + 2} " in r.stdout and "--resume" in r.stdout
+
+
+def test_a_stop_sent_to_the_process_group_saves_too(demo, tmp_path):
+    """``pkill -f``, a terminal's Ctrl-C or a scheduler signal every process of the group, the DataLoader's
+    worker included: the worker ignores it, so the main process finishes its step and saves as above
+    instead of dying on a killed worker at the last periodic checkpoint."""
+    run = tmp_path / "run"
+    p = _start(demo, run, "train.num_workers=1", start_new_session=True)
+    os.killpg(p.pid, signal.SIGTERM)
+    out, _ = p.communicate(timeout=120)
+    assert p.returncode == 143, out
+    assert "DataLoader worker" not in out, out
+    step = _saved_step(run)
+    assert step >= 2
+    line = next(x for x in out.splitlines() if x.startswith("stopped on SIGTERM"))
+    assert f"at step {step} " in line
 
 
 def test_the_split_line_says_when_ten_percent_is_out_of_reach():
