@@ -22,8 +22,8 @@ from pathlib import Path
 from typing import Any
 
 from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
-from teacher.env import acc_to_control
 from tt_envs.config import ConfigModel
+from tt_envs.controls import acc_to_control
 from tt_leaderboard.agent import Agent, Control
 
 __all__ = ["RoachAgent", "RoachAgentConfig", "DEFAULT_CHECKPOINT"]

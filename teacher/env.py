@@ -44,6 +44,7 @@ from teacher.config import EnvConfig, RewardConfig
 from tt_envs.towns import heldout_of
 import tt_envs  # noqa: F401  (registers the envs)
 from tt_envs import constants as C
+from tt_envs.controls import acc_to_control
 from tt_envs.envs.route_env import checked_action
 from tt_envs.geometry import points_in_boxes
 from tt_envs.leaderboard.benchmarks import load_benchmarks
@@ -58,8 +59,6 @@ __all__ = [
     "vehicle_hazard_distance",
     "pedestrian_hazard_distance",
     "route_stops",
-    "acc_to_control",
-    "control_to_acc",
     "RoachEnvWrapper",
     "MultiTownEnv",
     "FAILURE_REASONS",
@@ -182,19 +181,6 @@ def route_stops(world) -> list[tuple[float, int, int]]:
         j = lo + int(np.argmin(np.linalg.norm(r.xy[lo : int(i) + 4] - mid, axis=1)))
         out.append((float(r.s_along[j]), a, int(m.approach_control[a])))
     return out
-
-
-def acc_to_control(acc: float, steer: float) -> tuple[float, float, float]:
-    """(acc, steer) → (throttle, steer, brake), Roach's mapping, clipped."""
-    acc = float(np.clip(acc, -1.0, 1.0))
-    steer = float(np.clip(steer, -1.0, 1.0))
-    return (acc, steer, 0.0) if acc >= 0.0 else (0.0, steer, -acc)
-
-
-def control_to_acc(throttle: float, steer: float, brake: float) -> tuple[float, float]:
-    """The inverse used for expert labels: acc = −brake when braking, else throttle."""
-    acc = -float(brake) if float(brake) > 0.0 else float(throttle)
-    return float(np.clip(acc, -1.0, 1.0)), float(np.clip(steer, -1.0, 1.0))
 
 
 # --------------------------------------------------------------------------------------------------

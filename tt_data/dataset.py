@@ -41,7 +41,8 @@ from torch.utils.data import Dataset
 from tt_data.episode import EpisodeFile, ShardError
 from tt_data.index import read_index
 from tt_data.integrity import check_episodes
-from tt_data.schema import FUTURE_STEPS, MAP_LEVELS, OPTIONAL_MEAS, ROACH_CRITICAL_ACC, executed_acc
+from tt_data.schema import FUTURE_STEPS, MAP_LEVELS, OPTIONAL_MEAS, ROACH_CRITICAL_ACC
+from tt_envs.controls import executed_acc
 
 __all__ = ["DemoDataset", "split_episodes", "brake_mask", "go_mask", "critical_items", "DEFAULT_FUTURE_FIELDS", "BIG_FIELDS"]
 

@@ -26,6 +26,7 @@ from pydantic import Field
 from tt_agents.autopilot import Autopilot
 from tt_data import teacher_io
 from tt_envs.config import ConfigModel
+from tt_envs.controls import acc_to_control
 from tt_leaderboard.agent import Agent, Control
 
 __all__ = ["RoachEBAgent", "RoachEBConfig", "FrameLabels", "EB_ALPHA", "EB_BETA", "labels_for"]
@@ -109,7 +110,7 @@ class RoachEBAgent(Agent):
         lab = labels_for(self.tio, self.world, hazard, (self.cfg.eb_alpha, self.cfg.eb_beta))
         self.last_labels = lab
         acc, steer = (float(v) for v in lab.out["action"])
-        throttle, steer, brake = teacher_io.acc_to_control(acc, steer)
+        throttle, steer, brake = acc_to_control(acc, steer)
         if hazard:
             throttle, brake = 0.0, 1.0
         noise = float(self.rng.normal(0.0, 1.0)) * self.cfg.steer_noise_std

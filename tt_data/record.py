@@ -58,11 +58,11 @@ from tt_data.schema import (
     MAP_LEVELS,
     SCHEMA_VERSION,
     CollectConfig,
-    executed_acc,
     frame_fields,
     meas_dtype,
 )
 from tt_envs import constants as C
+from tt_envs.controls import executed_acc
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.progress import Heartbeat
 from tt_envs.sensors.rig import default_rig, lidar2img
@@ -156,7 +156,7 @@ def expert_mask(row_ticks: np.ndarray, learner_ticks: np.ndarray, horizon_ticks:
 def critical_mask(row_ticks: np.ndarray, learner_ticks: np.ndarray, control: np.ndarray, teacher_action: np.ndarray,
                   threshold: float) -> np.ndarray:
     """Roach's critical frames: rows whose own tick the learner executed and where its acc (``control``
-    (rows, 3) throttle, steer, brake -> −brake when braking, else throttle: ``teacher.env.control_to_acc``) differs from the teacher's
+    (rows, 3) throttle, steer, brake -> −brake when braking, else throttle: ``tt_envs.controls.executed_acc``) differs from the teacher's
     (``teacher_action[:, 0]``) by more than ``threshold``. Those states are where the learner goes wrong
     (drives on where the teacher slows, stands where it goes); the teacher's label there is the lesson."""
     acc = executed_acc(control)

@@ -49,7 +49,6 @@ from tt_envs.towns import HELDOUT_TOWNS, TRAINING_TOWNS, expand_towns, heldout_o
 
 __all__ = [
     "CollectConfig",
-    "executed_acc",
     "FieldSpec",
     "frame_fields",
     "meas_dtype",
@@ -196,13 +195,6 @@ class CollectConfig(ConfigModel):
 #: Roach's critical-frame threshold (SPEC: its IL student's DAgger keeps the on-policy frames where
 #: |acc_student - acc_teacher| > 0.2), the value ``critical_acc`` is meant to take.
 ROACH_CRITICAL_ACC = 0.2
-
-
-def executed_acc(control: np.ndarray) -> np.ndarray:
-    """The acc a ``(..., 3)`` (throttle, steer, brake) control executes, the rule the critical frames compare
-    with the teacher's acc: ``-brake`` when braking, else the throttle, in [-1, 1]."""
-    c = np.asarray(control, np.float64)
-    return np.clip(np.where(c[..., 2] > 0.0, -c[..., 2], c[..., 0]), -1.0, 1.0)
 
 #: The recovery-view settings (left out of :meth:`CollectConfig.plan_dict` while ``view_shift_share`` is 0).
 VIEW_SHIFT_KEYS = ("view_shift_share", "view_shift_m", "view_shift_deg")

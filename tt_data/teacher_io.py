@@ -14,10 +14,9 @@ from typing import Any
 import numpy as np
 
 from teacher.checkpoint import PACKAGED_CHECKPOINT, load_teacher
-from teacher.env import acc_to_control
 from tt_data.schema import MAP_LEVELS
 
-__all__ = ["DEFAULT_CHECKPOINT", "TeacherIO", "acc_to_control", "load"]
+__all__ = ["DEFAULT_CHECKPOINT", "TeacherIO", "load"]
 
 #: the shipped teacher, the default driver and labeller
 DEFAULT_CHECKPOINT = PACKAGED_CHECKPOINT

@@ -17,7 +17,8 @@ import numpy as np
 from teacher.config import BCConfig
 from teacher.dagger.labels import discounted, frame_weights, median_labels
 from teacher.dagger.store import FrameStore
-from teacher.env import FAILURE_REASONS, control_to_acc
+from teacher.env import FAILURE_REASONS
+from tt_envs.controls import control_to_acc
 from tt_leaderboard.sensor_interface import global_plans
 
 __all__ = ["collect"]

@@ -35,9 +35,9 @@ from typing import Any
 import numpy as np
 
 from teacher.config import BCConfig
-from teacher.env import control_to_acc
 from tt_agents.registry import agent_factory, load_agent
 from tt_envs.config import parse_json_object
+from tt_envs.controls import control_to_acc
 from tt_envs.geometry import world_to_ego
 from tt_envs.leaderboard.benchmarks import load_benchmarks
 from tt_envs.leaderboard.scoring import KIND_KEY, FAIL_BLOCKED

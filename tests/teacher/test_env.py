@@ -12,8 +12,6 @@ from teacher.config import RewardConfig
 from teacher.env import (
     LateralDeviation,
     MultiTownEnv,
-    acc_to_control,
-    control_to_acc,
     desired_speed,
     hazard_speed,
     pedestrian_hazard_distance,
@@ -92,14 +90,6 @@ def test_hazard_geometry():
     ped = np.array([[8.0, 4.0, 0.0, 0.8, 0.8]])
     assert pedestrian_hazard_distance(ego, yaw, ped, np.array([[0.0, -1.5]]), 11.0, 2.5) == pytest.approx(math.hypot(8, 4))
     assert pedestrian_hazard_distance(ego, yaw, ped, np.array([[0.0, 1.5]]), 11.0, 2.5) is None  # walking away
-
-
-def test_action_mapping():
-    assert acc_to_control(0.7, -0.2) == (0.7, -0.2, 0.0)
-    assert acc_to_control(-0.4, 0.3) == (0.0, 0.3, 0.4)
-    assert acc_to_control(2.0, -3.0) == (1.0, -1.0, 0.0)
-    assert control_to_acc(0.0, 0.1, 1.0) == (-1.0, 0.1)
-    assert control_to_acc(0.5, 0.1, 0.0) == (0.5, 0.1)
 
 
 def test_wrapper_reward_is_the_sum_of_its_terms():
