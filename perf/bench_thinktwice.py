@@ -1,9 +1,10 @@
 """ThinkTwice student cost on this machine: agent inference ms per step on one core (4 cameras, LiDAR
 thinning, route planners, the network with the cached t − 0.5 s frame, the control), and, with
-``--data``, training samples/s of forward + backward + AdamW on real batches of the preset.
+``--data``, training samples/s of forward + backward + AdamW on real batches of the preset (two batches
+reused, data loading excluded; with ``--loader-workers`` fresh batches from a DataLoader, loading included).
 
     python perf/bench_thinktwice.py [--preset cpu] [--checkpoint PATH] [--steps 100] [--core 0] [--profile]
-                                    [--data DATA --train-steps 10] [--set model.decoder_layers=1 ...]
+                                    [--data DATA --train-steps 10 [--loader-workers 1]] [--set model.decoder_layers=1 ...]
 
 Without ``--checkpoint`` a freshly initialised network of the preset is timed (same cost). ``--profile``
 adds each network module's inclusive ms per step (forward hooks: a module's time includes its
@@ -45,6 +46,9 @@ def main() -> None:
     p.add_argument("--steps", type=int, default=100)
     p.add_argument("--data", default=None, help="a collection: also time training steps on its frames")
     p.add_argument("--train-steps", type=int, default=10)
+    p.add_argument("--loader-workers", type=int, default=None,
+                   help="with --data: batches from a DataLoader with this many workers over random training frames "
+                        "(data loading included, as `student train` runs; the first third of the steps is warm-up)")
     p.add_argument("--core", type=int, default=None, help="pin to this CPU core (inference)")
     p.add_argument("--set", action="append", default=[], help="config override key=value")
     p.add_argument("--profile", action="store_true", help="also print each module's inclusive ms per step")
@@ -100,21 +104,35 @@ def main() -> None:
         torch.set_num_threads(cfg.train.torch_threads or max(1, os.cpu_count() or 1))
         ds = ThinkTwiceFrames(a.data, "train", cfg.model)
         B = cfg.train.batch_size
-        batches = [torch.utils.data.default_collate([ds[(k * B + j) % len(ds)] for j in range(B)]) for k in range(2)]
+        if a.loader_workers is None:
+            batches = [torch.utils.data.default_collate([ds[(k * B + j) % len(ds)] for j in range(B)]) for k in range(2)]
+            source = (batches[i % 2] for i in range(a.train_steps + 1))
+        else:
+            sampler = torch.utils.data.RandomSampler(ds, generator=torch.Generator().manual_seed(0))
+            source = iter(torch.utils.data.DataLoader(ds, batch_size=B, sampler=sampler, num_workers=a.loader_workers, drop_last=True))
         net = build_model("thinktwice", cfg).train()
         opt = torch.optim.AdamW(net.parameters(), lr=1e-4)
         loss = loss_for("thinktwice")
-        tt = []
-        for i in range(a.train_steps + 1):
-            b = batches[i % 2]
+        tt, tc = [], []
+        for _ in range(a.train_steps + 1):
             t = time.perf_counter()
+            b = next(source)
+            tb = time.perf_counter()
             total, _ = loss(net(b), b, cfg.loss)
             opt.zero_grad()
             total.backward()
             opt.step()
             tt.append(time.perf_counter() - t)
-        s = float(np.mean(tt[1:]))
-        print(f"training ({torch.get_num_threads()} threads, batch {B}): {s:.2f} s per step, {B / s:.1f} samples/s (data loading excluded)")
+            tc.append(time.perf_counter() - tb)
+        if a.loader_workers is None:
+            s = float(np.mean(tt[1:]))
+            print(f"training ({torch.get_num_threads()} threads, batch {B}): {s:.2f} s per step, {B / s:.1f} samples/s (data loading excluded)")
+        else:
+            k = max(1, len(tt) // 3)
+            s = float(np.mean(tt[k:]))
+            print(f"training ({torch.get_num_threads()} threads, batch {B}, {a.loader_workers} loader workers): {s:.2f} s per step, "
+                  f"{B / s:.1f} samples/s (data loading included; steps {k}..{len(tt) - 1}; waiting for data "
+                  f"{100 * (1 - sum(tc[k:]) / sum(tt[k:])):.0f} % of the time)")
 
 
 if __name__ == "__main__":
