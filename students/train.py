@@ -32,6 +32,7 @@ import csv
 import io
 import json
 import math
+import os
 import resource
 import shlex
 import signal
@@ -302,23 +303,29 @@ def split_line(train_set: Any, val_set: Any, val_fraction: float) -> str:
     return line
 
 
+def _exit_quietly(_signum: int, _frame: Any) -> None:
+    os._exit(0)
+
+
 def ignore_stop_signals(_worker_id: int) -> None:
-    """A DataLoader worker's ``worker_init_fn``: the worker ignores SIGINT and SIGTERM. A stop sent to the
-    whole process group (Ctrl-C in a terminal, ``pkill -f``, a scheduler's kill) reaches the workers too;
-    one that died would end the run with a worker error in the middle of a step, before the main process
-    saves. The main process handles the signal (:class:`_StopSignals`) and shuts its workers down once it
-    has saved; a worker whose parent is gone exits by itself (torch's watchdog)."""
+    """A DataLoader worker's ``worker_init_fn``: the worker ignores SIGINT and exits with status 0 on
+    SIGTERM, whoever sends it. A stop sent to the whole process group (Ctrl-C in a terminal, ``pkill -f``, a
+    scheduler's kill) reaches the workers too. torch's own handler exits cleanly only for its parent's
+    SIGTERM; a worker killed by anyone else's made the main process's SIGCHLD check raise "worker killed
+    by signal" in the middle of a step, before it saved. A clean exit reads as a normal one, so the main
+    process (:class:`_StopSignals`) finishes the step in hand and saves; a worker that ignored SIGTERM
+    instead would hang the interpreter's exit, whose multiprocessing clean-up terminates and then joins
+    every worker still alive."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _exit_quietly)
 
 
 def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, Any], rf: "RunFolder",
              data: Path, signals: _StopSignals) -> Iterator[Any]:
     """The loader's batches; a row that fails to decode saves the state (at the last finished step,
     so ``--resume`` redoes this batch) and stops with one line naming the file and frame. A DataLoader
-    worker's error arrives with its traceback in the message: its last line is the reader's own. The
-    workers ignore stop signals (:func:`ignore_stop_signals`); one killed otherwise while a stop is pending
-    ends the batches there."""
+    worker's error arrives with its traceback in the message: its last line is the reader's own. A
+    worker gone while a stop is pending (:func:`ignore_stop_signals`) ends the batches there."""
     it = iter(loader)
     while True:
         try:
@@ -639,6 +646,8 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
                     stopped, why = True, f"on {signals.name}"
                 if stopped:
                     break
+            if signals.name and not stopped:  # the batches ended on the stop (its loader workers exit on it too)
+                stopped, why = True, f"on {signals.name}"
             if stopped and st["batch"] < spe:
                 break  # mid-epoch: the state is saved below; the epoch finishes on --resume
             row = run.end_epoch(val_set, spe, seen, time.perf_counter() - te)

@@ -84,6 +84,19 @@ def test_a_stop_sent_to_the_process_group_saves_too(demo, tmp_path):
     assert f"at step {step} " in line
 
 
+def test_a_loader_left_open_does_not_hang_the_interpreters_exit():
+    """At exit, multiprocessing terminates every worker still alive (SIGTERM) and joins it; a loader whose
+    iterator outlives its run (a traceback kept by ``pytest.raises`` holds one) must let that join end."""
+    code = ("from torch.utils.data import DataLoader\n"
+            "from students.train import ignore_stop_signals\n"
+            "it = iter(DataLoader(list(range(100)), batch_size=2, num_workers=1, worker_init_fn=ignore_stop_signals))\n"
+            "assert next(it).tolist() == [0, 1]\n"
+            "KEEP = it\n")
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+
+
 def test_the_split_line_says_when_ten_percent_is_out_of_reach():
     import pytest
 
