@@ -307,7 +307,7 @@ def _exit_quietly(_signum: int, _frame: Any) -> None:
     os._exit(0)
 
 
-def ignore_stop_signals(_worker_id: int) -> None:
+def worker_stop_handlers(_worker_id: int) -> None:
     """A DataLoader worker's ``worker_init_fn``: the worker ignores SIGINT and exits with status 0 on
     SIGTERM, whoever sends it. A stop sent to the whole process group (Ctrl-C in a terminal, ``pkill -f``, a
     scheduler's kill) reaches the workers too. torch's own handler exits cleanly only for its parent's
@@ -325,7 +325,7 @@ def _batches(loader: DataLoader, save_state: Callable[[], None], st: dict[str, A
     """The loader's batches; a row that fails to decode saves the state (at the last finished step,
     so ``--resume`` redoes this batch) and stops with one line naming the file and frame. A DataLoader
     worker's error arrives with its traceback in the message: its last line is the reader's own. A
-    worker gone while a stop is pending (:func:`ignore_stop_signals`) ends the batches there."""
+    worker gone while a stop is pending (:func:`worker_stop_handlers`) ends the batches there."""
     it = iter(loader)
     while True:
         try:
@@ -515,7 +515,7 @@ class _Session:
         val: dict[str, float] = {}
         if info.main:
             vl = DataLoader(val_set, batch_size=t.batch_size // info.world, num_workers=t.num_workers,
-                            generator=torch.Generator().manual_seed(t.seed), worker_init_fn=ignore_stop_signals)
+                            generator=torch.Generator().manual_seed(t.seed), worker_init_fn=worker_stop_handlers)
             tv = time.perf_counter()
             val = evaluate(self.net, vl, self.loss_fn, self.forward, self.cfg, info.device, t.max_val_batches) if len(val_set) else {}
             meta = {"epoch": st["epoch"], "step": st["step"], "val_loss": val.get("loss")}
@@ -622,7 +622,7 @@ def train(name: str, cfg: ConfigModel, data: str | Path, out: str | Path, *, res
             # (dropout's), or a resumed session would diverge from the uninterrupted run
             loader = DataLoader(train_set, batch_size=t.batch_size // info.world, sampler=sampler, num_workers=t.num_workers,
                                 drop_last=True, pin_memory=info.device.startswith("cuda"),
-                                generator=torch.Generator().manual_seed(t.seed), worker_init_fn=ignore_stop_signals)
+                                generator=torch.Generator().manual_seed(t.seed), worker_init_fn=worker_stop_handlers)
             seen, te = 0, time.perf_counter()
             for batch in _batches(loader, run.save_state, st, rf, data, signals):
                 lr = lr_at(st["step"], spe, t)

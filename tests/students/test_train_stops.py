@@ -70,8 +70,8 @@ def test_sigterm_saves_the_state_and_prints_the_resume_command(demo, tmp_path):
 
 def test_a_stop_sent_to_the_process_group_saves_too(demo, tmp_path):
     """``pkill -f``, a terminal's Ctrl-C or a scheduler signal every process of the group, the DataLoader's
-    worker included: the worker ignores it, so the main process finishes its step and saves as above
-    instead of dying on a killed worker at the last periodic checkpoint."""
+    worker included: the worker exits with status 0, so the main process finishes its step and saves as
+    above instead of dying on a killed worker at the last periodic checkpoint."""
     run = tmp_path / "run"
     p = _start(demo, run, "train.num_workers=1", start_new_session=True)
     os.killpg(p.pid, signal.SIGTERM)
@@ -88,8 +88,8 @@ def test_a_loader_left_open_does_not_hang_the_interpreters_exit():
     """At exit, multiprocessing terminates every worker still alive (SIGTERM) and joins it; a loader whose
     iterator outlives its run (a traceback kept by ``pytest.raises`` holds one) must let that join end."""
     code = ("from torch.utils.data import DataLoader\n"
-            "from students.train import ignore_stop_signals\n"
-            "it = iter(DataLoader(list(range(100)), batch_size=2, num_workers=1, worker_init_fn=ignore_stop_signals))\n"
+            "from students.train import worker_stop_handlers\n"
+            "it = iter(DataLoader(list(range(100)), batch_size=2, num_workers=1, worker_init_fn=worker_stop_handlers))\n"
             "assert next(it).tolist() == [0, 1]\n"
             "KEEP = it\n")
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
